@@ -1,0 +1,359 @@
+//! Analytic expected corrugation growth under a pass-speed distribution
+//! (Eq. 2, 3, 23, 25 and Appendix A, in the corrected form of ERRATA.md).
+//!
+//! Per pass at speed V, a profile component of wavelength λ is excited at
+//! Ω = 2πV/λ and multiplied by the per-pass transfer
+//!
+//!   H(Ω) = α − Kb Σᵢ Kcᵢ ωᵢ² / (ωᵢ² − Ω² + 2jζᵢωᵢΩ),   α = 1 + Kb   (Eq. 20, 22, 25).
+//!
+//! With independent pass speeds the expected log-amplitude grows by E[ln|H|] per pass,
+//! so the growth spectrum is G(λ) = exp(E_V[ln|H(2πV/λ)|]) − 1 (Eq. 2, 23) and the
+//! growth rate is its maximum Gr = max_λ G(λ) (Eq. 1, 3).
+
+use crate::error::{require_in_range, require_positive, Error, Result};
+use crate::speed::{Feature, SpeedDistribution};
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+/// One mode of the combined wheel/rail system (Table 1, Eq. 24).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mode {
+    /// Modal sensitivity of contact deflection to profile, Kc = k_c (1 − p)² / (m ω²).
+    pub kc: f64,
+    /// Natural frequency ωᵢ (rad/s).
+    pub omega: f64,
+    /// Damping ratio ζᵢ.
+    pub zeta: f64,
+}
+
+/// The 2D growth model: wear sensitivity Kb and the modes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GrowthModel {
+    /// Kb = Δz₀ C_ξP k_c / P₀ (Eq. 21).
+    pub kb: f64,
+    pub modes: Vec<Mode>,
+}
+
+impl Mode {
+    /// A validated mode; `index` names it in errors (`model.modes[i].…`).
+    pub fn new(index: usize, kc: f64, omega: f64, zeta: f64) -> Result<Self> {
+        let key = |k: &str| format!("model.modes[{index}].{k}");
+        require_in_range(&key("kc"), kc, 0.0, 1e3)?;
+        require_positive(&key("natural_frequency_rad_s"), omega)?;
+        require_in_range(&key("damping_ratio"), zeta, 1e-6, 10.0)?;
+        Ok(Mode { kc, omega, zeta })
+    }
+
+    /// 1/Dᵢ where Dᵢ = 1 − S² + 2jζS, S = Ω/ωᵢ.
+    fn inv_d(&self, omega_exc: f64) -> Complex64 {
+        let s = omega_exc / self.omega;
+        Complex64::new(1.0 - s * s, 2.0 * self.zeta * s).inv()
+    }
+
+    /// Excitation frequency of the maximum per-pass growth of this mode alone at one
+    /// speed, Ω* = ω√(1 + 2ζ) (from maximising −Re(1/D), see ERRATA.md).
+    pub fn peak_excitation(&self) -> f64 {
+        self.omega * (1.0 + 2.0 * self.zeta).sqrt()
+    }
+}
+
+impl GrowthModel {
+    /// A validated model (Kb in (0, 1), at least one mode).
+    pub fn new(kb: f64, modes: Vec<Mode>) -> Result<Self> {
+        require_in_range("model.kb", kb, f64::MIN_POSITIVE, 1.0)?;
+        if modes.is_empty() {
+            return Err(Error::param("model.modes", "at least one mode is needed"));
+        }
+        Ok(GrowthModel { kb, modes })
+    }
+
+    /// α = 1 + Kb (Eq. 22).
+    pub fn alpha(&self) -> f64 {
+        1.0 + self.kb
+    }
+
+    /// Per-pass transfer H(Ω) at excitation frequency Ω = 2πV/λ (Eq. 20, 23, 25).
+    pub fn transfer(&self, omega_exc: f64) -> Complex64 {
+        1.0 + self.deviation(omega_exc)
+    }
+
+    /// w = H − 1 = Kb (1 − Σ Kcᵢ/Dᵢ), kept separate because |w| ~ 1e-5 and
+    /// ln|1 + w| must not lose it to rounding.
+    fn deviation(&self, omega_exc: f64) -> Complex64 {
+        let sum: Complex64 = self.modes.iter().map(|m| m.kc * m.inv_d(omega_exc)).sum();
+        self.kb * (1.0 - sum)
+    }
+
+    /// ln|H(Ω)|, accurate to rounding of w (Eq. 23 integrand).
+    pub fn ln_abs_transfer(&self, omega_exc: f64) -> f64 {
+        let w = self.deviation(omega_exc);
+        0.5 * (2.0 * w.re + w.norm_sqr()).ln_1p()
+    }
+
+    /// Ω · d ln|H| / dΩ: the sensitivity of the integrand to the wavelength, since
+    /// d ln|H(2πV/λ)| / d ln λ = −Ω ∂ ln|H|/∂Ω.
+    pub fn ln_abs_transfer_log_slope(&self, omega_exc: f64) -> f64 {
+        let h = self.transfer(omega_exc);
+        // dH/dΩ = Kb Σ Kc D'/D², D' = (−2S + 2jζ)/ω.
+        let dh: Complex64 = self
+            .modes
+            .iter()
+            .map(|m| {
+                let inv = m.inv_d(omega_exc);
+                let s = omega_exc / m.omega;
+                m.kc * Complex64::new(-2.0 * s, 2.0 * m.zeta) / m.omega * inv * inv
+            })
+            .sum::<Complex64>()
+            * self.kb;
+        omega_exc * (dh * h.conj()).re / h.norm_sqr()
+    }
+
+    /// Resonance features in speed for wavelength λ: Vᵢ = λωᵢ/(2π), width ζᵢVᵢ.
+    fn features(&self, wavelength: f64) -> Vec<Feature> {
+        self.modes
+            .iter()
+            .map(|m| {
+                let at = wavelength * m.omega / (2.0 * PI);
+                Feature {
+                    at,
+                    width: m.zeta * at,
+                }
+            })
+            .collect()
+    }
+
+    /// E_V[ln|H(2πV/λ)|]: the expected log growth per pass at wavelength λ.
+    pub fn expected_log_growth(&self, dist: &SpeedDistribution, wavelength: f64) -> f64 {
+        let k = 2.0 * PI / wavelength;
+        dist.expect(|v| self.ln_abs_transfer(k * v), &self.features(wavelength))
+    }
+
+    /// G(λ) = exp(E_V[ln|H(2πV/λ)|]) − 1 (Eq. 2, 23); for one speed |H| − 1 (Eq. 25).
+    pub fn growth_at(&self, dist: &SpeedDistribution, wavelength: f64) -> f64 {
+        self.expected_log_growth(dist, wavelength).exp_m1()
+    }
+
+    /// dE[ln|H|]/d ln λ, used to refine the maximum of G.
+    fn log_growth_slope(&self, dist: &SpeedDistribution, wavelength: f64) -> f64 {
+        let k = 2.0 * PI / wavelength;
+        -dist.expect(
+            |v| self.ln_abs_transfer_log_slope(k * v),
+            &self.features(wavelength),
+        )
+    }
+
+    /// G(λ) on `wavelengths` (m).
+    pub fn growth_spectrum(&self, dist: &SpeedDistribution, wavelengths: &[f64]) -> Vec<f64> {
+        wavelengths.iter().map(|&l| self.growth_at(dist, l)).collect()
+    }
+
+    /// Gr = max_λ G(λ) over [λ_min, λ_max] (Eq. 3), with the dominant wavelength and
+    /// its frequency at the mean speed. A log-spaced scan, seeded with each mode's
+    /// single-speed optimum at the mean speed, brackets the maximum; it is then refined
+    /// as the root of dE[ln|H|]/d ln λ (bisection-safeguarded secant) to 1e-9 in ln λ.
+    pub fn growth_rate(&self, dist: &SpeedDistribution, range: WavelengthRange) -> Result<GrowthRate> {
+        let mean = dist.mean();
+        let (lmin, lmax) = (range.min_m, range.max_m);
+        let mut grid: Vec<f64> = (0..SCAN_POINTS)
+            .map(|i| lmin * (lmax / lmin).powf(i as f64 / (SCAN_POINTS - 1) as f64))
+            .collect();
+        for m in &self.modes {
+            let l = 2.0 * PI * mean / m.peak_excitation();
+            if l > lmin && l < lmax {
+                grid.push(l);
+            }
+        }
+        grid.sort_by(f64::total_cmp);
+        let values: Vec<f64> = grid.iter().map(|&l| self.expected_log_growth(dist, l)).collect();
+        let best = values
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map(|(i, _)| i)
+            .ok_or_else(|| Error::Numerical("empty wavelength range".into()))?;
+        let wavelength = if best == 0 || best == grid.len() - 1 {
+            grid[best]
+        } else {
+            self.refine_peak(dist, grid[best - 1].ln(), grid[best + 1].ln(), grid[best].ln())
+        };
+        let e = self.expected_log_growth(dist, wavelength);
+        Ok(GrowthRate {
+            growth_rate: e.exp_m1(),
+            dominant_wavelength_m: wavelength,
+            dominant_frequency_hz: mean / wavelength,
+        })
+    }
+
+    /// Root of the slope in ln λ inside [a, b] (a bracket around the scan maximum).
+    fn refine_peak(&self, dist: &SpeedDistribution, a: f64, b: f64, guess: f64) -> f64 {
+        let slope = |u: f64| self.log_growth_slope(dist, u.exp());
+        let (mut lo, mut hi) = (a, b);
+        let (mut flo, fhi) = (slope(lo), slope(hi));
+        if !(flo > 0.0 && fhi < 0.0) {
+            return guess.exp();
+        }
+        let mut fhi = fhi;
+        let mut x = guess;
+        for _ in 0..100 {
+            // Secant step, falling back to bisection when it leaves the bracket.
+            let secant = hi - fhi * (hi - lo) / (fhi - flo);
+            x = if secant > lo && secant < hi { secant } else { 0.5 * (lo + hi) };
+            let fx = slope(x);
+            if fx > 0.0 {
+                lo = x;
+                flo = fx;
+            } else {
+                hi = x;
+                fhi = fx;
+            }
+            // Illinois modification keeps the secant from stalling on one side.
+            if fx > 0.0 {
+                fhi *= 0.5;
+            } else {
+                flo *= 0.5;
+            }
+            if hi - lo < 1e-10 || fx == 0.0 {
+                break;
+            }
+        }
+        x.exp()
+    }
+}
+
+/// Points of the coarse scan in [`GrowthModel::growth_rate`].
+const SCAN_POINTS: usize = 40;
+
+/// Wavelength range of the search (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WavelengthRange {
+    pub min_m: f64,
+    pub max_m: f64,
+}
+
+impl Default for WavelengthRange {
+    /// 10–1000 mm, the range of wear-type corrugation and more.
+    fn default() -> Self {
+        WavelengthRange {
+            min_m: 0.010,
+            max_m: 1.0,
+        }
+    }
+}
+
+impl WavelengthRange {
+    /// A validated range (0 < min < max).
+    pub fn new(min_m: f64, max_m: f64) -> Result<Self> {
+        require_positive("min_wavelength_m", min_m)?;
+        require_positive("max_wavelength_m", max_m)?;
+        if min_m >= max_m {
+            return Err(Error::param("min_wavelength_m", "must be < max_wavelength_m"));
+        }
+        Ok(WavelengthRange { min_m, max_m })
+    }
+
+    /// `n` log-spaced wavelengths.
+    pub fn log_grid(&self, n: usize) -> Vec<f64> {
+        let n = n.max(2);
+        (0..n)
+            .map(|i| self.min_m * (self.max_m / self.min_m).powf(i as f64 / (n - 1) as f64))
+            .collect()
+    }
+}
+
+/// Growth rate and where it occurs.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct GrowthRate {
+    /// Gr = max_λ G(λ) per wheelset pass (Eq. 3).
+    pub growth_rate: f64,
+    pub dominant_wavelength_m: f64,
+    /// Frequency of the dominant wavelength at the mean speed.
+    pub dominant_frequency_hz: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::speed::quadrature::adaptive_integrate;
+
+    fn table1() -> GrowthModel {
+        GrowthModel::new(2.4e-6, vec![Mode::new(0, 0.785, 850.0, 0.014).unwrap()]).unwrap()
+    }
+
+    #[test]
+    fn constant_speed_equals_eq25() {
+        // σ → 0: G(λ) = |H(2πV/λ)| − 1 with H from Eq. (25), S = jΩ/ω.
+        let m = table1();
+        let v = 54.7 / 3.6;
+        let d = SpeedDistribution::constant(v).unwrap();
+        for l in [0.05, 0.1, 0.11, 0.2] {
+            let om = 2.0 * PI * v / l;
+            let s = Complex64::new(0.0, om / 850.0);
+            let h25 = 1.0 + 2.4e-6 * (1.0 - 0.785 / (s * s + 2.0 * 0.014 * s + 1.0));
+            let g = m.growth_at(&d, l);
+            assert!((g - (h25.norm() - 1.0)).abs() < 1e-9 * g.abs(), "{g} vs {}", h25.norm() - 1.0);
+        }
+    }
+
+    #[test]
+    fn narrow_normal_tends_to_constant_speed() {
+        let m = table1();
+        let v = 15.0;
+        let g0 = m.growth_rate(&SpeedDistribution::constant(v).unwrap(), WavelengthRange::default()).unwrap();
+        let gs = m
+            .growth_rate(&SpeedDistribution::normal(v, 1e-5 * v).unwrap(), WavelengthRange::default())
+            .unwrap();
+        // σ/V = 1e-5 ≪ ζ: the resonance is not smeared; relative change O((σ/ζV)²) ~ 1e-6.
+        assert!((gs.growth_rate - g0.growth_rate).abs() < 1e-5 * g0.growth_rate);
+    }
+
+    #[test]
+    fn small_zeta_peak_matches_closed_form() {
+        // Gr ≈ Kb (1 + Kc/(4ζ)) for small ζ (ERRATA.md), to O(ζ) relative.
+        for zeta in [0.002, 0.005, 0.014] {
+            let m = GrowthModel::new(2.4e-6, vec![Mode::new(0, 0.785, 850.0, zeta).unwrap()]).unwrap();
+            let g = m.growth_rate(&SpeedDistribution::constant(15.0).unwrap(), WavelengthRange::default()).unwrap();
+            let closed = 2.4e-6 * (1.0 + 0.785 / (4.0 * zeta));
+            assert!((g.growth_rate / closed - 1.0).abs() < 3.0 * zeta, "ζ={zeta}: {} vs {closed}", g.growth_rate);
+            // Dominant excitation at ω√(1+2ζ).
+            let om = 2.0 * PI * 15.0 / g.dominant_wavelength_m;
+            assert!((om / (850.0 * (1.0 + 2.0 * zeta).sqrt()) - 1.0).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn expectation_matches_adaptive_reference_for_narrow_resonance_wide_spread() {
+        // ζ = 0.005, σ/V̄ = 0.2: the hardest case the issue names; 1e-6 relative.
+        let m = GrowthModel::new(2.4e-6, vec![Mode::new(0, 0.785, 850.0, 0.005).unwrap()]).unwrap();
+        let (mean, sd) = (15.0, 3.0);
+        let d = SpeedDistribution::normal(mean, sd).unwrap();
+        for l in [0.08, 0.111, 0.15] {
+            let got = m.expected_log_growth(&d, l);
+            let k = 2.0 * PI / l;
+            let g = |v: f64| m.ln_abs_transfer(k * v) * d.pdf(v);
+            let (reference, err) = adaptive_integrate(&g, 0.0, mean + 10.0 * sd, 1e-19, 200_000);
+            assert!(err < 1e-17);
+            assert!((got - reference).abs() < 1e-6 * reference.abs(), "λ={l}: {got} vs {reference}");
+        }
+    }
+
+    #[test]
+    fn refined_maximum_is_stationary() {
+        let m = table1();
+        let d = SpeedDistribution::normal(54.7 / 3.6, 4.6 / 3.6).unwrap();
+        let gr = m.growth_rate(&d, WavelengthRange::default()).unwrap();
+        let l = gr.dominant_wavelength_m;
+        for f in [1.0 - 1e-3, 1.0 + 1e-3] {
+            assert!(m.growth_at(&d, l * f) < gr.growth_rate);
+        }
+        assert!(m.log_growth_slope(&d, l).abs() < 1e-12);
+    }
+
+    #[test]
+    fn mode_and_model_validation() {
+        assert!(Mode::new(0, 0.785, -1.0, 0.01).is_err());
+        assert!(Mode::new(0, 0.785, 850.0, 0.0).is_err());
+        assert!(Mode::new(0, f64::NAN, 850.0, 0.01).is_err());
+        assert!(GrowthModel::new(0.0, vec![Mode::new(0, 0.5, 850.0, 0.01).unwrap()]).is_err());
+        assert!(GrowthModel::new(1e-6, vec![]).is_err());
+    }
+}

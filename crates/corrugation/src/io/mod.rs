@@ -1,0 +1,107 @@
+//! File input and output at the boundary: CSV readers that name file and line in
+//! every error, and atomic writes (a file is written whole or not at all).
+
+mod speed_log;
+
+pub use speed_log::read_speed_log;
+
+use crate::error::{Error, Result};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Writes `bytes` to `path` through a temporary file in the same directory and a
+/// rename, so that readers never see a half-written file.
+pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
+    let tmp = temporary_sibling(path);
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::io(path, e)
+    })
+}
+
+/// `dir/.name.tmp.ext`: same directory (rename stays atomic) and same extension
+/// (writers that infer the format from it still work).
+pub fn temporary_sibling(path: &Path) -> PathBuf {
+    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let (stem, ext) = match name.rsplit_once('.') {
+        Some((s, e)) => (s.to_string(), format!(".{e}")),
+        None => (name.clone(), String::new()),
+    };
+    path.with_file_name(format!(".{stem}.tmp{ext}"))
+}
+
+/// Renames a finished temporary file into place.
+pub fn commit_temporary(tmp: &Path, path: &Path) -> Result<()> {
+    std::fs::rename(tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(tmp);
+        Error::io(path, e)
+    })
+}
+
+/// Creates `dir` and its parents.
+pub fn create_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))
+}
+
+/// A CSV reader for the project's data files: header row, `#` comments, trimmed.
+pub fn csv_reader(path: &Path) -> Result<csv::Reader<std::io::BufReader<std::fs::File>>> {
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    Ok(csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_reader(std::io::BufReader::with_capacity(1 << 20, file)))
+}
+
+/// Index of `column` in the header of `path`, or an error naming the file.
+pub fn column_index<R: std::io::Read>(rdr: &mut csv::Reader<R>, path: &Path, column: &str) -> Result<usize> {
+    let headers = rdr
+        .headers()
+        .map_err(|e| Error::data(path, 1, format!("cannot read header: {e}")))?;
+    headers.iter().position(|h| h == column).ok_or_else(|| {
+        Error::data(
+            path,
+            1,
+            format!("missing column `{column}` (header is `{}`)", headers.iter().collect::<Vec<_>>().join(",")),
+        )
+    })
+}
+
+/// Parses a finite number in column `col` of a record, naming file and line on error.
+pub fn parse_field(record: &csv::StringRecord, col: usize, name: &str, path: &Path) -> Result<f64> {
+    let line = record.position().map(|p| p.line()).unwrap_or(0);
+    let text = record
+        .get(col)
+        .ok_or_else(|| Error::data(path, line, format!("missing value of `{name}`")))?;
+    let v: f64 = text
+        .parse()
+        .map_err(|_| Error::data(path, line, format!("`{name}` is not a number: \"{text}\"")))?;
+    if !v.is_finite() {
+        return Err(Error::data(path, line, format!("`{name}` is not finite: \"{text}\"")));
+    }
+    Ok(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_replaces_whole_file() {
+        let dir = std::env::temp_dir().join(format!("corr-io-{}", std::process::id()));
+        create_dir(&dir).unwrap();
+        let p = dir.join("a.csv");
+        atomic_write(&p, b"one").unwrap();
+        atomic_write(&p, b"two").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"two");
+        assert!(!temporary_sibling(&p).exists());
+        assert!(atomic_write(&dir.join("missing/x.csv"), b"x").is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

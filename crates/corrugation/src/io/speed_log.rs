@@ -1,0 +1,65 @@
+//! Speed-log reader: CSV with a `speed_kmh` column (one row per bogie pass; other
+//! columns ignored), streamed so that logs of 10^7 passes need only their values.
+
+use super::{column_index, csv_reader, parse_field};
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// Reads the `speed_kmh` column. Every speed must be finite and > 0; at least two rows.
+pub fn read_speed_log(path: &Path) -> Result<Vec<f64>> {
+    let mut rdr = csv_reader(path)?;
+    let col = column_index(&mut rdr, path, "speed_kmh")?;
+    let mut speeds = Vec::new();
+    let mut record = csv::StringRecord::new();
+    loop {
+        match rdr.read_record(&mut record) {
+            Ok(false) => break,
+            Ok(true) => {}
+            Err(e) => {
+                let line = e.position().map(|p| p.line()).unwrap_or(0);
+                return Err(Error::data(path, line, e.to_string()));
+            }
+        }
+        let v = parse_field(&record, col, "speed_kmh", path)?;
+        if v <= 0.0 {
+            let line = record.position().map(|p| p.line()).unwrap_or(0);
+            return Err(Error::data(path, line, format!("speed_kmh must be > 0, got {v}")));
+        }
+        speeds.push(v);
+    }
+    if speeds.len() < 2 {
+        return Err(Error::data(path, 1, format!("needs at least two speeds, found {}", speeds.len())));
+    }
+    Ok(speeds)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn with_file(name: &str, text: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("corr-speedlog-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    #[test]
+    fn reads_and_rejects() {
+        let ok = with_file("ok.csv", "# log\ntime_s,speed_kmh\n0,50.5\n1,60\n");
+        assert_eq!(read_speed_log(&ok).unwrap(), vec![50.5, 60.0]);
+        for (name, text, needle) in [
+            ("empty.csv", "", "missing column"),
+            ("header.csv", "speed_kmh\n", "at least two"),
+            ("col.csv", "speed\n1\n2\n", "missing column `speed_kmh`"),
+            ("nan.csv", "speed_kmh\n50\nNaN\n", ":3:"),
+            ("text.csv", "speed_kmh\n50\nfast\n", "not a number"),
+            ("neg.csv", "speed_kmh\n50\n-1\n", "must be > 0"),
+            ("zero.csv", "speed_kmh\n0\n50\n", ":2:"),
+        ] {
+            let e = read_speed_log(&with_file(name, text)).unwrap_err().to_string();
+            assert!(e.contains(needle) && e.contains(name), "{name}: {e}");
+        }
+    }
+}

@@ -1,0 +1,363 @@
+//! The site file (TOML), exactly as in the interface contract of DESIGN.md.
+//!
+//! Parsing rejects unknown keys (typos must not pass silently); validation turns the
+//! raw values into typed, SI models and names the offending key on error
+//! (`speed.sd_kmh`, `model.modes[0].damping_ratio`, …).
+
+use crate::error::{require_positive, Error, Result};
+use crate::growth::{GrowthModel, Mode};
+use crate::speed::{Empirical, SpeedDistribution};
+use crate::units::kmh_to_ms;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The embedded case-study site (Table 1, Section 3 of the paper).
+pub const CASE_STUDY_SITE_TOML: &str = include_str!("../data/case_study_site.toml");
+
+/// Raw `[speed]` table (also used for mixture components).
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawSpeed {
+    pub distribution: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub weight: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mean_kmh: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sd_kmh: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_kmh: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_kmh: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub speed_kmh: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub components: Option<Vec<RawSpeed>>,
+}
+
+/// Raw `[traffic]` table.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawTraffic {
+    pub wheelset_passes_per_year: f64,
+}
+
+/// Raw `[[model.modes]]` entry.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawMode {
+    pub kc: f64,
+    pub natural_frequency_rad_s: f64,
+    pub damping_ratio: f64,
+}
+
+/// Raw `[model]` table (Table 1).
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawModel {
+    pub kb: f64,
+    pub modes: Vec<RawMode>,
+}
+
+/// The site file as written.
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawSite {
+    #[serde(default)]
+    pub name: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub traffic: Option<RawTraffic>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub speed: Option<RawSpeed>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model: Option<RawModel>,
+}
+
+/// A parsed and validated site.
+#[derive(Debug, Clone)]
+pub struct Site {
+    pub name: String,
+    /// Where the site came from (file path or "embedded case study").
+    pub source: String,
+    pub raw: RawSite,
+    pub wheelset_passes_per_year: Option<f64>,
+    pub speed: Option<SpeedDistribution>,
+    pub model: Option<GrowthModel>,
+}
+
+impl Site {
+    /// The embedded case-study site.
+    pub fn case_study() -> Self {
+        Self::from_toml_str(CASE_STUDY_SITE_TOML, "embedded case-study site", Path::new("."))
+            .expect("the embedded site is valid (tested)")
+    }
+
+    /// Reads and validates a site file.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Self::from_toml_str(&text, &path.display().to_string(), base)
+    }
+
+    /// Parses `text`; `source` names it in errors, `base` resolves relative paths.
+    pub fn from_toml_str(text: &str, source: &str, base: &Path) -> Result<Self> {
+        let raw: RawSite = toml::from_str(text).map_err(|e| Error::Parse {
+            file: source.to_string(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        Self::from_raw(raw, source, base)
+    }
+
+    /// Validates a raw site.
+    pub fn from_raw(raw: RawSite, source: &str, base: &Path) -> Result<Self> {
+        let in_file = |e: Error| match e {
+            Error::InvalidParameter { key, message } => Error::Parse {
+                file: source.to_string(),
+                message: format!("invalid `{key}`: {message}"),
+            },
+            other => other,
+        };
+        let wheelset_passes_per_year = match &raw.traffic {
+            Some(t) => Some(
+                require_positive("traffic.wheelset_passes_per_year", t.wheelset_passes_per_year)
+                    .map_err(in_file)?,
+            ),
+            None => None,
+        };
+        let speed = match &raw.speed {
+            Some(s) => Some(speed_from_raw(s, "speed", base).map_err(in_file)?),
+            None => None,
+        };
+        let model = match &raw.model {
+            Some(m) => Some(model_from_raw(m).map_err(in_file)?),
+            None => None,
+        };
+        Ok(Site {
+            name: raw.name.clone(),
+            source: source.to_string(),
+            raw,
+            wheelset_passes_per_year,
+            speed,
+            model,
+        })
+    }
+
+    /// The pass-speed distribution, or an error naming the missing section.
+    pub fn speed(&self) -> Result<&SpeedDistribution> {
+        self.speed.as_ref().ok_or_else(|| self.missing("[speed]"))
+    }
+
+    /// The 2D growth model, or an error naming the missing section.
+    pub fn model(&self) -> Result<&GrowthModel> {
+        self.model.as_ref().ok_or_else(|| self.missing("[model]"))
+    }
+
+    /// Annual traffic, or an error naming the missing key.
+    pub fn passes_per_year(&self) -> Result<f64> {
+        self.wheelset_passes_per_year
+            .ok_or_else(|| self.missing("traffic.wheelset_passes_per_year"))
+    }
+
+    fn missing(&self, what: &str) -> Error {
+        Error::Parse {
+            file: self.source.clone(),
+            message: format!("missing {what}"),
+        }
+    }
+
+    /// The site as TOML (for `--write-site`).
+    pub fn to_toml(&self) -> Result<String> {
+        toml::to_string_pretty(&self.raw).map_err(|e| Error::Numerical(e.to_string()))
+    }
+}
+
+fn model_from_raw(m: &RawModel) -> Result<GrowthModel> {
+    let modes = m
+        .modes
+        .iter()
+        .enumerate()
+        .map(|(i, r)| Mode::new(i, r.kc, r.natural_frequency_rad_s, r.damping_ratio))
+        .collect::<Result<Vec<_>>>()?;
+    GrowthModel::new(m.kb, modes)
+}
+
+/// Keys each distribution takes, besides `distribution` (and `weight` in a mixture).
+fn allowed_keys(distribution: &str) -> Option<&'static [&'static str]> {
+    Some(match distribution {
+        "normal" => &["mean_kmh", "sd_kmh"],
+        "uniform" => &["min_kmh", "max_kmh"],
+        "constant" => &["speed_kmh"],
+        "empirical" => &["file"],
+        "mixture" => &["components"],
+        _ => return None,
+    })
+}
+
+/// Validates a raw speed table at `key` (e.g. `speed.components[1]`).
+pub fn speed_from_raw(s: &RawSpeed, key: &str, base: &Path) -> Result<SpeedDistribution> {
+    let allowed = allowed_keys(&s.distribution).ok_or_else(|| {
+        Error::param(
+            format!("{key}.distribution"),
+            format!(
+                "unknown distribution \"{}\" (normal | uniform | constant | mixture | empirical)",
+                s.distribution
+            ),
+        )
+    })?;
+    let present = [
+        ("mean_kmh", s.mean_kmh.is_some()),
+        ("sd_kmh", s.sd_kmh.is_some()),
+        ("min_kmh", s.min_kmh.is_some()),
+        ("max_kmh", s.max_kmh.is_some()),
+        ("speed_kmh", s.speed_kmh.is_some()),
+        ("file", s.file.is_some()),
+        ("components", s.components.is_some()),
+    ];
+    for (name, is_set) in present {
+        if is_set && !allowed.contains(&name) {
+            return Err(Error::param(
+                format!("{key}.{name}"),
+                format!("not used by distribution = \"{}\"", s.distribution),
+            ));
+        }
+    }
+    let need = |name: &str, v: Option<f64>| -> Result<f64> {
+        let k = format!("{key}.{name}");
+        let v = v.ok_or_else(|| Error::param(&k, "missing"))?;
+        crate::error::require_finite(&k, v)
+    };
+    let rename = |e: Error, k: String| match e {
+        Error::InvalidParameter { message, .. } => Error::param(k, message),
+        other => other,
+    };
+    match s.distribution.as_str() {
+        "normal" => {
+            let mean = need("mean_kmh", s.mean_kmh)?;
+            let sd = need("sd_kmh", s.sd_kmh)?;
+            require_positive(&format!("{key}.sd_kmh"), sd)?;
+            require_positive(&format!("{key}.mean_kmh"), mean)?;
+            SpeedDistribution::normal(kmh_to_ms(mean), kmh_to_ms(sd))
+                .map_err(|e| rename(e, format!("{key}.mean_kmh")))
+        }
+        "uniform" => {
+            let min = need("min_kmh", s.min_kmh)?;
+            let max = need("max_kmh", s.max_kmh)?;
+            if min >= max {
+                return Err(Error::param(format!("{key}.min_kmh"), format!("min_kmh {min} must be < max_kmh {max}")));
+            }
+            require_positive(&format!("{key}.max_kmh"), max)?;
+            SpeedDistribution::uniform(kmh_to_ms(min), kmh_to_ms(max))
+        }
+        "constant" => {
+            let v = need("speed_kmh", s.speed_kmh)?;
+            require_positive(&format!("{key}.speed_kmh"), v)?;
+            SpeedDistribution::constant(kmh_to_ms(v))
+        }
+        "empirical" => {
+            let file = s.file.as_ref().ok_or_else(|| Error::param(format!("{key}.file"), "missing"))?;
+            let path: PathBuf = if Path::new(file).is_absolute() {
+                PathBuf::from(file)
+            } else {
+                base.join(file)
+            };
+            let speeds = crate::io::read_speed_log(&path)?;
+            let ms: Vec<f64> = speeds.iter().map(|&v| kmh_to_ms(v)).collect();
+            Ok(SpeedDistribution::Empirical(Empirical::from_speeds(&ms)?))
+        }
+        "mixture" => {
+            let comps = s
+                .components
+                .as_ref()
+                .ok_or_else(|| Error::param(format!("{key}.components"), "missing"))?;
+            if comps.is_empty() {
+                return Err(Error::param(format!("{key}.components"), "needs at least one component"));
+            }
+            let mut parts = Vec::with_capacity(comps.len());
+            for (i, c) in comps.iter().enumerate() {
+                let ck = format!("{key}.components[{i}]");
+                let w = c.weight.ok_or_else(|| Error::param(format!("{ck}.weight"), "missing"))?;
+                require_positive(&format!("{ck}.weight"), w)?;
+                parts.push((w, speed_from_raw(c, &ck, base)?));
+            }
+            SpeedDistribution::mixture(parts)
+        }
+        _ => unreachable!("checked by allowed_keys"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Site> {
+        Site::from_toml_str(text, "test.toml", Path::new("."))
+    }
+
+    fn err(text: &str) -> String {
+        parse(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn embedded_site_is_table1() {
+        let s = Site::case_study();
+        let m = s.model().unwrap();
+        assert_eq!(m.kb, 2.4e-6);
+        assert_eq!(m.modes.len(), 1);
+        assert!((s.speed().unwrap().mean() * 3.6 - 54.7).abs() < 1e-9);
+    }
+
+    #[test]
+    fn unknown_key_is_named() {
+        let e = err("[speed]\ndistribution = \"normal\"\nmean_kmh = 50\nsdkmh = 4\n");
+        assert!(e.contains("sdkmh"), "{e}");
+        let e = err("[traffic]\nwheelset_passes_per_yer = 5\n");
+        assert!(e.contains("wheelset_passes_per_yer"), "{e}");
+    }
+
+    #[test]
+    fn invalid_values_name_their_key() {
+        let cases = [
+            ("[speed]\ndistribution = \"normal\"\nmean_kmh = 50\nsd_kmh = 0\n", "speed.sd_kmh"),
+            ("[speed]\ndistribution = \"normal\"\nmean_kmh = 50\nsd_kmh = nan\n", "speed.sd_kmh"),
+            ("[speed]\ndistribution = \"normal\"\nmean_kmh = 50\n", "speed.sd_kmh"),
+            ("[speed]\ndistribution = \"uniform\"\nmin_kmh = 60\nmax_kmh = 50\n", "speed.min_kmh"),
+            ("[speed]\ndistribution = \"uniform\"\nmin_kmh = 40\nmax_kmh = 50\nsd_kmh = 3\n", "speed.sd_kmh"),
+            ("[speed]\ndistribution = \"gamma\"\n", "speed.distribution"),
+            (
+                "[speed]\ndistribution = \"mixture\"\n[[speed.components]]\nweight = 0\ndistribution = \"constant\"\nspeed_kmh = 50\n",
+                "speed.components[0].weight",
+            ),
+            ("[model]\nkb = 2.4e-6\n[[model.modes]]\nkc = 0.785\nnatural_frequency_rad_s = -850\ndamping_ratio = 0.014\n", "model.modes[0].natural_frequency_rad_s"),
+            ("[model]\nkb = 2.4e-6\n[[model.modes]]\nkc = 0.785\nnatural_frequency_rad_s = 850\ndamping_ratio = 0\n", "model.modes[0].damping_ratio"),
+            ("[model]\nkb = -1\n[[model.modes]]\nkc = 0.785\nnatural_frequency_rad_s = 850\ndamping_ratio = 0.01\n", "model.kb"),
+            ("[model]\nkb = 1e-6\n[[model.modes]]\nkc = inf\nnatural_frequency_rad_s = 850\ndamping_ratio = 0.01\n", "model.modes[0].kc"),
+            ("[traffic]\nwheelset_passes_per_year = -3\n", "traffic.wheelset_passes_per_year"),
+            ("[model]\nkb = 1e-6\n", "modes"),
+        ];
+        for (text, key) in cases {
+            let e = err(text);
+            assert!(e.contains(key) && e.contains("test.toml"), "expected `{key}` in: {e}");
+        }
+    }
+
+    #[test]
+    fn nested_mixture_parses() {
+        let s = parse(
+            "[speed]\ndistribution = \"mixture\"\n\
+             [[speed.components]]\nweight = 1\ndistribution = \"constant\"\nspeed_kmh = 36\n\
+             [[speed.components]]\nweight = 1\ndistribution = \"mixture\"\n\
+             [[speed.components.components]]\nweight = 2\ndistribution = \"uniform\"\nmin_kmh = 36\nmax_kmh = 72\n",
+        )
+        .unwrap();
+        // 0.5·10 m/s + 0.5·15 m/s
+        assert!((s.speed().unwrap().mean() - 12.5).abs() < 1e-9);
+    }
+
+    #[test]
+    fn missing_section_is_named() {
+        let s = parse("name = \"x\"\n").unwrap();
+        assert!(s.model().unwrap_err().to_string().contains("[model]"));
+    }
+}

@@ -1,0 +1,227 @@
+//! Expectations over pass-speed distributions.
+//!
+//! The integrands of Eq. (2), (5) and (23) are smooth except near a few speeds: a
+//! modal resonance, whose width in speed is about ζ·V, or a kink such as |v² − u²| at
+//! v = u. A fixed coarse rule misses a resonance of ζ = 0.005 under a wide spread, and
+//! an adaptive rule makes the result a non-smooth function of the parameters (its
+//! partition jumps), which spoils the refinement of a maximum. We therefore build a
+//! *graded* partition: breakpoints at the distribution's own scale (every σ for a
+//! normal) and, around each feature, at `at ± width·2^k`. On every panel the integrand
+//! is analytic in a neighbourhood proportional to the panel, so a 16-point
+//! Gauss–Legendre rule converges geometrically; the result moves smoothly with the
+//! feature positions. [`adaptive_integrate`] (Gauss–Kronrod 7/15) is the independent
+//! reference that the tests compare against.
+
+use super::SpeedDistribution;
+use gauss_quad::GaussLegendre;
+use std::sync::OnceLock;
+
+/// A place where the integrand changes quickly: a resonance at speed `at` (m/s) with
+/// half-width `width` (m/s), or a kink if `width` is 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Feature {
+    pub at: f64,
+    pub width: f64,
+}
+
+/// Number of normal standard deviations kept on each side; the neglected tail mass is
+/// 1.5e-23, far below the 1e-6 relative target.
+const NORMAL_HALF_SPAN_SD: f64 = 10.0;
+const NORMAL_BREAKS_SD: [f64; 8] = [0.0, 1.0, 2.0, 3.0, 4.5, 6.0, 8.0, 10.0];
+
+fn rule() -> &'static [(f64, f64)] {
+    static RULE: OnceLock<GaussLegendre> = OnceLock::new();
+    RULE.get_or_init(|| GaussLegendre::new(16).expect("degree 16 is valid"))
+        .as_node_weight_pairs()
+}
+
+/// E[f(V)] over `dist`, see the module documentation.
+pub fn expect(dist: &SpeedDistribution, f: &dyn Fn(f64) -> f64, features: &[Feature]) -> f64 {
+    let mut total = 0.0;
+    let mut breaks = Vec::with_capacity(64);
+    for (weight, leaf) in dist.leaves() {
+        if let SpeedDistribution::Constant { speed } = leaf {
+            total += weight * f(*speed);
+            continue;
+        }
+        breaks.clear();
+        leaf_breaks(leaf, &mut breaks);
+        let (lo, hi) = (breaks[0], breaks[breaks.len() - 1]);
+        add_feature_breaks(features, lo, hi, &mut breaks);
+        breaks.sort_by(f64::total_cmp);
+        breaks.dedup_by(|a, b| (*a - *b).abs() <= 1e-13 * hi.abs());
+        let pdf = |v: f64| leaf.pdf(v);
+        total += weight * integrate_panels(&breaks, &|v| f(v) * pdf(v));
+    }
+    total
+}
+
+/// Breakpoints of a leaf's own shape; the first and last are its support.
+fn leaf_breaks(leaf: &SpeedDistribution, out: &mut Vec<f64>) {
+    match leaf {
+        SpeedDistribution::Normal { mean, sd } => {
+            let lo = (mean - NORMAL_HALF_SPAN_SD * sd).max(0.0);
+            out.push(lo);
+            for k in NORMAL_BREAKS_SD {
+                for v in [mean - k * sd, mean + k * sd] {
+                    if v > lo {
+                        out.push(v);
+                    }
+                }
+            }
+            out.sort_by(f64::total_cmp);
+        }
+        SpeedDistribution::Uniform { min, max } => {
+            let lo = min.max(0.0);
+            out.extend((0..=4).map(|i| lo + (max - lo) * i as f64 / 4.0));
+        }
+        SpeedDistribution::Empirical(e) => e.breaks(out),
+        SpeedDistribution::Constant { speed } => out.push(*speed),
+        SpeedDistribution::Mixture(_) => unreachable!("leaves() flattens mixtures"),
+    }
+}
+
+/// Adds graded breakpoints `at ± width·2^k`, k = −2, −1, 0, …, up to the span of the
+/// support, for every feature that lies within that span of [lo, hi].
+fn add_feature_breaks(features: &[Feature], lo: f64, hi: f64, out: &mut Vec<f64>) {
+    let span = hi - lo;
+    for feat in features {
+        if !(feat.at.is_finite() && feat.width.is_finite()) {
+            continue;
+        }
+        if feat.at < lo - span || feat.at > hi + span {
+            continue;
+        }
+        if feat.at > lo && feat.at < hi {
+            out.push(feat.at);
+        }
+        if feat.width <= 0.0 {
+            continue;
+        }
+        let mut d = 0.25 * feat.width;
+        while d < span {
+            for v in [feat.at - d, feat.at + d] {
+                if v > lo && v < hi {
+                    out.push(v);
+                }
+            }
+            d *= 2.0;
+        }
+    }
+}
+
+/// Σ over panels of 16-point Gauss–Legendre.
+fn integrate_panels(breaks: &[f64], g: &dyn Fn(f64) -> f64) -> f64 {
+    let nodes = rule();
+    breaks
+        .windows(2)
+        .map(|w| {
+            let (half, mid) = (0.5 * (w[1] - w[0]), 0.5 * (w[1] + w[0]));
+            half * nodes.iter().map(|(x, wt)| wt * g(mid + half * x)).sum::<f64>()
+        })
+        .sum()
+}
+
+const XGK: [f64; 8] = [
+    0.991_455_371_120_812_6,
+    0.949_107_912_342_758_5,
+    0.864_864_423_359_769_1,
+    0.741_531_185_599_394_4,
+    0.586_087_235_467_691_1,
+    0.405_845_151_377_397_2,
+    0.207_784_955_007_898_5,
+    0.0,
+];
+const WGK: [f64; 8] = [
+    0.022_935_322_010_529_22,
+    0.063_092_092_629_978_55,
+    0.104_790_010_322_250_2,
+    0.140_653_259_715_525_9,
+    0.169_004_726_639_267_9,
+    0.190_350_578_064_785_4,
+    0.204_432_940_075_298_9,
+    0.209_482_141_084_727_8,
+];
+const WG: [f64; 4] = [
+    0.129_484_966_168_869_7,
+    0.279_705_391_489_276_7,
+    0.381_830_050_505_118_9,
+    0.417_959_183_673_469_4,
+];
+
+/// Gauss–Kronrod 7/15 on [a, b]: (Kronrod estimate, |Kronrod − Gauss|).
+fn gk15(a: f64, b: f64, g: &dyn Fn(f64) -> f64) -> (f64, f64) {
+    let (half, mid) = (0.5 * (b - a), 0.5 * (a + b));
+    let fc = g(mid);
+    let mut k = WGK[7] * fc;
+    let mut gauss = WG[3] * fc;
+    for j in 0..7 {
+        let d = half * XGK[j];
+        let s = g(mid - d) + g(mid + d);
+        k += WGK[j] * s;
+        if j % 2 == 1 {
+            gauss += WG[j / 2] * s;
+        }
+    }
+    (k * half, ((k - gauss) * half).abs())
+}
+
+/// Globally adaptive Gauss–Kronrod integration of `g` over [a, b] to an absolute
+/// error below `tol` (bisection of the panel of largest error estimate, at most
+/// `max_panels` panels). Returns (integral, error estimate).
+pub fn adaptive_integrate(
+    g: &dyn Fn(f64) -> f64,
+    a: f64,
+    b: f64,
+    tol: f64,
+    max_panels: usize,
+) -> (f64, f64) {
+    let (r, e) = gk15(a, b, g);
+    let mut panels = vec![(a, b, r, e)];
+    loop {
+        let err: f64 = panels.iter().map(|p| p.3).sum();
+        if err <= tol || panels.len() >= max_panels {
+            return (panels.iter().map(|p| p.2).sum(), err);
+        }
+        let (i, _) = panels
+            .iter()
+            .enumerate()
+            .max_by(|x, y| x.1 .3.total_cmp(&y.1 .3))
+            .expect("at least one panel");
+        let (pa, pb, _, _) = panels.swap_remove(i);
+        let pm = 0.5 * (pa + pb);
+        let (r1, e1) = gk15(pa, pm, g);
+        let (r2, e2) = gk15(pm, pb, g);
+        panels.push((pa, pm, r1, e1));
+        panels.push((pm, pb, r2, e2));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gauss_kronrod_integrates_known_functions() {
+        let (r, _) = adaptive_integrate(&|x: f64| x.sin(), 0.0, std::f64::consts::PI, 1e-14, 1000);
+        assert!((r - 2.0).abs() < 1e-13);
+        // Narrow Lorentzian: ∫ w/((x−c)²+w²) over R = π; over [−1, 1] with c=0.1, w=1e-4.
+        let (w, c): (f64, f64) = (1e-4, 0.1);
+        let exact = ((1.0 - c) / w).atan() + ((1.0 + c) / w).atan();
+        let (r, _) = adaptive_integrate(&|x| w / ((x - c) * (x - c) + w * w), -1.0, 1.0, 1e-13, 10000);
+        assert!((r - exact).abs() < 1e-11);
+    }
+
+    #[test]
+    fn graded_partition_resolves_narrow_lorentzian_under_wide_normal() {
+        // ζ = 0.005 resonance under σ/V̄ = 0.2: the case named in the issue.
+        let d = SpeedDistribution::normal(15.0, 3.0).unwrap();
+        let (c, w) = (16.3, 0.005 * 16.3);
+        let f = |v: f64| w / ((v - c) * (v - c) + w * w);
+        let got = d.expect(f, &[Feature { at: c, width: w }]);
+        let g = |v: f64| f(v) * d.pdf(v);
+        let (reference, err) = adaptive_integrate(&g, 0.0, 45.0, 1e-14, 100_000);
+        assert!(err < 1e-12);
+        assert!((got - reference).abs() < 1e-9 * reference, "{got} vs {reference}");
+    }
+}
