@@ -2,7 +2,99 @@
 //! compliance, grind interval and cost, and the traction side effect (Eq. 4, 5).
 
 use crate::error::{require_in_range, require_positive, Result};
+use crate::growth::{GrowthModel, GrowthRate, WavelengthRange};
 use crate::speed::{Feature, SpeedDistribution};
+use rayon::prelude::*;
+
+/// Amplitudes bounding a grind interval (m): just after grinding and at regrinding.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GrindAmplitudes {
+    pub initial: f64,
+    pub limit: f64,
+}
+
+/// Growth under one distribution with the time it takes to reach the limit.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ScenarioGrowth {
+    #[serde(flatten)]
+    pub rate: GrowthRate,
+    /// Wheelset passes from the initial to the limiting amplitude.
+    pub passes_to_limit: f64,
+    /// The same in years, if the site's traffic is known.
+    pub years_to_limit: Option<f64>,
+    /// Gr·n_year, the paper's annual rate (None without traffic).
+    pub annual_rate: Option<f64>,
+}
+
+/// Baseline against controlled distribution (Section 5).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ControlStudy {
+    pub baseline: ScenarioGrowth,
+    pub controlled: ScenarioGrowth,
+    pub grind_interval_factor: f64,
+    pub grinding_cost_saving_fraction: f64,
+    /// 1 − Gr_ctrl/Gr_base (paper: 41 % for 2σ).
+    pub growth_rate_reduction_fraction: f64,
+}
+
+fn scenario(
+    model: &GrowthModel,
+    dist: &SpeedDistribution,
+    range: WavelengthRange,
+    amplitudes: GrindAmplitudes,
+    passes_per_year: Option<f64>,
+) -> Result<ScenarioGrowth> {
+    let rate = model.growth_rate(dist, range)?;
+    let passes = passes_to_limit(rate.growth_rate, amplitudes.initial, amplitudes.limit)?;
+    Ok(ScenarioGrowth {
+        rate,
+        passes_to_limit: passes,
+        years_to_limit: passes_per_year.map(|n| passes / n),
+        annual_rate: passes_per_year.map(|n| annual_rate(rate.growth_rate, n)),
+    })
+}
+
+/// Growth, grind interval and cost saving for a controlled distribution against the
+/// baseline (Section 5).
+pub fn control_study(
+    model: &GrowthModel,
+    baseline: &SpeedDistribution,
+    controlled: &SpeedDistribution,
+    range: WavelengthRange,
+    amplitudes: GrindAmplitudes,
+    passes_per_year: Option<f64>,
+) -> Result<ControlStudy> {
+    let b = scenario(model, baseline, range, amplitudes, passes_per_year)?;
+    let c = scenario(model, controlled, range, amplitudes, passes_per_year)?;
+    let factor = grind_interval_factor(b.rate.growth_rate, c.rate.growth_rate);
+    Ok(ControlStudy {
+        baseline: b,
+        controlled: c,
+        grind_interval_factor: factor,
+        grinding_cost_saving_fraction: grinding_cost_saving(factor),
+        growth_rate_reduction_fraction: 1.0 - c.rate.growth_rate / b.rate.growth_rate,
+    })
+}
+
+/// Gr against compliance at `steps` evenly spaced values in [0, 1] (Fig. 15),
+/// evaluated in parallel; the order of the result is the order of compliance.
+pub fn compliance_curve(
+    model: &GrowthModel,
+    baseline: &SpeedDistribution,
+    controlled: &SpeedDistribution,
+    steps: usize,
+    range: WavelengthRange,
+) -> Result<Vec<(f64, GrowthRate)>> {
+    let steps = steps.max(2);
+    (0..steps)
+        .into_par_iter()
+        .map(|i| {
+            let c = i as f64 / (steps - 1) as f64;
+            let d = compliance_mixture(baseline, controlled, c)?;
+            Ok((c, model.growth_rate(&d, range)?))
+        })
+        .collect()
+}
 
 /// The distribution with its spread about its own mean scaled by `sd_scale`
 /// (Section 5: same mean, twice the standard deviation).
@@ -88,8 +180,8 @@ impl StationSpeeds {
         let stopping = SpeedDistribution::normal(self.stopping_speed, self.sd)?;
         let express = SpeedDistribution::normal(self.express_speed, self.sd)?;
         match self.stopping_fraction {
-            f if f == 0.0 => Ok(express),
-            f if f == 1.0 => Ok(stopping),
+            0.0 => Ok(express),
+            1.0 => Ok(stopping),
             f => SpeedDistribution::mixture(vec![(f, stopping), (1.0 - f, express)]),
         }
     }
@@ -105,12 +197,7 @@ pub fn mean_abs_acceleration(
     approach_distance: f64,
 ) -> Result<f64> {
     require_positive("approach_distance_m", approach_distance)?;
-    let inner = |u: f64| {
-        site.expect(
-            |v| (v * v - u * u).abs(),
-            &[Feature { at: u, width: 0.0 }],
-        )
-    };
+    let inner = |u: f64| site.expect(|v| (v * v - u * u).abs(), &[Feature { at: u, width: 0.0 }]);
     Ok(station.expect(inner, &[]) / (2.0 * approach_distance))
 }
 
@@ -170,9 +257,13 @@ mod tests {
         let a = mean_abs_acceleration(&d, &d, 0.5).unwrap();
         let inner = |u: f64| {
             let g = |v: f64| (v * v - u * u).abs() * d.pdf(v);
-            adaptive_integrate(&g, 2.0, u, 1e-12, 10_000).0 + adaptive_integrate(&g, u, 28.0, 1e-12, 10_000).0
+            adaptive_integrate(&g, 2.0, u, 1e-12, 10_000).0
+                + adaptive_integrate(&g, u, 28.0, 1e-12, 10_000).0
         };
         let (reference, _) = adaptive_integrate(&|u| inner(u) * d.pdf(u), 2.0, 28.0, 1e-10, 10_000);
-        assert!((a - reference).abs() < 1e-8 * reference, "{a} vs {reference}");
+        assert!(
+            (a - reference).abs() < 1e-8 * reference,
+            "{a} vs {reference}"
+        );
     }
 }

@@ -66,7 +66,10 @@ pub fn require_positive(key: &str, value: f64) -> Result<f64> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(Error::param(key, format!("must be finite and > 0, got {value}")))
+        Err(Error::param(
+            key,
+            format!("must be finite and > 0, got {value}"),
+        ))
     }
 }
 

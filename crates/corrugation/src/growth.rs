@@ -144,14 +144,21 @@ impl GrowthModel {
 
     /// G(λ) on `wavelengths` (m).
     pub fn growth_spectrum(&self, dist: &SpeedDistribution, wavelengths: &[f64]) -> Vec<f64> {
-        wavelengths.iter().map(|&l| self.growth_at(dist, l)).collect()
+        wavelengths
+            .iter()
+            .map(|&l| self.growth_at(dist, l))
+            .collect()
     }
 
     /// Gr = max_λ G(λ) over [λ_min, λ_max] (Eq. 3), with the dominant wavelength and
     /// its frequency at the mean speed. A log-spaced scan, seeded with each mode's
     /// single-speed optimum at the mean speed, brackets the maximum; it is then refined
     /// as the root of dE[ln|H|]/d ln λ (bisection-safeguarded secant) to 1e-9 in ln λ.
-    pub fn growth_rate(&self, dist: &SpeedDistribution, range: WavelengthRange) -> Result<GrowthRate> {
+    pub fn growth_rate(
+        &self,
+        dist: &SpeedDistribution,
+        range: WavelengthRange,
+    ) -> Result<GrowthRate> {
         let mean = dist.mean();
         let (lmin, lmax) = (range.min_m, range.max_m);
         let mut grid: Vec<f64> = (0..SCAN_POINTS)
@@ -164,7 +171,10 @@ impl GrowthModel {
             }
         }
         grid.sort_by(f64::total_cmp);
-        let values: Vec<f64> = grid.iter().map(|&l| self.expected_log_growth(dist, l)).collect();
+        let values: Vec<f64> = grid
+            .iter()
+            .map(|&l| self.expected_log_growth(dist, l))
+            .collect();
         let best = values
             .iter()
             .enumerate()
@@ -174,7 +184,12 @@ impl GrowthModel {
         let wavelength = if best == 0 || best == grid.len() - 1 {
             grid[best]
         } else {
-            self.refine_peak(dist, grid[best - 1].ln(), grid[best + 1].ln(), grid[best].ln())
+            self.refine_peak(
+                dist,
+                grid[best - 1].ln(),
+                grid[best + 1].ln(),
+                grid[best].ln(),
+            )
         };
         let e = self.expected_log_growth(dist, wavelength);
         Ok(GrowthRate {
@@ -197,7 +212,11 @@ impl GrowthModel {
         for _ in 0..100 {
             // Secant step, falling back to bisection when it leaves the bracket.
             let secant = hi - fhi * (hi - lo) / (fhi - flo);
-            x = if secant > lo && secant < hi { secant } else { 0.5 * (lo + hi) };
+            x = if secant > lo && secant < hi {
+                secant
+            } else {
+                0.5 * (lo + hi)
+            };
             let fx = slope(x);
             if fx > 0.0 {
                 lo = x;
@@ -246,7 +265,10 @@ impl WavelengthRange {
         require_positive("min_wavelength_m", min_m)?;
         require_positive("max_wavelength_m", max_m)?;
         if min_m >= max_m {
-            return Err(Error::param("min_wavelength_m", "must be < max_wavelength_m"));
+            return Err(Error::param(
+                "min_wavelength_m",
+                "must be < max_wavelength_m",
+            ));
         }
         Ok(WavelengthRange { min_m, max_m })
     }
@@ -290,7 +312,11 @@ mod tests {
             let s = Complex64::new(0.0, om / 850.0);
             let h25 = 1.0 + 2.4e-6 * (1.0 - 0.785 / (s * s + 2.0 * 0.014 * s + 1.0));
             let g = m.growth_at(&d, l);
-            assert!((g - (h25.norm() - 1.0)).abs() < 1e-9 * g.abs(), "{g} vs {}", h25.norm() - 1.0);
+            assert!(
+                (g - (h25.norm() - 1.0)).abs() < 1e-9 * g.abs(),
+                "{g} vs {}",
+                h25.norm() - 1.0
+            );
         }
     }
 
@@ -298,9 +324,17 @@ mod tests {
     fn narrow_normal_tends_to_constant_speed() {
         let m = table1();
         let v = 15.0;
-        let g0 = m.growth_rate(&SpeedDistribution::constant(v).unwrap(), WavelengthRange::default()).unwrap();
+        let g0 = m
+            .growth_rate(
+                &SpeedDistribution::constant(v).unwrap(),
+                WavelengthRange::default(),
+            )
+            .unwrap();
         let gs = m
-            .growth_rate(&SpeedDistribution::normal(v, 1e-5 * v).unwrap(), WavelengthRange::default())
+            .growth_rate(
+                &SpeedDistribution::normal(v, 1e-5 * v).unwrap(),
+                WavelengthRange::default(),
+            )
             .unwrap();
         // σ/V = 1e-5 ≪ ζ: the resonance is not smeared; relative change O((σ/ζV)²) ~ 1e-6.
         assert!((gs.growth_rate - g0.growth_rate).abs() < 1e-5 * g0.growth_rate);
@@ -310,10 +344,20 @@ mod tests {
     fn small_zeta_peak_matches_closed_form() {
         // Gr ≈ Kb (1 + Kc/(4ζ)) for small ζ (ERRATA.md), to O(ζ) relative.
         for zeta in [0.002, 0.005, 0.014] {
-            let m = GrowthModel::new(2.4e-6, vec![Mode::new(0, 0.785, 850.0, zeta).unwrap()]).unwrap();
-            let g = m.growth_rate(&SpeedDistribution::constant(15.0).unwrap(), WavelengthRange::default()).unwrap();
+            let m =
+                GrowthModel::new(2.4e-6, vec![Mode::new(0, 0.785, 850.0, zeta).unwrap()]).unwrap();
+            let g = m
+                .growth_rate(
+                    &SpeedDistribution::constant(15.0).unwrap(),
+                    WavelengthRange::default(),
+                )
+                .unwrap();
             let closed = 2.4e-6 * (1.0 + 0.785 / (4.0 * zeta));
-            assert!((g.growth_rate / closed - 1.0).abs() < 3.0 * zeta, "ζ={zeta}: {} vs {closed}", g.growth_rate);
+            assert!(
+                (g.growth_rate / closed - 1.0).abs() < 3.0 * zeta,
+                "ζ={zeta}: {} vs {closed}",
+                g.growth_rate
+            );
             // Dominant excitation at ω√(1+2ζ).
             let om = 2.0 * PI * 15.0 / g.dominant_wavelength_m;
             assert!((om / (850.0 * (1.0 + 2.0 * zeta).sqrt()) - 1.0).abs() < 1e-6);
@@ -332,7 +376,10 @@ mod tests {
             let g = |v: f64| m.ln_abs_transfer(k * v) * d.pdf(v);
             let (reference, err) = adaptive_integrate(&g, 0.0, mean + 10.0 * sd, 1e-19, 200_000);
             assert!(err < 1e-17);
-            assert!((got - reference).abs() < 1e-6 * reference.abs(), "λ={l}: {got} vs {reference}");
+            assert!(
+                (got - reference).abs() < 1e-6 * reference.abs(),
+                "λ={l}: {got} vs {reference}"
+            );
         }
     }
 

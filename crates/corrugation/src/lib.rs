@@ -4,11 +4,15 @@
 //! of the pass-speed distribution slows it, after the case study in
 //! `shared/reference/paper.md`. SI units inside; see the README for the equations.
 
+// `!(x > 0.0)` is the idiom that also rejects NaN; `x <= 0.0` would let NaN through.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod control;
 pub mod error;
 pub mod growth;
 pub mod io;
 pub mod plot;
+pub mod reference;
 pub mod site;
 pub mod speed;
 pub mod units;

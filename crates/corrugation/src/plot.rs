@@ -37,13 +37,25 @@ pub struct Series {
 
 impl Series {
     pub fn line(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Series { label: label.into(), points, style: Style::Line }
+        Series {
+            label: label.into(),
+            points,
+            style: Style::Line,
+        }
     }
     pub fn dashed(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Series { label: label.into(), points, style: Style::Dashed }
+        Series {
+            label: label.into(),
+            points,
+            style: Style::Dashed,
+        }
     }
     pub fn points(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Series { label: label.into(), points, style: Style::Points }
+        Series {
+            label: label.into(),
+            points,
+            style: Style::Points,
+        }
     }
 }
 
@@ -80,13 +92,15 @@ impl Chart {
         let mut svg = String::new();
         {
             let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-            self.draw(root).map_err(|e| Error::Numerical(format!("plot {}: {e}", svg_path.display())))?;
+            self.draw(root)
+                .map_err(|e| Error::Numerical(format!("plot {}: {e}", svg_path.display())))?;
         }
         crate::io::atomic_write(&svg_path, svg.as_bytes())?;
         let tmp = crate::io::temporary_sibling(&png_path);
         {
             let root = BitMapBackend::new(&tmp, SIZE).into_drawing_area();
-            self.draw(root).map_err(|e| Error::Numerical(format!("plot {}: {e}", png_path.display())))?;
+            self.draw(root)
+                .map_err(|e| Error::Numerical(format!("plot {}: {e}", png_path.display())))?;
         }
         crate::io::commit_temporary(&tmp, &png_path)?;
         Ok(vec![svg_path, png_path])
@@ -98,20 +112,33 @@ impl Chart {
             .iter()
             .flat_map(|s| s.points.iter().map(&pick))
             .filter(|v| v.is_finite() && (!log || *v > 0.0));
-        let (lo, hi) = vals.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        let (lo, hi) = vals.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
         if !lo.is_finite() {
             return (0.0, 1.0);
         }
         if log {
-            let (lo, hi) = if hi > lo { (lo, hi) } else { (lo / 2.0, lo * 2.0) };
+            let (lo, hi) = if hi > lo {
+                (lo, hi)
+            } else {
+                (lo / 2.0, lo * 2.0)
+            };
             (lo / 1.1, hi * 1.1)
         } else {
-            let pad = if hi > lo { 0.05 * (hi - lo) } else { lo.abs().max(1.0) * 0.1 };
+            let pad = if hi > lo {
+                0.05 * (hi - lo)
+            } else {
+                lo.abs().max(1.0) * 0.1
+            };
             (lo - pad, hi + pad)
         }
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, plotters::coord::Shift>) -> std::result::Result<(), String> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, plotters::coord::Shift>,
+    ) -> std::result::Result<(), String> {
         let (x0, x1) = self.bounds(self.x_log, |p| p.0);
         let (y0, y1) = self.bounds(self.y_log, |p| p.1);
         match (self.x_log, self.y_log) {
@@ -122,7 +149,12 @@ impl Chart {
         }
     }
 
-    fn draw_in<DB, X, Y>(&self, root: DrawingArea<DB, plotters::coord::Shift>, x: X, y: Y) -> std::result::Result<(), String>
+    fn draw_in<DB, X, Y>(
+        &self,
+        root: DrawingArea<DB, plotters::coord::Shift>,
+        x: X,
+        y: Y,
+    ) -> std::result::Result<(), String>
     where
         DB: DrawingBackend,
         X: AsRangedCoord<Value = f64>,
@@ -150,10 +182,16 @@ impl Chart {
             .map_err(|x| e(&x))?;
         for (i, s) in self.series.iter().enumerate() {
             let color = PALETTE[i % PALETTE.len()];
-            let pts = s.points.iter().copied().filter(|(a, b)| a.is_finite() && b.is_finite());
+            let pts = s
+                .points
+                .iter()
+                .copied()
+                .filter(|(a, b)| a.is_finite() && b.is_finite());
             let anno = match s.style {
                 Style::Line => chart.draw_series(LineSeries::new(pts, color.stroke_width(2))),
-                Style::Dashed => chart.draw_series(DashedLineSeries::new(pts, 8, 6, color.stroke_width(2))),
+                Style::Dashed => {
+                    chart.draw_series(DashedLineSeries::new(pts, 8, 6, color.stroke_width(2)))
+                }
                 Style::Points => chart.draw_series(pts.map(|p| Circle::new(p, 4, color.filled()))),
             }
             .map_err(|x| e(&x))?;
@@ -189,7 +227,10 @@ mod tests {
             title: "t".into(),
             x_label: "wavelength (mm)".into(),
             y_label: "G".into(),
-            series: vec![Series::line("a", vec![(10.0, 1.0), (100.0, 2.0), (1000.0, 1.5)])],
+            series: vec![Series::line(
+                "a",
+                vec![(10.0, 1.0), (100.0, 2.0), (1000.0, 1.5)],
+            )],
             x_log: true,
             y_log: false,
         };

@@ -90,8 +90,12 @@ pub struct Site {
 impl Site {
     /// The embedded case-study site.
     pub fn case_study() -> Self {
-        Self::from_toml_str(CASE_STUDY_SITE_TOML, "embedded case-study site", Path::new("."))
-            .expect("the embedded site is valid (tested)")
+        Self::from_toml_str(
+            CASE_STUDY_SITE_TOML,
+            "embedded case-study site",
+            Path::new("."),
+        )
+        .expect("the embedded site is valid (tested)")
     }
 
     /// Reads and validates a site file.
@@ -121,8 +125,11 @@ impl Site {
         };
         let wheelset_passes_per_year = match &raw.traffic {
             Some(t) => Some(
-                require_positive("traffic.wheelset_passes_per_year", t.wheelset_passes_per_year)
-                    .map_err(in_file)?,
+                require_positive(
+                    "traffic.wheelset_passes_per_year",
+                    t.wheelset_passes_per_year,
+                )
+                .map_err(in_file)?,
             ),
             None => None,
         };
@@ -245,7 +252,10 @@ pub fn speed_from_raw(s: &RawSpeed, key: &str, base: &Path) -> Result<SpeedDistr
             let min = need("min_kmh", s.min_kmh)?;
             let max = need("max_kmh", s.max_kmh)?;
             if min >= max {
-                return Err(Error::param(format!("{key}.min_kmh"), format!("min_kmh {min} must be < max_kmh {max}")));
+                return Err(Error::param(
+                    format!("{key}.min_kmh"),
+                    format!("min_kmh {min} must be < max_kmh {max}"),
+                ));
             }
             require_positive(&format!("{key}.max_kmh"), max)?;
             SpeedDistribution::uniform(kmh_to_ms(min), kmh_to_ms(max))
@@ -256,7 +266,10 @@ pub fn speed_from_raw(s: &RawSpeed, key: &str, base: &Path) -> Result<SpeedDistr
             SpeedDistribution::constant(kmh_to_ms(v))
         }
         "empirical" => {
-            let file = s.file.as_ref().ok_or_else(|| Error::param(format!("{key}.file"), "missing"))?;
+            let file = s
+                .file
+                .as_ref()
+                .ok_or_else(|| Error::param(format!("{key}.file"), "missing"))?;
             let path: PathBuf = if Path::new(file).is_absolute() {
                 PathBuf::from(file)
             } else {
@@ -272,12 +285,17 @@ pub fn speed_from_raw(s: &RawSpeed, key: &str, base: &Path) -> Result<SpeedDistr
                 .as_ref()
                 .ok_or_else(|| Error::param(format!("{key}.components"), "missing"))?;
             if comps.is_empty() {
-                return Err(Error::param(format!("{key}.components"), "needs at least one component"));
+                return Err(Error::param(
+                    format!("{key}.components"),
+                    "needs at least one component",
+                ));
             }
             let mut parts = Vec::with_capacity(comps.len());
             for (i, c) in comps.iter().enumerate() {
                 let ck = format!("{key}.components[{i}]");
-                let w = c.weight.ok_or_else(|| Error::param(format!("{ck}.weight"), "missing"))?;
+                let w = c
+                    .weight
+                    .ok_or_else(|| Error::param(format!("{ck}.weight"), "missing"))?;
                 require_positive(&format!("{ck}.weight"), w)?;
                 parts.push((w, speed_from_raw(c, &ck, base)?));
             }
@@ -338,7 +356,10 @@ mod tests {
         ];
         for (text, key) in cases {
             let e = err(text);
-            assert!(e.contains(key) && e.contains("test.toml"), "expected `{key}` in: {e}");
+            assert!(
+                e.contains(key) && e.contains("test.toml"),
+                "expected `{key}` in: {e}"
+            );
         }
     }
 

@@ -1,8 +1,10 @@
 //! File input and output at the boundary: CSV readers that name file and line in
 //! every error, and atomic writes (a file is written whole or not at all).
 
+mod profile;
 mod speed_log;
 
+pub use profile::{read_profile, Profile, SPACING_TOLERANCE};
 pub use speed_log::read_speed_log;
 
 use crate::error::{Error, Result};
@@ -28,7 +30,10 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
 /// `dir/.name.tmp.ext`: same directory (rename stays atomic) and same extension
 /// (writers that infer the format from it still work).
 pub fn temporary_sibling(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
     let (stem, ext) = match name.rsplit_once('.') {
         Some((s, e)) => (s.to_string(), format!(".{e}")),
         None => (name.clone(), String::new()),
@@ -60,7 +65,11 @@ pub fn csv_reader(path: &Path) -> Result<csv::Reader<std::io::BufReader<std::fs:
 }
 
 /// Index of `column` in the header of `path`, or an error naming the file.
-pub fn column_index<R: std::io::Read>(rdr: &mut csv::Reader<R>, path: &Path, column: &str) -> Result<usize> {
+pub fn column_index<R: std::io::Read>(
+    rdr: &mut csv::Reader<R>,
+    path: &Path,
+    column: &str,
+) -> Result<usize> {
     let headers = rdr
         .headers()
         .map_err(|e| Error::data(path, 1, format!("cannot read header: {e}")))?;
@@ -68,7 +77,10 @@ pub fn column_index<R: std::io::Read>(rdr: &mut csv::Reader<R>, path: &Path, col
         Error::data(
             path,
             1,
-            format!("missing column `{column}` (header is `{}`)", headers.iter().collect::<Vec<_>>().join(",")),
+            format!(
+                "missing column `{column}` (header is `{}`)",
+                headers.iter().collect::<Vec<_>>().join(",")
+            ),
         )
     })
 }
@@ -83,7 +95,11 @@ pub fn parse_field(record: &csv::StringRecord, col: usize, name: &str, path: &Pa
         .parse()
         .map_err(|_| Error::data(path, line, format!("`{name}` is not a number: \"{text}\"")))?;
     if !v.is_finite() {
-        return Err(Error::data(path, line, format!("`{name}` is not finite: \"{text}\"")));
+        return Err(Error::data(
+            path,
+            line,
+            format!("`{name}` is not finite: \"{text}\""),
+        ));
     }
     Ok(v)
 }

@@ -23,12 +23,20 @@ pub fn read_speed_log(path: &Path) -> Result<Vec<f64>> {
         let v = parse_field(&record, col, "speed_kmh", path)?;
         if v <= 0.0 {
             let line = record.position().map(|p| p.line()).unwrap_or(0);
-            return Err(Error::data(path, line, format!("speed_kmh must be > 0, got {v}")));
+            return Err(Error::data(
+                path,
+                line,
+                format!("speed_kmh must be > 0, got {v}"),
+            ));
         }
         speeds.push(v);
     }
     if speeds.len() < 2 {
-        return Err(Error::data(path, 1, format!("needs at least two speeds, found {}", speeds.len())));
+        return Err(Error::data(
+            path,
+            1,
+            format!("needs at least two speeds, found {}", speeds.len()),
+        ));
     }
     Ok(speeds)
 }
@@ -58,7 +66,9 @@ mod tests {
             ("neg.csv", "speed_kmh\n50\n-1\n", "must be > 0"),
             ("zero.csv", "speed_kmh\n0\n50\n", ":2:"),
         ] {
-            let e = read_speed_log(&with_file(name, text)).unwrap_err().to_string();
+            let e = read_speed_log(&with_file(name, text))
+                .unwrap_err()
+                .to_string();
             assert!(e.contains(needle) && e.contains(name), "{name}: {e}");
         }
     }

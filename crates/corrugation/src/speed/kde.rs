@@ -88,14 +88,20 @@ impl Empirical {
     /// KDE of `speeds` (m/s, all > 0 and finite) with Silverman's bandwidth.
     pub fn from_speeds(speeds: &[f64]) -> Result<Self> {
         if let Some(bad) = speeds.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
-            return Err(Error::param("speed_kmh", format!("speeds must be finite and > 0, found {bad}")));
+            return Err(Error::param(
+                "speed_kmh",
+                format!("speeds must be finite and > 0, found {bad}"),
+            ));
         }
         let stats = SampleStats::of(speeds)?;
         let mut sorted = speeds.to_vec();
         sorted.sort_by(f64::total_cmp);
         let h = silverman_bandwidth(&sorted, stats.sd);
         if !(h > 0.0) {
-            return Err(Error::param("speed_kmh", "all speeds are equal: use distribution = \"constant\""));
+            return Err(Error::param(
+                "speed_kmh",
+                "all speeds are equal: use distribution = \"constant\"",
+            ));
         }
         Self::from_speeds_with_bandwidth(speeds, stats.min, stats.max, h)
     }
@@ -155,7 +161,10 @@ impl Empirical {
         let dist = SpeedDistribution::Empirical(e.clone());
         let total = quadrature::expect(&dist, &|_| 1.0, &[]);
         if !(total > 0.0) {
-            return Err(Error::param("speed_kmh", "empirical distribution has no mass at V > 0"));
+            return Err(Error::param(
+                "speed_kmh",
+                "empirical distribution has no mass at V > 0",
+            ));
         }
         e.density.iter_mut().for_each(|d| *d /= total);
         let dist = SpeedDistribution::Empirical(e.clone());
@@ -222,15 +231,23 @@ impl Empirical {
     /// The table mapped by v ↦ c + s·(v − c).
     pub(crate) fn scaled_about(&self, centre: f64, scale: f64) -> Self {
         let lo = centre + scale * (self.lo - centre);
-        Self::from_table(lo, self.dx * scale, self.density.clone(), self.bandwidth * scale)
-            .unwrap_or_else(|_| self.clone())
+        Self::from_table(
+            lo,
+            self.dx * scale,
+            self.density.clone(),
+            self.bandwidth * scale,
+        )
+        .unwrap_or_else(|_| self.clone())
     }
 
     /// Inverse-cdf sampling on the table (linear interpolation of the cdf).
     pub fn sample<R: Rng + ?Sized>(&self, rng: &mut R) -> f64 {
         let total = *self.cdf.last().unwrap_or(&1.0);
         let u = rng.random::<f64>() * total;
-        let i = self.cdf.partition_point(|&c| c <= u).clamp(1, self.cdf.len() - 1);
+        let i = self
+            .cdf
+            .partition_point(|&c| c <= u)
+            .clamp(1, self.cdf.len() - 1);
         let (c0, c1) = (self.cdf[i - 1], self.cdf[i]);
         let frac = if c1 > c0 { (u - c0) / (c1 - c0) } else { 0.5 };
         (self.lo + (i as f64 - 1.0 + frac) * self.dx).max(f64::MIN_POSITIVE)
@@ -255,7 +272,11 @@ mod tests {
         // KDE variance = s²·(n−1)/n + h² exactly for a Gaussian kernel.
         let n = xs.len() as f64;
         let var = stats.sd.powi(2) * (n - 1.0) / n + e.bandwidth().powi(2);
-        assert!((ed.sd().powi(2) - var).abs() < 1e-4 * var, "{} vs {var}", ed.sd().powi(2));
+        assert!(
+            (ed.sd().powi(2) - var).abs() < 1e-4 * var,
+            "{} vs {var}",
+            ed.sd().powi(2)
+        );
     }
 
     #[test]

@@ -56,7 +56,10 @@ impl SpeedDistribution {
         crate::error::require_finite("min", min)?;
         crate::error::require_positive("max", max)?;
         if min >= max {
-            return Err(Error::param("min", format!("min {min} must be < max {max}")));
+            return Err(Error::param(
+                "min",
+                format!("min {min} must be < max {max}"),
+            ));
         }
         Ok(SpeedDistribution::Uniform { min, max })
     }
@@ -70,7 +73,10 @@ impl SpeedDistribution {
     /// A mixture; weights must be > 0 and are normalised.
     pub fn mixture(components: Vec<(f64, SpeedDistribution)>) -> Result<Self> {
         if components.is_empty() {
-            return Err(Error::param("components", "a mixture needs at least one component"));
+            return Err(Error::param(
+                "components",
+                "a mixture needs at least one component",
+            ));
         }
         let mut total = 0.0;
         for (i, (w, _)) in components.iter().enumerate() {
@@ -78,45 +84,62 @@ impl SpeedDistribution {
             total += w;
         }
         Ok(SpeedDistribution::Mixture(
-            components.into_iter().map(|(w, d)| (w / total, d)).collect(),
+            components
+                .into_iter()
+                .map(|(w, d)| (w / total, d))
+                .collect(),
         ))
     }
 
     /// Mean speed (of the truncated distribution).
     pub fn mean(&self) -> f64 {
-        self.moments().0
+        self.mean_variance().0
     }
 
     /// Standard deviation (of the truncated distribution).
     pub fn sd(&self) -> f64 {
-        let (m, m2) = self.moments();
-        (m2 - m * m).max(0.0).sqrt()
+        self.mean_variance().1.max(0.0).sqrt()
     }
 
     /// First and second raw moments (E[V], E[V²]) of the truncated distribution.
     pub fn moments(&self) -> (f64, f64) {
+        let (m, var) = self.mean_variance();
+        (m, var + m * m)
+    }
+
+    /// Mean and variance, combined without cancellation (mixtures by the law of total
+    /// variance).
+    pub fn mean_variance(&self) -> (f64, f64) {
         match self {
             SpeedDistribution::Normal { mean, sd } => {
                 // Moments of a normal truncated below at 0 (Johnson & Kotz).
                 let alpha = -mean / sd;
                 let z = 1.0 - normal_cdf(alpha);
                 let lambda = normal_pdf(alpha) / z;
-                let m = mean + sd * lambda;
-                let var = sd * sd * (1.0 + alpha * lambda - lambda * lambda);
-                (m, var + m * m)
+                (
+                    mean + sd * lambda,
+                    sd * sd * (1.0 + alpha * lambda - lambda * lambda),
+                )
             }
             SpeedDistribution::Uniform { min, max } => {
                 let lo = min.max(0.0);
-                let m = 0.5 * (lo + max);
-                let var = (max - lo).powi(2) / 12.0;
-                (m, var + m * m)
+                (0.5 * (lo + max), (max - lo).powi(2) / 12.0)
             }
-            SpeedDistribution::Constant { speed } => (*speed, speed * speed),
-            SpeedDistribution::Mixture(c) => c.iter().fold((0.0, 0.0), |acc, (w, d)| {
-                let (m, m2) = d.moments();
-                (acc.0 + w * m, acc.1 + w * m2)
-            }),
-            SpeedDistribution::Empirical(e) => e.moments(),
+            SpeedDistribution::Constant { speed } => (*speed, 0.0),
+            SpeedDistribution::Mixture(c) => {
+                let parts: Vec<(f64, (f64, f64))> =
+                    c.iter().map(|(w, d)| (*w, d.mean_variance())).collect();
+                let m: f64 = parts.iter().map(|(w, (mk, _))| w * mk).sum();
+                let var = parts
+                    .iter()
+                    .map(|(w, (mk, vk))| w * (vk + (mk - m).powi(2)))
+                    .sum();
+                (m, var)
+            }
+            SpeedDistribution::Empirical(e) => {
+                let (m, m2) = e.moments();
+                (m, m2 - m * m)
+            }
         }
     }
 
@@ -256,8 +279,8 @@ mod tests {
         // Truncation at 0 (7.5σ away) shrinks the sd by 2σ·αλ/2 ≈ 1.8e-12.
         assert!((s.sd() - 2.0).abs() < 1e-10);
         let mix = SpeedDistribution::mixture(vec![
-            (1.0, SpeedDistribution::normal(14.0, 1.0).unwrap()),
-            (1.0, SpeedDistribution::normal(16.0, 1.0).unwrap()),
+            (1.0, SpeedDistribution::normal(29.0, 1.0).unwrap()),
+            (1.0, SpeedDistribution::normal(31.0, 1.0).unwrap()),
         ])
         .unwrap();
         let c = mix.mean();
@@ -284,6 +307,9 @@ mod tests {
         assert!(SpeedDistribution::uniform(5.0, 5.0).is_err());
         assert!(SpeedDistribution::constant(-1.0).is_err());
         assert!(SpeedDistribution::mixture(vec![]).is_err());
-        assert!(SpeedDistribution::mixture(vec![(0.0, SpeedDistribution::constant(1.0).unwrap())]).is_err());
+        assert!(
+            SpeedDistribution::mixture(vec![(0.0, SpeedDistribution::constant(1.0).unwrap())])
+                .is_err()
+        );
     }
 }

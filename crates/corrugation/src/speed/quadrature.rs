@@ -117,7 +117,10 @@ fn integrate_panels(breaks: &[f64], g: &dyn Fn(f64) -> f64) -> f64 {
         .windows(2)
         .map(|w| {
             let (half, mid) = (0.5 * (w[1] - w[0]), 0.5 * (w[1] + w[0]));
-            half * nodes.iter().map(|(x, wt)| wt * g(mid + half * x)).sum::<f64>()
+            half * nodes
+                .iter()
+                .map(|(x, wt)| wt * g(mid + half * x))
+                .sum::<f64>()
         })
         .sum()
 }
@@ -208,7 +211,13 @@ mod tests {
         // Narrow Lorentzian: ∫ w/((x−c)²+w²) over R = π; over [−1, 1] with c=0.1, w=1e-4.
         let (w, c): (f64, f64) = (1e-4, 0.1);
         let exact = ((1.0 - c) / w).atan() + ((1.0 + c) / w).atan();
-        let (r, _) = adaptive_integrate(&|x| w / ((x - c) * (x - c) + w * w), -1.0, 1.0, 1e-13, 10000);
+        let (r, _) = adaptive_integrate(
+            &|x| w / ((x - c) * (x - c) + w * w),
+            -1.0,
+            1.0,
+            1e-13,
+            10000,
+        );
         assert!((r - exact).abs() < 1e-11);
     }
 
@@ -222,6 +231,9 @@ mod tests {
         let g = |v: f64| f(v) * d.pdf(v);
         let (reference, err) = adaptive_integrate(&g, 0.0, 45.0, 1e-14, 100_000);
         assert!(err < 1e-12);
-        assert!((got - reference).abs() < 1e-9 * reference, "{got} vs {reference}");
+        assert!(
+            (got - reference).abs() < 1e-9 * reference,
+            "{got} vs {reference}"
+        );
     }
 }

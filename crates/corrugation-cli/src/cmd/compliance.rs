@@ -1,0 +1,90 @@
+//! `compliance`: growth rate against driver compliance (Section 6.2, Fig. 15).
+
+use super::control::TargetArg;
+use super::growth::RangeArg;
+use crate::common::{print_json, print_table, sci, OutputArg, SiteArg};
+use anyhow::{Context, Result};
+use corrugation::control::compliance_curve;
+use corrugation::growth::GrowthRate;
+use corrugation::plot::{Chart, Series};
+use serde_json::json;
+use std::path::PathBuf;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[command(flatten)]
+    pub site: SiteArg,
+    #[command(flatten)]
+    pub target: TargetArg,
+    /// Number of compliance values from 0 to 1.
+    #[arg(long, default_value_t = 11)]
+    pub steps: usize,
+    /// Write the figure (FILE.svg, FILE.png).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub range: RangeArg,
+    #[command(flatten)]
+    pub output: OutputArg,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    anyhow::ensure!(
+        args.steps >= 2,
+        "--steps must be at least 2, got {}",
+        args.steps
+    );
+    let site = args.site.load()?;
+    let model = site.model()?;
+    let baseline = site.speed()?;
+    let controlled = args.target.controlled(baseline)?;
+    let points = compliance_curve(
+        model,
+        baseline,
+        &controlled,
+        args.steps,
+        args.range.range()?,
+    )?;
+    if let Some(stem) = &args.plot {
+        chart(&points)
+            .write(stem)
+            .with_context(|| format!("cannot write figure {}", stem.display()))?;
+    }
+    if args.output.json {
+        let pts: Vec<_> = points
+            .iter()
+            .map(|(c, g)| json!({"compliance": c, "growth_rate": g.growth_rate, "dominant_wavelength_m": g.dominant_wavelength_m}))
+            .collect();
+        return print_json(&json!({"site": site.name, "points": pts}));
+    }
+    let rows: Vec<Vec<String>> = points
+        .iter()
+        .map(|(c, g)| {
+            vec![
+                format!("{:.0} %", 100.0 * c),
+                sci(g.growth_rate),
+                sci(1e3 * g.dominant_wavelength_m),
+            ]
+        })
+        .collect();
+    print_table(&["compliance", "growth rate", "wavelength (mm)"], &rows);
+    Ok(())
+}
+
+/// Fig. 15: growth rate against compliance.
+pub fn chart(points: &[(f64, GrowthRate)]) -> Chart {
+    Chart {
+        title: "Growth rate against driver compliance (Fig. 15)".into(),
+        x_label: "driver compliance (%)".into(),
+        y_label: "growth rate Gr (×10⁻⁶ per pass)".into(),
+        series: vec![Series::line(
+            "Eq. (23) with compliance mixture",
+            points
+                .iter()
+                .map(|(c, g)| (100.0 * c, 1e6 * g.growth_rate))
+                .collect(),
+        )],
+        x_log: false,
+        y_log: false,
+    }
+}

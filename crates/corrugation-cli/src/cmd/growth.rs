@@ -1,0 +1,152 @@
+//! `growth`: expected growth spectrum G(λ) and growth rate Gr (Eq. 2, 3, 23).
+
+use crate::common::{print_json, print_table, sci, write_text, OutputArg, SiteArg};
+use anyhow::{Context, Result};
+use corrugation::control::spread_scaled;
+use corrugation::growth::{GrowthModel, WavelengthRange};
+use corrugation::plot::{Chart, Series};
+use corrugation::speed::SpeedDistribution;
+use corrugation::units::ms_to_kmh;
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Wavelength range options shared by the growth commands.
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct RangeArg {
+    /// Shortest wavelength searched (mm).
+    #[arg(long, default_value_t = 10.0)]
+    pub min_wavelength_mm: f64,
+    /// Longest wavelength searched (mm).
+    #[arg(long, default_value_t = 1000.0)]
+    pub max_wavelength_mm: f64,
+}
+
+impl RangeArg {
+    pub fn range(&self) -> Result<WavelengthRange> {
+        Ok(WavelengthRange::new(
+            self.min_wavelength_mm * 1e-3,
+            self.max_wavelength_mm * 1e-3,
+        )?)
+    }
+}
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[command(flatten)]
+    pub site: SiteArg,
+    #[command(flatten)]
+    pub range: RangeArg,
+    #[command(flatten)]
+    pub output: OutputArg,
+    /// Write G(λ) as CSV (`wavelength_m,growth_per_pass`).
+    #[arg(long, value_name = "FILE")]
+    pub spectrum_csv: Option<PathBuf>,
+    /// Points of the written spectrum (log-spaced).
+    #[arg(long, default_value_t = 400)]
+    pub points: usize,
+    /// Write the figure of G(λ) for the existing and the controlled distribution
+    /// (FILE.svg and FILE.png).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// Spread scale of the controlled distribution in the figure.
+    #[arg(long, default_value_t = 2.0)]
+    pub sd_scale: f64,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let site = args.site.load()?;
+    let model = site.model()?;
+    let dist = site.speed()?;
+    let range = args.range.range()?;
+    let gr = model.growth_rate(dist, range)?;
+    if let Some(path) = &args.spectrum_csv {
+        let mut text = String::from("wavelength_m,growth_per_pass\n");
+        for (l, g) in spectrum(model, dist, range, args.points) {
+            text.push_str(&format!("{l:.9e},{g:.9e}\n"));
+        }
+        write_text(path, &text)?;
+    }
+    if let Some(stem) = &args.plot {
+        let controlled = spread_scaled(dist, args.sd_scale)?;
+        spectrum_chart(model, dist, &controlled, args.sd_scale, range)?
+            .write(stem)
+            .with_context(|| format!("cannot write figure {}", stem.display()))?;
+    }
+    if args.output.json {
+        return print_json(&json!({
+            "site": site.name,
+            "growth_rate": gr.growth_rate,
+            "dominant_wavelength_m": gr.dominant_wavelength_m,
+            "dominant_frequency_hz": gr.dominant_frequency_hz,
+            "mean_speed_kmh": ms_to_kmh(dist.mean()),
+            "sd_speed_kmh": ms_to_kmh(dist.sd()),
+            "annual_rate": site.wheelset_passes_per_year.map(|n| gr.growth_rate * n),
+        }));
+    }
+    println!("{} ({})", site.name, site.source);
+    print_table(
+        &["quantity", "value"],
+        &[
+            vec!["mean speed (km/h)".into(), sci(ms_to_kmh(dist.mean()))],
+            vec!["speed sd (km/h)".into(), sci(ms_to_kmh(dist.sd()))],
+            vec!["growth rate Gr (per pass)".into(), sci(gr.growth_rate)],
+            vec![
+                "dominant wavelength (mm)".into(),
+                sci(gr.dominant_wavelength_m * 1e3),
+            ],
+            vec![
+                "dominant frequency (Hz)".into(),
+                sci(gr.dominant_frequency_hz),
+            ],
+        ],
+    );
+    Ok(())
+}
+
+/// (λ, G(λ)) on a log grid.
+pub fn spectrum(
+    model: &GrowthModel,
+    dist: &SpeedDistribution,
+    range: WavelengthRange,
+    n: usize,
+) -> Vec<(f64, f64)> {
+    let grid = range.log_grid(n);
+    let g = model.growth_spectrum(dist, &grid);
+    grid.into_iter().zip(g).collect()
+}
+
+/// The G(λ) figure for the existing and a controlled distribution.
+pub fn spectrum_chart(
+    model: &GrowthModel,
+    existing: &SpeedDistribution,
+    controlled: &SpeedDistribution,
+    sd_scale: f64,
+    range: WavelengthRange,
+) -> Result<Chart> {
+    let to_plot = |d: &SpeedDistribution| -> Vec<(f64, f64)> {
+        spectrum(model, d, range, 600)
+            .into_iter()
+            .map(|(l, g)| (l * 1e3, g * 1e6))
+            .collect()
+    };
+    Ok(Chart {
+        title: "Expected growth spectrum G(λ) (Eq. 23)".into(),
+        x_label: "wavelength λ (mm)".into(),
+        y_label: "growth per pass G (×10⁻⁶)".into(),
+        series: vec![
+            Series::line(
+                format!("existing, sd {:.1} km/h", ms_to_kmh(existing.sd())),
+                to_plot(existing),
+            ),
+            Series::dashed(
+                format!(
+                    "controlled (sd ×{sd_scale}), sd {:.1} km/h",
+                    ms_to_kmh(controlled.sd())
+                ),
+                to_plot(controlled),
+            ),
+        ],
+        x_log: true,
+        y_log: false,
+    })
+}

@@ -1,0 +1,5 @@
+pub mod case_study;
+pub mod compliance;
+pub mod control;
+pub mod growth;
+pub mod traction;

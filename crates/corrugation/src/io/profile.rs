@@ -1,0 +1,179 @@
+//! Rail-profile reader: CSV `distance_m,height_um`, uniformly spaced, increasing.
+//!
+//! Spacing check: every step must equal the mean step within 1 % of it (trolley
+//! encoders quantise position; a larger jitter means a dropped or duplicated sample,
+//! which would smear the spectrum). Streaming: one pass, values only.
+
+use super::{column_index, csv_reader, parse_field};
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// Relative tolerance on the sample spacing.
+pub const SPACING_TOLERANCE: f64 = 0.01;
+
+/// A uniformly sampled rail profile (SI: metres).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile {
+    /// Position of the first sample (m).
+    pub start_m: f64,
+    /// Sample spacing (m).
+    pub spacing_m: f64,
+    /// Heights (m).
+    pub heights_m: Vec<f64>,
+}
+
+impl Profile {
+    /// A profile from heights in metres at uniform spacing.
+    pub fn new(start_m: f64, spacing_m: f64, heights_m: Vec<f64>) -> Result<Self> {
+        crate::error::require_positive("spacing_m", spacing_m)?;
+        if heights_m.len() < 2 {
+            return Err(Error::param("profile", "needs at least two samples"));
+        }
+        if let Some(i) = heights_m.iter().position(|h| !h.is_finite()) {
+            return Err(Error::param("profile", format!("sample {i} is not finite")));
+        }
+        Ok(Profile {
+            start_m,
+            spacing_m,
+            heights_m,
+        })
+    }
+
+    /// Record length (m), n·Δx.
+    pub fn length_m(&self) -> f64 {
+        self.heights_m.len() as f64 * self.spacing_m
+    }
+
+    /// Distance of sample `i` (m).
+    pub fn distance_m(&self, i: usize) -> f64 {
+        self.start_m + i as f64 * self.spacing_m
+    }
+
+    /// CSV text `distance_m,height_um`.
+    pub fn to_csv(&self) -> String {
+        let mut s = String::with_capacity(self.heights_m.len() * 24 + 32);
+        s.push_str("distance_m,height_um\n");
+        for (i, h) in self.heights_m.iter().enumerate() {
+            s.push_str(&format!("{:.6},{:.6}\n", self.distance_m(i), h * 1e6));
+        }
+        s
+    }
+}
+
+/// Reads a profile CSV; errors name the file and line.
+pub fn read_profile(path: &Path) -> Result<Profile> {
+    let mut rdr = csv_reader(path)?;
+    let dcol = column_index(&mut rdr, path, "distance_m")?;
+    let hcol = column_index(&mut rdr, path, "height_um")?;
+    let mut record = csv::StringRecord::new();
+    let mut heights = Vec::new();
+    let (mut first, mut prev) = (f64::NAN, f64::NAN);
+    let mut first_step = f64::NAN;
+    loop {
+        match rdr.read_record(&mut record) {
+            Ok(false) => break,
+            Ok(true) => {}
+            Err(e) => {
+                let line = e.position().map(|p| p.line()).unwrap_or(0);
+                return Err(Error::data(path, line, e.to_string()));
+            }
+        }
+        let line = record.position().map(|p| p.line()).unwrap_or(0);
+        let d = parse_field(&record, dcol, "distance_m", path)?;
+        let h = parse_field(&record, hcol, "height_um", path)?;
+        if heights.is_empty() {
+            first = d;
+        } else {
+            if d <= prev {
+                return Err(Error::data(
+                    path,
+                    line,
+                    format!("distance_m must increase: {d} after {prev}"),
+                ));
+            }
+            let step = d - prev;
+            if first_step.is_nan() {
+                first_step = step;
+            }
+            // Compare to the spacing implied by the first and current sample, which
+            // is robust to rounding of individual distances in the file.
+            let mean_step = (d - first) / heights.len() as f64;
+            if (step - mean_step).abs() > SPACING_TOLERANCE * mean_step
+                || (step - first_step).abs() > SPACING_TOLERANCE * first_step + 1e-9
+            {
+                return Err(Error::data(
+                    path,
+                    line,
+                    format!(
+                        "non-uniform spacing: step {step} m, expected {mean_step} m (±{} %)",
+                        SPACING_TOLERANCE * 100.0
+                    ),
+                ));
+            }
+        }
+        prev = d;
+        heights.push(h * 1e-6);
+    }
+    if heights.len() < 2 {
+        return Err(Error::data(
+            path,
+            1,
+            format!("needs at least two samples, found {}", heights.len()),
+        ));
+    }
+    let spacing = (prev - first) / (heights.len() - 1) as f64;
+    Profile::new(first, spacing, heights)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn with_file(name: &str, text: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("corr-profile-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    #[test]
+    fn round_trip_and_errors() {
+        let p = Profile::new(0.0, 0.001, vec![1e-6, -2e-6, 3e-6]).unwrap();
+        let f = with_file("rt.csv", &p.to_csv());
+        let q = read_profile(&f).unwrap();
+        assert_eq!(q.heights_m.len(), 3);
+        assert!((q.spacing_m - 0.001).abs() < 1e-12);
+        assert!((q.heights_m[1] + 2e-6).abs() < 1e-15);
+        for (name, text, needle) in [
+            ("empty.csv", "", "missing column"),
+            ("header.csv", "distance_m,height_um\n", "at least two"),
+            (
+                "col.csv",
+                "distance_m,h\n0,1\n",
+                "missing column `height_um`",
+            ),
+            ("nan.csv", "distance_m,height_um\n0,1\n0.001,nan\n", ":3:"),
+            (
+                "text.csv",
+                "distance_m,height_um\n0,1\n0.001,abc\n",
+                "not a number",
+            ),
+            (
+                "dec.csv",
+                "distance_m,height_um\n0,1\n0.001,1\n0.0005,1\n",
+                "must increase",
+            ),
+            (
+                "gap.csv",
+                "distance_m,height_um\n0,1\n0.001,1\n0.002,1\n0.004,1\n",
+                "non-uniform",
+            ),
+        ] {
+            let e = read_profile(&with_file(name, text))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(needle) && e.contains(name), "{name}: {e}");
+        }
+    }
+}
