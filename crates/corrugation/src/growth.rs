@@ -11,6 +11,7 @@
 //! growth rate is its maximum Gr = max_λ G(λ) (Eq. 1, 3).
 
 use crate::error::{require_in_range, require_positive, Error, Result};
+use crate::speed::quadrature::{self, Accuracy};
 use crate::speed::{Feature, SpeedDistribution};
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -93,19 +94,16 @@ impl GrowthModel {
     /// Ω · d ln|H| / dΩ: the sensitivity of the integrand to the wavelength, since
     /// d ln|H(2πV/λ)| / d ln λ = −Ω ∂ ln|H|/∂Ω.
     pub fn ln_abs_transfer_log_slope(&self, omega_exc: f64) -> f64 {
-        let h = self.transfer(omega_exc);
-        // dH/dΩ = Kb Σ Kc D'/D², D' = (−2S + 2jζ)/ω.
-        let dh: Complex64 = self
-            .modes
-            .iter()
-            .map(|m| {
-                let inv = m.inv_d(omega_exc);
-                let s = omega_exc / m.omega;
-                m.kc * Complex64::new(-2.0 * s, 2.0 * m.zeta) / m.omega * inv * inv
-            })
-            .sum::<Complex64>()
-            * self.kb;
-        omega_exc * (dh * h.conj()).re / h.norm_sqr()
+        // H = 1 + Kb(1 − Σ Kc/D), dH/dΩ = Kb Σ Kc D'/D², D' = (−2S + 2jζ)/ω.
+        let (mut sum, mut dsum) = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
+        for m in &self.modes {
+            let inv = m.inv_d(omega_exc);
+            let s = omega_exc / m.omega;
+            sum += m.kc * inv;
+            dsum += m.kc * Complex64::new(-2.0 * s, 2.0 * m.zeta) / m.omega * inv * inv;
+        }
+        let h = 1.0 + self.kb * (1.0 - sum);
+        omega_exc * (self.kb * dsum * h.conj()).re / h.norm_sqr()
     }
 
     /// Resonance features in speed for wavelength λ: Vᵢ = λωᵢ/(2π), width ζᵢVᵢ.
@@ -124,8 +122,22 @@ impl GrowthModel {
 
     /// E_V[ln|H(2πV/λ)|]: the expected log growth per pass at wavelength λ.
     pub fn expected_log_growth(&self, dist: &SpeedDistribution, wavelength: f64) -> f64 {
+        self.expected_log_growth_with(dist, wavelength, Accuracy::Full)
+    }
+
+    fn expected_log_growth_with(
+        &self,
+        dist: &SpeedDistribution,
+        wavelength: f64,
+        accuracy: Accuracy,
+    ) -> f64 {
         let k = 2.0 * PI / wavelength;
-        dist.expect(|v| self.ln_abs_transfer(k * v), &self.features(wavelength))
+        quadrature::expect_with(
+            dist,
+            &|v| self.ln_abs_transfer(k * v),
+            &self.features(wavelength),
+            accuracy,
+        )
     }
 
     /// G(λ) = exp(E_V[ln|H(2πV/λ)|]) − 1 (Eq. 2, 23); for one speed |H| − 1 (Eq. 25).
@@ -151,47 +163,62 @@ impl GrowthModel {
     }
 
     /// Gr = max_λ G(λ) over [λ_min, λ_max] (Eq. 3), with the dominant wavelength and
-    /// its frequency at the mean speed. A log-spaced scan, seeded with each mode's
-    /// single-speed optimum at the mean speed, brackets the maximum; it is then refined
-    /// as the root of dE[ln|H|]/d ln λ (bisection-safeguarded secant) to 1e-9 in ln λ.
+    /// its frequency at the mean speed.
+    ///
+    /// A coarse log-spaced scan plus, for each mode, its single-speed optimum at the
+    /// mean speed λᵢ = 2πV̄/(ωᵢ√(1+2ζᵢ)) and λᵢ(1 ± δᵢ), δᵢ = 2·max(ζᵢ, σ/V̄) (the
+    /// peak's relative width), locates the maximum; it is then refined as the root
+    /// of dE[ln|H|]/d ln λ by Brent's method to 1e-9 in ln λ. The quadrature's
+    /// partition moves continuously with λ, so the slope is smooth and the root
+    /// well defined.
     pub fn growth_rate(
         &self,
         dist: &SpeedDistribution,
         range: WavelengthRange,
     ) -> Result<GrowthRate> {
         let mean = dist.mean();
+        let cv = dist.sd() / mean;
         let (lmin, lmax) = (range.min_m, range.max_m);
-        let mut grid: Vec<f64> = (0..SCAN_POINTS)
-            .map(|i| lmin * (lmax / lmin).powf(i as f64 / (SCAN_POINTS - 1) as f64))
-            .collect();
+        let mut grid = range.log_grid(SCAN_POINTS);
         for m in &self.modes {
             let l = 2.0 * PI * mean / m.peak_excitation();
-            if l > lmin && l < lmax {
-                grid.push(l);
+            let delta = 2.0 * m.zeta.max(cv);
+            for x in [l, l / (1.0 + delta), l * (1.0 + delta)] {
+                if x > lmin && x < lmax {
+                    grid.push(x);
+                }
             }
         }
         grid.sort_by(f64::total_cmp);
-        let values: Vec<f64> = grid
+        // Rank with the coarse rule, then refine every local maximum that could be
+        // the global one (within 1 % of the best coarse value, far above its error).
+        let coarse: Vec<f64> = grid
             .iter()
-            .map(|&l| self.expected_log_growth(dist, l))
+            .map(|&l| self.expected_log_growth_with(dist, l, Accuracy::Coarse))
             .collect();
-        let best = values
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(b.1))
-            .map(|(i, _)| i)
-            .ok_or_else(|| Error::Numerical("empty wavelength range".into()))?;
-        let wavelength = if best == 0 || best == grid.len() - 1 {
-            grid[best]
-        } else {
-            self.refine_peak(
-                dist,
-                grid[best - 1].ln(),
-                grid[best + 1].ln(),
-                grid[best].ln(),
-            )
-        };
-        let e = self.expected_log_growth(dist, wavelength);
+        let top = coarse.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if !top.is_finite() {
+            return Err(Error::Numerical("growth spectrum is not finite".into()));
+        }
+        let mut best: Option<(f64, f64)> = None;
+        for i in 0..grid.len() {
+            let left = i == 0 || coarse[i] >= coarse[i - 1];
+            let right = i == grid.len() - 1 || coarse[i] >= coarse[i + 1];
+            if !(left && right && coarse[i] >= top - 0.01 * top.abs()) {
+                continue;
+            }
+            let l = if i == 0 || i == grid.len() - 1 {
+                grid[i]
+            } else {
+                self.refine_peak(dist, grid[i - 1].ln(), grid[i + 1].ln(), grid[i])
+            };
+            let e = self.expected_log_growth(dist, l);
+            if best.is_none_or(|(_, be)| e > be) {
+                best = Some((l, e));
+            }
+        }
+        let (wavelength, e) =
+            best.ok_or_else(|| Error::Numerical("no maximum of the growth spectrum".into()))?;
         Ok(GrowthRate {
             growth_rate: e.exp_m1(),
             dominant_wavelength_m: wavelength,
@@ -199,48 +226,16 @@ impl GrowthModel {
         })
     }
 
-    /// Root of the slope in ln λ inside [a, b] (a bracket around the scan maximum).
+    /// Root of the slope in ln λ inside the bracket [a, b] around the scan maximum.
+    /// Without a sign change (a maximum the coarse rule misplaced) it keeps `guess`.
     fn refine_peak(&self, dist: &SpeedDistribution, a: f64, b: f64, guess: f64) -> f64 {
         let slope = |u: f64| self.log_growth_slope(dist, u.exp());
-        let (mut lo, mut hi) = (a, b);
-        let (mut flo, fhi) = (slope(lo), slope(hi));
-        if !(flo > 0.0 && fhi < 0.0) {
-            return guess.exp();
-        }
-        let mut fhi = fhi;
-        let mut x = guess;
-        for _ in 0..100 {
-            // Secant step, falling back to bisection when it leaves the bracket.
-            let secant = hi - fhi * (hi - lo) / (fhi - flo);
-            x = if secant > lo && secant < hi {
-                secant
-            } else {
-                0.5 * (lo + hi)
-            };
-            let fx = slope(x);
-            if fx > 0.0 {
-                lo = x;
-                flo = fx;
-            } else {
-                hi = x;
-                fhi = fx;
-            }
-            // Illinois modification keeps the secant from stalling on one side.
-            if fx > 0.0 {
-                fhi *= 0.5;
-            } else {
-                flo *= 0.5;
-            }
-            if hi - lo < 1e-10 || fx == 0.0 {
-                break;
-            }
-        }
-        x.exp()
+        crate::roots::brent(slope, a, b, 1e-9).map_or(guess, f64::exp)
     }
 }
 
 /// Points of the coarse scan in [`GrowthModel::growth_rate`].
-const SCAN_POINTS: usize = 40;
+const SCAN_POINTS: usize = 12;
 
 /// Wavelength range of the search (m).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -402,5 +397,92 @@ mod tests {
         assert!(Mode::new(0, f64::NAN, 850.0, 0.01).is_err());
         assert!(GrowthModel::new(0.0, vec![Mode::new(0, 0.5, 850.0, 0.01).unwrap()]).is_err());
         assert!(GrowthModel::new(1e-6, vec![]).is_err());
+    }
+
+    fn one_mode(kb: f64, kc: f64, omega: f64, zeta: f64) -> GrowthModel {
+        GrowthModel::new(kb, vec![Mode::new(0, kc, omega, zeta).unwrap()]).unwrap()
+    }
+
+    #[test]
+    fn mixture_of_identical_components_equals_component() {
+        let m = table1();
+        let d = SpeedDistribution::normal(15.2, 1.28).unwrap();
+        let mix = SpeedDistribution::mixture(vec![(0.3, d.clone()), (0.7, d.clone())]).unwrap();
+        for l in [0.09, 0.1, 0.12] {
+            let (a, b) = (m.growth_at(&d, l), m.growth_at(&mix, l));
+            // Same nodes, weights summing to one: equal to rounding.
+            assert!((a - b).abs() < 1e-12 * a.abs(), "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn scaling_speeds_and_frequencies_leaves_g_unchanged() {
+        // Ω/ωᵢ = 2πV/(λωᵢ) is invariant under V → cV, ωᵢ → cωᵢ.
+        let c = 1.7;
+        let m = table1();
+        let mc = one_mode(2.4e-6, 0.785, 850.0 * c, 0.014);
+        let d = SpeedDistribution::normal(15.2, 1.28).unwrap();
+        let dc = SpeedDistribution::normal(15.2 * c, 1.28 * c).unwrap();
+        for l in [0.05, 0.1, 0.2] {
+            let (a, b) = (m.growth_at(&d, l), mc.growth_at(&dc, l));
+            // The partition scales with the speeds too: equal to ~1e-10 (quadrature).
+            assert!((a - b).abs() < 1e-9 * a.abs(), "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn two_modes_reduce_to_one_when_second_has_zero_kc() {
+        let m1 = table1();
+        let m2 = GrowthModel::new(
+            2.4e-6,
+            vec![
+                Mode::new(0, 0.785, 850.0, 0.014).unwrap(),
+                Mode::new(1, 0.0, 2000.0, 0.02).unwrap(),
+            ],
+        )
+        .unwrap();
+        let d = SpeedDistribution::normal(15.2, 1.28).unwrap();
+        let (a, b) = (
+            m1.growth_rate(&d, WavelengthRange::default()).unwrap(),
+            m2.growth_rate(&d, WavelengthRange::default()).unwrap(),
+        );
+        assert!((a.growth_rate - b.growth_rate).abs() < 1e-9 * a.growth_rate);
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+
+        /// Jensen: E[ln|H|] ≤ max ln|H| at one speed, so G_σ(λ) ≤ max_λ G_0(λ).
+        #[test]
+        fn jensen_bound(kb in 1e-7f64..1e-4, kc in 0.05f64..2.0, omega in 200.0f64..3000.0,
+                        zeta in 0.003f64..0.2, mean in 5.0f64..40.0, cv in 0.01f64..0.3,
+                        lfrac in 0.3f64..3.0) {
+            let m = one_mode(kb, kc, omega, zeta);
+            let g0 = m.growth_rate(&SpeedDistribution::constant(mean).unwrap(), WavelengthRange::new(1e-4, 1e3).unwrap()).unwrap();
+            let d = SpeedDistribution::normal(mean, cv * mean).unwrap();
+            let l = lfrac * 2.0 * PI * mean / omega;
+            let gs = m.growth_at(&d, l);
+            proptest::prop_assert!(gs <= g0.growth_rate * (1.0 + 1e-9), "{} > {}", gs, g0.growth_rate);
+        }
+
+        /// The graded quadrature agrees with the adaptive Gauss–Kronrod reference to
+        /// 1e-6 relative (the target) over the parameter ranges of real sites.
+        #[test]
+        fn expectation_accuracy(zeta in 0.005f64..0.1, cv in 0.005f64..0.25, lfrac in 0.5f64..2.0,
+                                kc in 0.1f64..1.5) {
+            let m = one_mode(2.4e-6, kc, 850.0, zeta);
+            let (mean, sd) = (15.2, 15.2 * cv);
+            let d = SpeedDistribution::normal(mean, sd).unwrap();
+            let l = lfrac * 2.0 * PI * mean / 850.0;
+            let got = m.expected_log_growth(&d, l);
+            let k = 2.0 * PI / l;
+            let g = |v: f64| m.ln_abs_transfer(k * v) * d.pdf(v);
+            let l1 = |v: f64| m.ln_abs_transfer(k * v).abs() * d.pdf(v);
+            let lo = (mean - 9.0 * sd).max(0.0);
+            let scale = adaptive_integrate(&l1, lo, mean + 9.0 * sd, 1e-16, 100_000).0;
+            let (reference, _) = adaptive_integrate(&g, lo, mean + 9.0 * sd, 1e-14 * scale, 200_000);
+            proptest::prop_assert!((got - reference).abs() < 1e-6 * reference.abs().max(1e-3 * scale),
+                "{} vs {}", got, reference);
+        }
     }
 }

@@ -24,66 +24,115 @@ pub struct Feature {
     pub width: f64,
 }
 
-/// Number of normal standard deviations kept on each side; the neglected tail mass is
-/// 1.5e-23, far below the 1e-6 relative target.
-const NORMAL_HALF_SPAN_SD: f64 = 10.0;
-const NORMAL_BREAKS_SD: [f64; 8] = [0.0, 1.0, 2.0, 3.0, 4.5, 6.0, 8.0, 10.0];
+/// Normal tails beyond 8σ are dropped: their mass is 1.2e-15, far below the 1e-6
+/// relative target even where the integrand is 100× its mean.
+const NORMAL_BREAKS_SD: [f64; 6] = [0.0, 1.5, 3.0, 4.5, 6.0, 8.0];
+/// Gauss–Legendre points per panel. With the graded partition 10 points give about
+/// 1e-10 relative to E|f| on the resonance integrands of Eq. (23) (tested against the
+/// adaptive reference down to ζ = 0.005 with σ/V̄ = 0.2).
+const POINTS_PER_PANEL: usize = 10;
 
-fn rule() -> &'static [(f64, f64)] {
-    static RULE: OnceLock<GaussLegendre> = OnceLock::new();
-    RULE.get_or_init(|| GaussLegendre::new(16).expect("degree 16 is valid"))
+/// Points per panel of the coarse rule used only to rank candidates (about 1e-4
+/// relative).
+const COARSE_POINTS_PER_PANEL: usize = 4;
+
+/// Accuracy of an expectation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Accuracy {
+    /// About 1e-10 relative to E|f| (the default).
+    Full,
+    /// About 1e-4 relative; for scans that only rank candidates.
+    Coarse,
+}
+
+fn rule(accuracy: Accuracy) -> &'static [(f64, f64)] {
+    static FULL: OnceLock<GaussLegendre> = OnceLock::new();
+    static COARSE: OnceLock<GaussLegendre> = OnceLock::new();
+    let (cell, n) = match accuracy {
+        Accuracy::Full => (&FULL, POINTS_PER_PANEL),
+        Accuracy::Coarse => (&COARSE, COARSE_POINTS_PER_PANEL),
+    };
+    cell.get_or_init(|| GaussLegendre::new(n).expect("degree ≥ 2 is valid"))
         .as_node_weight_pairs()
 }
 
 /// E[f(V)] over `dist`, see the module documentation.
 pub fn expect(dist: &SpeedDistribution, f: &dyn Fn(f64) -> f64, features: &[Feature]) -> f64 {
+    expect_with(dist, f, features, Accuracy::Full)
+}
+
+/// E[f(V)] at a chosen accuracy.
+pub fn expect_with(
+    dist: &SpeedDistribution,
+    f: &dyn Fn(f64) -> f64,
+    features: &[Feature],
+    accuracy: Accuracy,
+) -> f64 {
     let mut total = 0.0;
-    let mut breaks = Vec::with_capacity(64);
+    let mut breaks = Vec::with_capacity(48);
     for (weight, leaf) in dist.leaves() {
-        if let SpeedDistribution::Constant { speed } = leaf {
-            total += weight * f(*speed);
-            continue;
-        }
-        breaks.clear();
-        leaf_breaks(leaf, &mut breaks);
-        let (lo, hi) = (breaks[0], breaks[breaks.len() - 1]);
-        add_feature_breaks(features, lo, hi, &mut breaks);
-        breaks.sort_by(f64::total_cmp);
-        breaks.dedup_by(|a, b| (*a - *b).abs() <= 1e-13 * hi.abs());
-        let pdf = |v: f64| leaf.pdf(v);
-        total += weight * integrate_panels(&breaks, &|v| f(v) * pdf(v));
+        total += weight * expect_leaf(leaf, f, features, &mut breaks, rule(accuracy));
     }
     total
 }
 
-/// Breakpoints of a leaf's own shape; the first and last are its support.
-fn leaf_breaks(leaf: &SpeedDistribution, out: &mut Vec<f64>) {
-    match leaf {
+/// E[f(V)] over one leaf (not a mixture); `breaks` is scratch space.
+fn expect_leaf(
+    leaf: &SpeedDistribution,
+    f: &dyn Fn(f64) -> f64,
+    features: &[Feature],
+    breaks: &mut Vec<f64>,
+    nodes: &[(f64, f64)],
+) -> f64 {
+    breaks.clear();
+    let scale = match leaf {
+        SpeedDistribution::Constant { speed } => return f(*speed),
         SpeedDistribution::Normal { mean, sd } => {
-            let lo = (mean - NORMAL_HALF_SPAN_SD * sd).max(0.0);
-            out.push(lo);
+            let lo = (mean - NORMAL_BREAKS_SD[5] * sd).max(0.0);
+            breaks.push(lo);
             for k in NORMAL_BREAKS_SD {
                 for v in [mean - k * sd, mean + k * sd] {
                     if v > lo {
-                        out.push(v);
+                        breaks.push(v);
                     }
                 }
             }
-            out.sort_by(f64::total_cmp);
+            NORMAL_BREAKS_SD[1] * sd
         }
         SpeedDistribution::Uniform { min, max } => {
             let lo = min.max(0.0);
-            out.extend((0..=4).map(|i| lo + (max - lo) * i as f64 / 4.0));
+            breaks.extend((0..=4).map(|i| lo + (max - lo) * i as f64 / 4.0));
+            0.25 * (max - lo)
         }
-        SpeedDistribution::Empirical(e) => e.breaks(out),
-        SpeedDistribution::Constant { speed } => out.push(*speed),
+        SpeedDistribution::Empirical(e) => {
+            e.breaks(breaks);
+            0.5 * e.bandwidth()
+        }
         SpeedDistribution::Mixture(_) => unreachable!("leaves() flattens mixtures"),
+    };
+    breaks.sort_by(f64::total_cmp);
+    let (lo, hi) = (breaks[0], breaks[breaks.len() - 1]);
+    add_feature_breaks(features, lo, hi, scale, breaks);
+    breaks.sort_by(f64::total_cmp);
+    breaks.dedup_by(|a, b| (*a - *b).abs() <= 1e-13 * hi.abs());
+    match leaf {
+        SpeedDistribution::Normal { mean, sd } => {
+            // The truncated normal density with its constants hoisted out of the loop.
+            let inv_sd = 1.0 / sd;
+            let norm =
+                inv_sd / ((2.0 * std::f64::consts::PI).sqrt() * super::normal_cdf(mean * inv_sd));
+            integrate_panels(breaks, nodes, &|v| {
+                let z = (v - mean) * inv_sd;
+                f(v) * norm * (-0.5 * z * z).exp()
+            })
+        }
+        _ => integrate_panels(breaks, nodes, &|v| f(v) * leaf.pdf(v)),
     }
 }
 
-/// Adds graded breakpoints `at ± width·2^k`, k = −2, −1, 0, …, up to the span of the
-/// support, for every feature that lies within that span of [lo, hi].
-fn add_feature_breaks(features: &[Feature], lo: f64, hi: f64, out: &mut Vec<f64>) {
+/// Adds graded breakpoints `at ± width·2^k`, k = −1, 0, 1, …, until they reach the
+/// leaf's own panel size `scale`, for every feature within reach of [lo, hi].
+fn add_feature_breaks(features: &[Feature], lo: f64, hi: f64, scale: f64, out: &mut Vec<f64>) {
     let span = hi - lo;
     for feat in features {
         if !(feat.at.is_finite() && feat.width.is_finite()) {
@@ -98,8 +147,11 @@ fn add_feature_breaks(features: &[Feature], lo: f64, hi: f64, out: &mut Vec<f64>
         if feat.width <= 0.0 {
             continue;
         }
-        let mut d = 0.25 * feat.width;
-        while d < span {
+        // Beyond `scale` the leaf's own panels are already fine enough for a feature
+        // of this width; the feature may be far outside, then start where it matters.
+        let mut d = 0.5 * feat.width;
+        let reach = scale + (feat.at - hi).max(lo - feat.at).max(0.0);
+        while d < reach {
             for v in [feat.at - d, feat.at + d] {
                 if v > lo && v < hi {
                     out.push(v);
@@ -110,9 +162,8 @@ fn add_feature_breaks(features: &[Feature], lo: f64, hi: f64, out: &mut Vec<f64>
     }
 }
 
-/// Σ over panels of 16-point Gauss–Legendre.
-fn integrate_panels(breaks: &[f64], g: &dyn Fn(f64) -> f64) -> f64 {
-    let nodes = rule();
+/// Σ over panels of Gauss–Legendre.
+fn integrate_panels(breaks: &[f64], nodes: &[(f64, f64)], g: &dyn Fn(f64) -> f64) -> f64 {
     breaks
         .windows(2)
         .map(|w| {
