@@ -266,4 +266,32 @@ mod tests {
             "{a} vs {reference}"
         );
     }
+
+    #[test]
+    fn compliance_growth_is_below_the_weighted_mean_of_the_ends() {
+        // E[ln|H|] is linear in the mixing weight, so at every λ the mixture's log
+        // growth is the weighted mean of the two; its maximum over λ is at most the
+        // weighted mean of the two maxima, with equality when the peaks coincide.
+        use crate::growth::{GrowthModel, Mode, WavelengthRange};
+        let m = GrowthModel::new(2.4e-6, vec![Mode::new(0, 0.785, 850.0, 0.014).unwrap()]).unwrap();
+        let b = SpeedDistribution::normal(54.7 / 3.6, 4.6 / 3.6).unwrap();
+        let c = spread_scaled(&b, 2.0).unwrap();
+        let curve = compliance_curve(&m, &b, &c, 5, WavelengthRange::default()).unwrap();
+        let (e0, e1) = (
+            curve[0].1.growth_rate.ln_1p(),
+            curve[4].1.growth_rate.ln_1p(),
+        );
+        for (w, g) in &curve {
+            let bound = (1.0 - w) * e0 + w * e1;
+            assert!(
+                g.growth_rate.ln_1p() <= bound * (1.0 + 1e-9),
+                "{w}: {} > {bound}",
+                g.growth_rate
+            );
+        }
+        // Monotone decrease with compliance (Fig. 15).
+        assert!(curve
+            .windows(2)
+            .all(|p| p[1].1.growth_rate < p[0].1.growth_rate));
+    }
 }
