@@ -7,7 +7,7 @@
 //! partition jumps), which spoils the refinement of a maximum. We therefore build a
 //! *graded* partition: breakpoints at the distribution's own scale (every σ for a
 //! normal) and, around each feature, at `at ± width·2^k`. On every panel the integrand
-//! is analytic in a neighbourhood proportional to the panel, so a 16-point
+//! is analytic in a neighbourhood proportional to the panel, so an 8-point
 //! Gauss–Legendre rule converges geometrically; the result moves smoothly with the
 //! feature positions. [`adaptive_integrate`] (Gauss–Kronrod 7/15) is the independent
 //! reference that the tests compare against.
@@ -27,10 +27,11 @@ pub struct Feature {
 /// Normal tails beyond 8σ are dropped: their mass is 1.2e-15, far below the 1e-6
 /// relative target even where the integrand is 100× its mean.
 const NORMAL_BREAKS_SD: [f64; 6] = [0.0, 1.5, 3.0, 4.5, 6.0, 8.0];
-/// Gauss–Legendre points per panel. With the graded partition 10 points give about
-/// 1e-10 relative to E|f| on the resonance integrands of Eq. (23) (tested against the
-/// adaptive reference down to ζ = 0.005 with σ/V̄ = 0.2).
-const POINTS_PER_PANEL: usize = 10;
+/// Gauss–Legendre points per panel. With the graded partition 8 points give about
+/// 3e-10 relative on the resonance integrands of Eq. (23) (against scipy's QUADPACK in
+/// validation/analytic_growth, and the adaptive reference down to ζ = 0.005 with
+/// σ/V̄ = 0.2).
+const POINTS_PER_PANEL: usize = 8;
 
 /// Points per panel of the coarse rule used only to rank candidates (about 1e-4
 /// relative).
