@@ -75,6 +75,7 @@ pub fn run(args: Args) -> Result<()> {
             &dir.join("case_study.json"),
             &serde_json::to_string_pretty(&json(&rows))?,
         )?;
+        write_text(&dir.join("report.html"), &html(&ctx.site.name, &rows, dir)?)?;
     }
     if args.output.json {
         return print_json(&json(&rows));
@@ -119,4 +120,45 @@ fn csv(rows: &[Row]) -> String {
         ));
     }
     s
+}
+
+/// A self-contained HTML page: the table and every SVG figure in `dir`.
+fn html(site: &str, rows: &[Row], dir: &std::path::Path) -> Result<String> {
+    let esc = |t: &str| {
+        t.replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;")
+    };
+    let mut s = format!(
+        "<!doctype html><meta charset=\"utf-8\"><title>corrugation case study</title>\n\
+         <style>body{{font-family:sans-serif;max-width:1000px;margin:auto}}td,th{{padding:2px 8px;border-bottom:1px solid #ddd}}td.n{{text-align:right}}</style>\n\
+         <h1>Case study: {}</h1>\n<table><tr><th>quantity</th><th>unit</th><th>this tool</th><th>paper</th><th>difference</th><th>note</th></tr>\n",
+        esc(site)
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "<tr><td>{}</td><td>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td><td>{}</td></tr>\n",
+            esc(&r.quantity),
+            esc(&r.unit),
+            sci(r.this_tool),
+            r.paper.map(sci).unwrap_or_else(|| "-".into()),
+            r.relative_difference().map(|d| format!("{:+.1} %", 100.0 * d)).unwrap_or_else(|| "-".into()),
+            esc(&r.note)
+        ));
+    }
+    s.push_str("</table>\n<h2>Figures</h2>\n");
+    let mut figures: Vec<String> = std::fs::read_dir(dir)?
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .filter(|n| n.ends_with(".svg") && !n.starts_with('.'))
+        .collect();
+    figures.sort();
+    for f in figures {
+        s.push_str(&format!(
+            "<h3>{}</h3><img src=\"{}\" width=\"960\">\n",
+            esc(&f),
+            esc(&f)
+        ));
+    }
+    Ok(s)
 }
