@@ -404,6 +404,54 @@ mod tests {
     }
 
     #[test]
+    fn maximum_agrees_with_golden_section_search() {
+        // Independent optimiser on G itself (no derivative): λ to 1e-6, Gr to 1e-9.
+        for (m, d) in [
+            (
+                table1(),
+                SpeedDistribution::normal(54.7 / 3.6, 4.6 / 3.6).unwrap(),
+            ),
+            (
+                table1(),
+                SpeedDistribution::normal(54.7 / 3.6, 9.2 / 3.6).unwrap(),
+            ),
+            (
+                one_mode(2.4e-6, 0.785, 850.0, 0.005),
+                SpeedDistribution::normal(15.0, 3.0).unwrap(),
+            ),
+        ] {
+            let gr = m.growth_rate(&d, WavelengthRange::default()).unwrap();
+            let (mut a, mut b) = (
+                (0.8 * gr.dominant_wavelength_m).ln(),
+                (1.25 * gr.dominant_wavelength_m).ln(),
+            );
+            let phi = 0.5 * (5f64.sqrt() - 1.0);
+            let e = |u: f64| m.expected_log_growth(&d, u.exp());
+            for _ in 0..80 {
+                let (c, dd) = (b - phi * (b - a), a + phi * (b - a));
+                if e(c) > e(dd) {
+                    b = dd
+                } else {
+                    a = c
+                }
+            }
+            let l = (0.5 * (a + b)).exp();
+            assert!(
+                (l / gr.dominant_wavelength_m - 1.0).abs() < 1e-6,
+                "{l} vs {}",
+                gr.dominant_wavelength_m
+            );
+            let g = e(l.ln()).exp_m1();
+            assert!(
+                (g / gr.growth_rate - 1.0).abs() < 1e-9,
+                "{g} vs {} at {l} vs {}",
+                gr.growth_rate,
+                gr.dominant_wavelength_m
+            );
+        }
+    }
+
+    #[test]
     fn mixture_of_identical_components_equals_component() {
         let m = table1();
         let d = SpeedDistribution::normal(15.2, 1.28).unwrap();
