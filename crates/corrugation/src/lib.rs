@@ -7,6 +7,7 @@
 // `!(x > 0.0)` is the idiom that also rejects NaN; `x <= 0.0` would let NaN through.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod contact;
 pub mod control;
 pub mod error;
 pub mod growth;

@@ -1,0 +1,282 @@
+//! FASTSIM: Kalker's simplified theory of rolling contact (Kalker, "A fast algorithm
+//! for the simplified theory of rolling contact", Veh. Syst. Dyn. 11, 1982) on a strip
+//! grid, with a parabolic or an elliptic (Hertzian) traction bound.
+//!
+//! The surface displacement is u = L p with flexibilities chosen so that the
+//! small-creepage forces equal Kalker's linear theory:
+//!
+//! ```text
+//!   L1 = 8a/(3 G C11),   L2 = 8a/(3 G C22),   L3 = π a √(a/b) / (4 G C23).
+//! ```
+//!
+//! The patch is cut into `ny` strips of equal width 2b/ny (strip centres y_j); strip j
+//! has half-length a_j = a √(1 − y_j²/b²) and `nx` elements dx = 2a_j/nx. Marching
+//! from the leading edge x = a_j (zero traction) to the trailing edge, the traction at
+//! node x_k = a_j − k dx is first the stick value
+//!
+//! ```text
+//!   p_H = p(x_{k−1}) − dx (ξ/L1 − φ y/L3,  η/L2 + φ x̄/L3),   x̄ = x_k + dx/2,
+//! ```
+//!
+//! then limited to the traction bound g(x, y) = μ p_n(x, y):
+//! parabolic p_n = (2N/(πab))(1 − x²/a² − y²/b²) (Kalker's original choice, consistent
+//! with the simplified theory's own pressure), elliptic p_n = (3N/(2πab))√(1 − x²/a² − y²/b²)
+//! (Hertz). Where |p_H| > g the node slips: p = g p_H/|p_H| and the local slip
+//! (per rolled distance) is s_i = L_i (p_i − p_H,i)/dx, so the frictional power density
+//! is D = −V (p̄_x s_x + p̄_y s_y) ≥ 0 (W/m²), p̄ the mean of the element's end
+//! tractions. Forces are sums of p dx dy (the trapezoid
+//! rule on the nodes, p = 0 at both ends of a strip), Mz = Σ (x p_y − y p_x) dx dy.
+//! With φ = 0 the discrete energy balance ∫ D dA = −V (Fx ξ + Fy η) holds exactly on
+//! any grid (summation by parts with p = 0 at both strip ends), which the tests check.
+//! The force quadrature loses the traction drop in the last element of each strip, so
+//! the small-creep forces converge as O(1/nx) (first order, Kalker's FASTSIM too).
+
+use super::kalker::kalker_unchecked;
+use super::{ContactForces, ContactInput};
+use crate::error::{Error, Result};
+use std::f64::consts::PI;
+
+/// Traction bound of FASTSIM.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bound {
+    /// μ (2N/πab)(1 − x²/a² − y²/b²).
+    Parabolic,
+    /// μ (3N/2πab)√(1 − x²/a² − y²/b²) (Hertz pressure).
+    Elliptic,
+}
+
+/// FASTSIM grid and bound.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FastsimOptions {
+    pub bound: Bound,
+    /// Elements per strip (rolling direction).
+    pub nx: usize,
+    /// Number of strips (lateral direction).
+    pub ny: usize,
+}
+
+impl FastsimOptions {
+    /// An `n × n` grid.
+    pub fn new(bound: Bound, n: usize) -> Self {
+        FastsimOptions {
+            bound,
+            nx: n,
+            ny: n,
+        }
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        const MAX: usize = 100_000;
+        for (key, n) in [("grid_nx", self.nx), ("grid_ny", self.ny)] {
+            if n == 0 || n > MAX {
+                return Err(Error::param(key, format!("must be in 1..={MAX}, got {n}")));
+            }
+        }
+        if self.nx.saturating_mul(self.ny) > 100_000_000 {
+            return Err(Error::param("grid_nx", "grid larger than 1e8 elements"));
+        }
+        Ok(())
+    }
+}
+
+/// Frictional power density on the FASTSIM nodes (W/m²), strip by strip.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PowerDensity {
+    /// Strip centres y_j (m), length ny.
+    pub y_m: Vec<f64>,
+    /// Node x (m) per strip, row-major ny × nx (node k = 1..nx of each strip).
+    pub x_m: Vec<f64>,
+    /// Density at those nodes (W/m²), row-major ny × nx.
+    pub density_w_per_m2: Vec<f64>,
+    pub nx: usize,
+}
+
+/// FASTSIM forces, spin moment and frictional power (also its patch integral).
+pub fn fastsim(input: &ContactInput, options: &FastsimOptions) -> Result<ContactForces> {
+    run(input, options, None)
+}
+
+/// As [`fastsim`], also returning the frictional power density over the patch.
+pub fn fastsim_with_density(
+    input: &ContactInput,
+    options: &FastsimOptions,
+) -> Result<(ContactForces, PowerDensity)> {
+    let mut d = PowerDensity::default();
+    let f = run(input, options, Some(&mut d))?;
+    Ok((f, d))
+}
+
+fn run(
+    input: &ContactInput,
+    options: &FastsimOptions,
+    mut density: Option<&mut PowerDensity>,
+) -> Result<ContactForces> {
+    input.validate()?;
+    options.validate()?;
+    let (a, b) = (input.a_m, input.b_m);
+    let g = input.material.shear_modulus_pa;
+    let k = kalker_unchecked(a, b, input.material.poisson_ratio);
+    let l1 = 8.0 * a / (3.0 * g * k.c11);
+    let l2 = 8.0 * a / (3.0 * g * k.c22);
+    let l3 = PI * a * (a / b).sqrt() / (4.0 * g * k.c23);
+    let cr = input.creepage;
+    let (wx, wy, wphi) = (cr.xi / l1, cr.eta / l2, cr.phi_per_m / l3);
+    let n = input.normal_force_n;
+    let (p0, elliptic) = match options.bound {
+        Bound::Parabolic => (2.0 * n / (PI * a * b), false),
+        Bound::Elliptic => (1.5 * n / (PI * a * b), true),
+    };
+    let g0 = input.mu * p0;
+    let (inv_a2, inv_b2) = (1.0 / (a * a), 1.0 / (b * b));
+    let dy = 2.0 * b / options.ny as f64;
+    let v = input.speed_m_s;
+    let (mut fx, mut fy, mut mz, mut power) = (0.0, 0.0, 0.0, 0.0);
+    if let Some(d) = density.as_deref_mut() {
+        d.nx = options.nx;
+        d.y_m.clear();
+        d.x_m.clear();
+        d.density_w_per_m2.clear();
+    }
+    for j in 0..options.ny {
+        let y = -b + (j as f64 + 0.5) * dy;
+        let ry = 1.0 - y * y * inv_b2;
+        let aj = a * ry.max(0.0).sqrt();
+        let dx = 2.0 * aj / options.nx as f64;
+        let dpx = (wx - wphi * y) * dx;
+        let (mut px, mut py) = (0.0_f64, 0.0_f64);
+        let (mut sx, mut sy, mut sm, mut sp) = (0.0, 0.0, 0.0, 0.0);
+        if let Some(d) = density.as_deref_mut() {
+            d.y_m.push(y);
+        }
+        for kk in 1..=options.nx {
+            let x = aj - kk as f64 * dx;
+            let pxh = px - dpx;
+            let pyh = py - (wy + wphi * (x + 0.5 * dx)) * dx;
+            let r = (ry - x * x * inv_a2).max(0.0);
+            let bound = if elliptic { g0 * r.sqrt() } else { g0 * r };
+            let mag2 = pxh * pxh + pyh * pyh;
+            let mut local = 0.0;
+            if mag2 > bound * bound {
+                let c = bound / mag2.sqrt();
+                let (prev_x, prev_y) = (px, py);
+                px = c * pxh;
+                py = c * pyh;
+                // −V p̄·s dA with s_i = L_i (p_i − p_H,i)/dx, dA = dx dy and p̄ the
+                // element-mean traction (makes the discrete energy balance exact).
+                local =
+                    -0.5 * v * (l1 * (px + prev_x) * (px - pxh) + l2 * (py + prev_y) * (py - pyh));
+                sp += local;
+            } else {
+                px = pxh;
+                py = pyh;
+            }
+            sx += px;
+            sy += py;
+            sm += x * py - y * px;
+            if let Some(d) = density.as_deref_mut() {
+                d.x_m.push(x);
+                d.density_w_per_m2
+                    .push(if dx > 0.0 { local / dx } else { 0.0 });
+            }
+        }
+        fx += sx * dx;
+        fy += sy * dx;
+        mz += sm * dx;
+        power += sp;
+    }
+    let mut out = ContactForces::new(fx * dy, fy * dy, mz * dy, input);
+    out.patch_power_w = Some(power * dy);
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::laws::linear;
+    use super::super::test_support::*;
+    use super::*;
+
+    fn rel(a: f64, b: f64) -> f64 {
+        (a / b - 1.0).abs()
+    }
+
+    #[test]
+    fn small_creep_limit_is_linear_kalker() {
+        // Creepages 1e-8: the slip zone is the last element of each strip, whose
+        // traction drop is lost: relative error ≈ 1/nx = 5e-4 < 1e-3 for nx = 2000.
+        for bound in [Bound::Parabolic, Bound::Elliptic] {
+            let o = FastsimOptions {
+                bound,
+                nx: 2000,
+                ny: 60,
+            };
+            for (xi, eta, phi) in [(1e-8, 0.0, 0.0), (0.0, -1e-8, 0.0), (0.0, 0.0, 1e-6)] {
+                let inp = with_creepage(xi, eta, phi);
+                let f = fastsim(&inp, &o).unwrap();
+                let l = linear(&inp).unwrap();
+                let scale = l.tangential_n();
+                assert!((f.fx_n - l.fx_n).abs() < 1e-3 * scale, "{bound:?} fx");
+                assert!((f.fy_n - l.fy_n).abs() < 1e-3 * scale, "{bound:?} fy");
+                if phi != 0.0 {
+                    // Spin moment of the simplified theory (C33_simplified).
+                    assert!(rel(f.mz_nm, l.mz_nm) < 1e-3, "{} {}", f.mz_nm, l.mz_nm);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn saturation_at_mu_n() {
+        // Full sliding: |F| = μ Σ p_n dA → μN; the quadrature of the bound converges as
+        // O(h^{3/2}) for the elliptic bound (square-root edge), so 2e-3 at 200×200.
+        for bound in [Bound::Parabolic, Bound::Elliptic] {
+            let inp = with_creepage(0.3, 0.4, 0.0);
+            let f = fastsim(&inp, &FastsimOptions::new(bound, 200)).unwrap();
+            let limit = inp.mu * inp.normal_force_n;
+            assert!(
+                rel(f.tangential_n(), limit) < 2e-3,
+                "{bound:?} {}",
+                f.tangential_n()
+            );
+            // Direction of the resultant: that of the rigid slip (same L1 ≈ L2 scale).
+            assert!(f.fx_n < 0.0 && f.fy_n < 0.0);
+        }
+    }
+
+    #[test]
+    fn energy_balance_without_spin() {
+        // ∫ D dA = −V (Fx ξ + Fy η) exactly on any grid (see module docs); 1e-10
+        // allows for rounding in the sums.
+        for bound in [Bound::Parabolic, Bound::Elliptic] {
+            for (xi, eta) in [(2e-4, -6e-4), (1e-3, 1e-3), (-2e-2, 1e-4)] {
+                let inp = with_creepage(xi, eta, 0.0);
+                let f = fastsim(&inp, &FastsimOptions::new(bound, 17)).unwrap();
+                let patch = f.patch_power_w.unwrap();
+                let global = f.power.total_w();
+                assert!(rel(patch, global) < 1e-10, "{bound:?} {patch} {global}");
+            }
+        }
+    }
+
+    #[test]
+    fn density_integrates_to_patch_power() {
+        let inp = reference_case();
+        let o = FastsimOptions::new(Bound::Elliptic, 30);
+        let (f, d) = fastsim_with_density(&inp, &o).unwrap();
+        assert_eq!(d.density_w_per_m2.len(), 900);
+        let dy = 2.0 * inp.b_m / 30.0;
+        let mut sum = 0.0;
+        for (j, y) in d.y_m.iter().enumerate() {
+            let aj = inp.a_m * (1.0 - (y / inp.b_m).powi(2)).sqrt();
+            let dx = 2.0 * aj / 30.0;
+            sum += d.density_w_per_m2[j * 30..(j + 1) * 30].iter().sum::<f64>() * dx * dy;
+        }
+        assert!(rel(sum, f.patch_power_w.unwrap()) < 1e-12);
+        assert!(d.density_w_per_m2.iter().all(|p| *p >= 0.0));
+    }
+
+    #[test]
+    fn bad_grid_is_an_error() {
+        let inp = reference_case();
+        assert!(fastsim(&inp, &FastsimOptions::new(Bound::Parabolic, 0)).is_err());
+    }
+}
