@@ -212,7 +212,10 @@ pub(crate) fn kalker_unchecked(a_m: f64, b_m: f64, poisson: f64) -> KalkerCoeffi
         c11,
         c22,
         c23,
-        c33_simplified: 32.0 * c23 * (b_m / a_m).powf(1.5) / (15.0 * PI),
+        c33_simplified: {
+            let r = b_m / a_m;
+            32.0 * c23 * r * r.sqrt() / (15.0 * PI)
+        },
     }
 }
 

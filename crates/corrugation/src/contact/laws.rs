@@ -55,7 +55,8 @@ fn coefficients(input: &ContactInput) -> KalkerCoefficients {
 /// Kalker's linear theory.
 pub fn linear(input: &ContactInput) -> Result<ContactForces> {
     input.validate()?;
-    linear_with(input, &coefficients(input))
+    let (fx, fy, mz) = linear_forces(input, &coefficients(input));
+    Ok(ContactForces::new(fx, fy, mz, input))
 }
 
 /// [`linear`] with precomputed coefficients (input validated here too).
@@ -77,7 +78,7 @@ fn johnson_vermeulen(u: f64) -> f64 {
 /// Shen–Hedrick–Elkins (1983).
 pub fn shen_hedrick_elkins(input: &ContactInput) -> Result<ContactForces> {
     input.validate()?;
-    shen_hedrick_elkins_with(input, &coefficients(input))
+    Ok(she_unchecked(input, &coefficients(input)))
 }
 
 /// [`shen_hedrick_elkins`] with precomputed coefficients.
@@ -86,20 +87,19 @@ pub fn shen_hedrick_elkins_with(
     k: &KalkerCoefficients,
 ) -> Result<ContactForces> {
     input.validate()?;
+    Ok(she_unchecked(input, k))
+}
+
+fn she_unchecked(input: &ContactInput, k: &KalkerCoefficients) -> ContactForces {
     let (fx, fy, mz) = linear_forces(input, k);
-    let f_lin = fx.hypot(fy);
+    let f_lin = (fx * fx + fy * fy).sqrt();
     let limit = input.mu * input.normal_force_n;
     let scale = if f_lin > 0.0 {
         limit * johnson_vermeulen(f_lin / limit) / f_lin
     } else {
         1.0
     };
-    Ok(ContactForces::new(
-        scale * fx,
-        scale * fy,
-        scale * mz,
-        input,
-    ))
+    ContactForces::new(scale * fx, scale * fy, scale * mz, input)
 }
 
 /// Parameters of Polach's law (2005): reduction factors kA (adhesion), kS (slip) and
@@ -177,7 +177,7 @@ fn polach_spin_force(input: &ContactInput, k: &KalkerCoefficients, mu: f64) -> f
     } else {
         cr.eta
     };
-    let s_c = cr.xi.hypot(s_yc);
+    let s_c = (cr.xi * cr.xi + s_yc * s_yc).sqrt();
     let shape = 1.0 + 6.3 * (1.0 - (-a / b).exp());
     let q = mu * input.normal_force_n;
     let eps_m = 8.0 / 3.0 * input.material.shear_modulus_pa * b * input.ab().sqrt() * k.c23 * s_c
@@ -193,7 +193,8 @@ fn polach_spin_force(input: &ContactInput, k: &KalkerCoefficients, mu: f64) -> f
 /// Polach (2005) with falling friction, plus Polach's (2000) spin force.
 pub fn polach(input: &ContactInput, params: &PolachParams) -> Result<ContactForces> {
     input.validate()?;
-    polach_with(input, params, &coefficients(input))
+    params.validate()?;
+    Ok(polach_unchecked(input, params, &coefficients(input)))
 }
 
 /// [`polach`] with precomputed coefficients.
@@ -204,13 +205,21 @@ pub fn polach_with(
 ) -> Result<ContactForces> {
     input.validate()?;
     params.validate()?;
+    Ok(polach_unchecked(input, params, k))
+}
+
+fn polach_unchecked(
+    input: &ContactInput,
+    params: &PolachParams,
+    k: &KalkerCoefficients,
+) -> ContactForces {
     let cr = &input.creepage;
-    let s = cr.xi.hypot(cr.eta);
+    let s = (cr.xi * cr.xi + cr.eta * cr.eta).sqrt();
     let mu = params.friction(input.mu, s * input.speed_m_s);
     let (mut fx, mut fy) = (0.0, 0.0);
     if s > 0.0 {
         let (ux, uy) = (cr.xi / s, cr.eta / s);
-        let c = (k.c11 * ux).hypot(k.c22 * uy);
+        let c = ((k.c11 * ux).powi(2) + (k.c22 * uy).powi(2)).sqrt();
         let limit = mu * input.normal_force_n;
         let eps = input.material.shear_modulus_pa * PI * input.ab() * c * s / (4.0 * limit);
         let f = polach_magnitude(limit, eps, params);
@@ -219,13 +228,13 @@ pub fn polach_with(
     }
     fy += polach_spin_force(input, k, mu);
     let (lx, ly, lm) = linear_forces(input, k);
-    let f_lin = lx.hypot(ly);
+    let f_lin = (lx * lx + ly * ly).sqrt();
     let mz = if f_lin > 0.0 {
-        lm * fx.hypot(fy) / f_lin
+        lm * (fx * fx + fy * fy).sqrt() / f_lin
     } else {
         lm
     };
-    Ok(ContactForces::new(fx, fy, mz, input))
+    ContactForces::new(fx, fy, mz, input)
 }
 
 #[cfg(test)]
