@@ -344,7 +344,8 @@ fn write_curves(dir: &Path, base: &ContactInput, grid: usize, quiet: bool) -> Re
             ..*base
         };
         for (j, (_, law)) in laws.iter().enumerate() {
-            table[i][j] = -with_flag(creep_forces(law, &input))?.fy_n / limit;
+            // + 0.0 turns −0 into 0 for printing.
+            table[i][j] = -with_flag(creep_forces(law, &input))?.fy_n / limit + 0.0;
         }
     }
     let mut csv = String::from("eta");
@@ -379,14 +380,14 @@ fn write_curves(dir: &Path, base: &ContactInput, grid: usize, quiet: bool) -> Re
         .collect();
     let chart = Chart {
         title: format!(
-            "Creep curves, pure lateral creepage (a = {:.1} mm, b = {:.1} mm, Fn = {:.0} kN, μ0 = {}, V = {} m/s)",
+            "Creep curves: a = {:.1} mm, b = {:.1} mm, Fn = {:.0} kN, μ0 = {}, V = {} m/s",
             base.a_m * 1e3,
             base.b_m * 1e3,
             base.normal_force_n * 1e-3,
             base.mu,
             base.speed_m_s
         ),
-        x_label: "lateral creepage η (‰)".into(),
+        x_label: "lateral creepage η (‰), ξ = φ = 0".into(),
         y_label: "−Fy / (μ0 Fn) (–)".into(),
         series,
         x_log: false,

@@ -275,6 +275,26 @@ mod tests {
     }
 
     #[test]
+    fn reference_case_converges_at_first_order() {
+        // Successive differences on N = 80, 160, 320 fall by ≈ 2 (order 1, see module
+        // docs); [0.8, 1.3] brackets it. The saturated force stays below μN and below
+        // the linear (unsaturated) value in magnitude.
+        let inp = reference_case();
+        let limit = inp.mu * inp.normal_force_n;
+        let lin = linear(&inp).unwrap();
+        for bound in [Bound::Parabolic, Bound::Elliptic] {
+            let fy: Vec<f64> = [80, 160, 320]
+                .iter()
+                .map(|n| fastsim(&inp, &FastsimOptions::new(bound, *n)).unwrap().fy_n)
+                .collect();
+            let order = ((fy[1] - fy[0]) / (fy[2] - fy[1])).abs().log2();
+            assert!((0.8..1.3).contains(&order), "{bound:?} order {order}");
+            assert!(fy[2].abs() < limit && fy[2].abs() < lin.fy_n.abs());
+            assert!(fy[2] < 0.0, "spin-dominated: Fy has the sign of −φ");
+        }
+    }
+
+    #[test]
     fn bad_grid_is_an_error() {
         let inp = reference_case();
         assert!(fastsim(&inp, &FastsimOptions::new(Bound::Parabolic, 0)).is_err());
