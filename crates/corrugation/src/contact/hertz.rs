@@ -197,6 +197,12 @@ pub fn hertz(curv: Curvatures, normal_force_n: f64, material: &Material) -> Resu
     })
 }
 
+/// Linearised normal contact stiffness k_c = dP/dδ = 3P0/(2δ0) at the static load
+/// `static_load_n` (N/m): the k_c of Eq. (12) and Eq. (24).
+pub fn contact_stiffness(curv: Curvatures, static_load_n: f64, material: &Material) -> Result<f64> {
+    Ok(hertz(curv, static_load_n, material)?.stiffness_n_per_m)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

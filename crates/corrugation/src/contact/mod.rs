@@ -29,11 +29,11 @@ pub mod kalker;
 pub mod laws;
 
 pub use fastsim::{fastsim, fastsim_with_density, Bound, FastsimOptions, PowerDensity};
-pub use hertz::{hertz, Curvatures, HertzContact};
+pub use hertz::{contact_stiffness, hertz, Curvatures, HertzContact};
 pub use kalker::{kalker_coefficients, KalkerCoefficients};
 pub use laws::{linear, polach, shen_hedrick_elkins, PolachParams};
 
-use crate::error::{require_finite, require_in_range, require_positive, Error, Result};
+use crate::error::{require_in_range, require_positive, Error, Result};
 
 /// Elastic constants of wheel and rail (same material, Kalker's assumption).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,7 +54,7 @@ impl Material {
     }
 
     pub fn validate(&self) -> Result<()> {
-        require_positive("shear_modulus_pa", self.shear_modulus_pa)?;
+        require_in_range("shear_modulus_pa", self.shear_modulus_pa, 1e3, 1e13)?;
         require_in_range("poisson_ratio", self.poisson_ratio, 0.0, 0.5)?;
         Ok(())
     }
@@ -100,20 +100,30 @@ pub struct ContactInput {
 }
 
 impl ContactInput {
-    /// Checks every field; the error names the offending key.
+    /// Checks every field; the error names the offending key. Besides sign and
+    /// finiteness, magnitudes far outside rolling contact are refused (|ξ|, |η| ≤ 10,
+    /// |φ| ≤ 1e4 /m, semi-axes ≤ 1 m, Fn ≤ 1e9 N, μ ≤ 10, V ≤ 1e4 m/s) so that no
+    /// intermediate product can overflow.
     pub fn validate(&self) -> Result<()> {
-        require_finite("xi", self.creepage.xi)?;
-        require_finite("eta", self.creepage.eta)?;
-        require_finite("phi_per_m", self.creepage.phi_per_m)?;
+        require_in_range("xi", self.creepage.xi, -10.0, 10.0)?;
+        require_in_range("eta", self.creepage.eta, -10.0, 10.0)?;
+        require_in_range("phi_per_m", self.creepage.phi_per_m, -1e4, 1e4)?;
         require_positive("normal_force_n", self.normal_force_n)?;
         require_positive("semi_axis_a_m", self.a_m)?;
         require_positive("semi_axis_b_m", self.b_m)?;
         require_positive("mu", self.mu)?;
-        self.material.validate()?;
-        require_finite("speed_m_s", self.speed_m_s)?;
-        if self.speed_m_s < 0.0 {
-            return Err(Error::param("speed_m_s", "must be ≥ 0"));
+        for (key, v, max) in [
+            ("normal_force_n", self.normal_force_n, 1e9),
+            ("semi_axis_a_m", self.a_m, 1.0),
+            ("semi_axis_b_m", self.b_m, 1.0),
+            ("mu", self.mu, 10.0),
+        ] {
+            if v > max {
+                return Err(Error::param(key, format!("must be ≤ {max}, got {v}")));
+            }
         }
+        self.material.validate()?;
+        require_in_range("speed_m_s", self.speed_m_s, 0.0, 1e4)?;
         Ok(())
     }
 
@@ -289,6 +299,51 @@ mod tests {
         }
         let e = creep_forces(&Law::Linear, &bad[0]).unwrap_err().to_string();
         assert!(e.contains("normal_force_n"), "{e}");
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// Any input (negative, zero, out of range; NaN/∞ in the unit tests) gives a value or an error,
+        /// never a panic; a value is finite, and for SHE and FASTSIM (pointwise bound
+        /// μ p_n) |F| ≤ μN — up to 3 % for the quadrature of the bound on a 12×12 grid.
+        #[test]
+        fn never_panics_and_bounded(
+            xi in -12.0..12.0f64,
+            eta in -1.0..1.0f64,
+            phi in -50.0..50.0f64,
+            fn_n in -1e3..2e5f64,
+            a_mm in -1.0..20.0f64,
+            b_mm in 0.0..20.0f64,
+            mu in -0.1..1.0f64,
+            nu in -0.1..0.6f64,
+            v in -1.0..100.0f64,
+        ) {
+            let input = ContactInput {
+                creepage: Creepage { xi, eta, phi_per_m: phi },
+                normal_force_n: fn_n,
+                a_m: a_mm * 1e-3,
+                b_m: b_mm * 1e-3,
+                mu,
+                material: Material { shear_modulus_pa: 82e9, poisson_ratio: nu },
+                speed_m_s: v,
+            };
+            for law in [
+                Law::Linear,
+                Law::ShenHedrickElkins,
+                Law::Polach(PolachParams::DRY),
+                Law::Fastsim(FastsimOptions::new(Bound::Parabolic, 12)),
+                Law::Fastsim(FastsimOptions::new(Bound::Elliptic, 12)),
+            ] {
+                if let Ok(f) = creep_forces(&law, &input) {
+                    proptest::prop_assert!(f.fx_n.is_finite() && f.fy_n.is_finite());
+                    proptest::prop_assert!(f.mz_nm.is_finite() && f.power.total_w().is_finite());
+                    if matches!(law, Law::ShenHedrickElkins | Law::Fastsim(_)) {
+                        let limit = input.mu * input.normal_force_n;
+                        proptest::prop_assert!(f.tangential_n() <= 1.03 * limit);
+                    }
+                }
+            }
+        }
     }
 
     #[test]
