@@ -85,7 +85,8 @@ pub struct Args {
     #[arg(long)]
     pub convergence: bool,
     /// Write the creep curves of every law (pure lateral creepage, at the given load,
-    /// ellipse, μ and speed) to DIR/creep_curves.csv and DIR/creep_curves.svg/.png.
+    /// ellipse, μ and speed) to DIR/creep_curves.{csv,svg,png} (η ≤ 20 ‰) and
+    /// DIR/creep_curves_sliding.{csv,svg,png} (η ≤ 200 ‰, falling friction).
     #[arg(long, value_name = "DIR")]
     pub curves_out: Option<PathBuf>,
     #[command(flatten)]
@@ -329,10 +330,27 @@ fn curve_laws(grid: usize) -> Vec<(&'static str, Law)> {
     ]
 }
 
+/// Both figures: the adhesion range (η ≤ 20 ‰, every law) and the sliding range
+/// (η ≤ 200 ‰) where Polach's falling friction shows.
 fn write_curves(dir: &Path, base: &ContactInput, grid: usize, quiet: bool) -> Result<()> {
-    let laws = curve_laws(grid);
+    write_curve_set(dir, "creep_curves", 2e-4, base, curve_laws(grid), quiet)?;
+    let sliding: Vec<_> = curve_laws(grid)
+        .into_iter()
+        .filter(|(name, _)| !name.starts_with("linear"))
+        .collect();
+    write_curve_set(dir, "creep_curves_sliding", 2e-3, base, sliding, true)
+}
+
+fn write_curve_set(
+    dir: &Path,
+    stem: &str,
+    step: f64,
+    base: &ContactInput,
+    laws: Vec<(&'static str, Law)>,
+    quiet: bool,
+) -> Result<()> {
     let limit = base.mu * base.normal_force_n;
-    let etas: Vec<f64> = (0..=100).map(|i| 2e-4 * i as f64).collect();
+    let etas: Vec<f64> = (0..=100).map(|i| step * i as f64).collect();
     let mut table = vec![vec![0.0; laws.len()]; etas.len()];
     for (i, eta) in etas.iter().enumerate() {
         let input = ContactInput {
@@ -360,7 +378,7 @@ fn write_curves(dir: &Path, base: &ContactInput, grid: usize, quiet: bool) -> Re
         }
         csv.push('\n');
     }
-    write_text(&dir.join("creep_curves.csv"), &csv)?;
+    write_text(&dir.join(format!("{stem}.csv")), &csv)?;
     let series = laws
         .iter()
         .enumerate()
@@ -394,7 +412,7 @@ fn write_curves(dir: &Path, base: &ContactInput, grid: usize, quiet: bool) -> Re
         y_log: false,
     };
     chart
-        .write(&dir.join("creep_curves"))
+        .write(&dir.join(stem))
         .with_context(|| format!("cannot write figure in {}", dir.display()))?;
     if !quiet {
         println!("Creep curves −Fy/(μ0 Fn) versus η (every 2‰; full table in creep_curves.csv)");
