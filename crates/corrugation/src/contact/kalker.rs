@@ -21,8 +21,8 @@
 //!               C23 = 2π/(3 g^{3/2} ((1−ν)Λ − 2 + 4ν))
 //! ```
 //!
-//! At the seam g = 0.1 the asymptotes differ from the table by up to ≈ 5 % (they are
-//! the leading terms of an expansion); to keep C continuous the asymptote is multiplied
+//! At the seam g = 0.1 the asymptotes differ from the table by 0.1 … 6.0 % (largest:
+//! C23, a/b, ν = 0.5; they are the leading terms of an expansion); to keep C continuous the asymptote is multiplied
 //! by 1 + (r − 1)·g/0.1, r = C_table(0.1)/C_asym(0.1), which tends to Kalker's exact
 //! asymptote as g → 0 and equals the table at the seam.
 //!
@@ -276,7 +276,8 @@ mod tests {
     #[test]
     fn continuous_at_the_seams() {
         // Left and right limits at g = 0.1 agree to rounding; the raw asymptote is
-        // within 6 % of the table there (it is the leading term of an expansion).
+        // within 6.5 % of the table there (largest measured gap 6.0 %: C23, a/b,
+        // ν = 0.5; the asymptote is the leading term of an expansion).
         for br in [Branch::AOverB, Branch::BOverA] {
             for nu in [0.0, 0.25, 0.28, 0.5] {
                 let left = coefficients_at(br, SEAM * (1.0 - 1e-9), nu);
