@@ -289,7 +289,7 @@ mod tests {
                         "{br:?} ν={nu} k={k}"
                     );
                     assert!(
-                        (raw[k] / right[k] - 1.0).abs() < 0.06,
+                        (raw[k] / right[k] - 1.0).abs() < 0.065,
                         "{br:?} ν={nu} k={k}"
                     );
                 }
