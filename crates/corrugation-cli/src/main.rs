@@ -26,6 +26,8 @@ enum Command {
     Compliance(cmd::compliance::Args),
     /// Traction side effect before the site (Eq. 4, 5).
     Traction(cmd::traction::Args),
+    /// Write the synthetic example data of the case-study site (seeded generator).
+    GenerateExamples(cmd::generate_examples::Args),
 }
 
 fn main() {
@@ -36,6 +38,7 @@ fn main() {
         Command::Control(a) => cmd::control::run(a),
         Command::Compliance(a) => cmd::compliance::run(a),
         Command::Traction(a) => cmd::traction::run(a),
+        Command::GenerateExamples(a) => cmd::generate_examples::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -9,6 +9,7 @@
 
 pub mod control;
 pub mod error;
+pub mod field;
 pub mod growth;
 pub mod io;
 pub mod plot;

@@ -1,0 +1,14 @@
+//! Field measurements (Section 3): rail profiles → band-pass, windowed FFT and
+//! third-octave spectra, dominant wavelength, field growth rate (Eq. 1); speed logs →
+//! sample statistics, KDE and normal fit. Also the seeded generator of the synthetic
+//! example data in examples/ and those data embedded.
+
+pub mod examples;
+pub mod filter;
+pub mod spectrum;
+pub mod synthetic;
+pub mod third_octave;
+
+pub use filter::{detrend, BandPass};
+pub use spectrum::{amplitude_spectrum, averaged_spectrum, Peak, Spectrum};
+pub use third_octave::{third_octave, BandLevel};
