@@ -3,8 +3,11 @@
 //! sample statistics, KDE and normal fit. Also the seeded generator of the synthetic
 //! example data in examples/ and those data embedded.
 
+pub mod analysis;
 pub mod examples;
 pub mod filter;
+pub mod growth_fit;
+pub mod speed_stats;
 pub mod spectrum;
 pub mod synthetic;
 pub mod third_octave;
@@ -12,3 +15,4 @@ pub mod third_octave;
 pub use filter::{detrend, BandPass};
 pub use spectrum::{amplitude_spectrum, averaged_spectrum, Peak, Spectrum};
 pub use third_octave::{third_octave, BandLevel};
+pub use analysis::{analyse_campaign, process_profile, FieldAnalysis, FieldMeasurement, FieldOptions, ProfileOptions};

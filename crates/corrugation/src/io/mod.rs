@@ -1,8 +1,11 @@
 //! File input and output at the boundary: CSV readers that name file and line in
 //! every error, and atomic writes (a file is written whole or not at all).
 
+mod campaign;
 mod profile;
 mod speed_log;
+
+pub use campaign::{Campaign, Measurement};
 
 pub use profile::{read_profile, Profile, SPACING_TOLERANCE};
 pub use speed_log::read_speed_log;
