@@ -26,6 +26,10 @@ enum Command {
     Compliance(cmd::compliance::Args),
     /// Traction side effect before the site (Eq. 4, 5).
     Traction(cmd::traction::Args),
+    /// Field campaign: spectra, dominant wavelength, field growth rate (Eq. 1).
+    Field(cmd::field::Args),
+    /// Speed-log statistics, KDE and normal fit.
+    Speeds(cmd::speeds::Args),
     /// Write the synthetic example data of the case-study site (seeded generator).
     GenerateExamples(cmd::generate_examples::Args),
 }
@@ -38,6 +42,8 @@ fn main() {
         Command::Control(a) => cmd::control::run(a),
         Command::Compliance(a) => cmd::compliance::run(a),
         Command::Traction(a) => cmd::traction::run(a),
+        Command::Field(a) => cmd::field::run(a),
+        Command::Speeds(a) => cmd::speeds::run(a),
         Command::GenerateExamples(a) => cmd::generate_examples::run(a),
     };
     if let Err(e) = result {

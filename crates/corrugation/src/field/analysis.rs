@@ -92,6 +92,21 @@ pub struct FieldMeasurement {
     pub profile: Profile,
 }
 
+/// Reads every profile of a campaign (errors name the profile file and line).
+pub fn load_campaign(campaign: &crate::io::Campaign) -> Result<Vec<FieldMeasurement>> {
+    campaign
+        .measurements
+        .iter()
+        .map(|m| {
+            Ok(FieldMeasurement {
+                name: m.file.display().to_string(),
+                wheelset_passes: m.wheelset_passes,
+                profile: crate::io::read_profile(&m.file)?,
+            })
+        })
+        .collect()
+}
+
 /// Options of the campaign analysis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FieldOptions {

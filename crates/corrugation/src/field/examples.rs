@@ -17,3 +17,69 @@ pub const FILES: [(&str, &str); 6] = [
 pub fn file(name: &str) -> Option<&'static str> {
     FILES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
 }
+
+use super::analysis::FieldMeasurement;
+use crate::error::{Error, Result};
+use crate::io::{read_profile_from, read_speed_log_from, Campaign};
+use std::path::Path;
+
+/// Where the embedded files are named in errors (as in the repository).
+const DIR: &str = "examples";
+
+/// The embedded campaign (examples/campaign.toml), parsed.
+pub fn campaign() -> Result<Campaign> {
+    let text = file("campaign.toml").unwrap_or_default();
+    Campaign::from_toml_str(text, &Path::new(DIR).join("campaign.toml"))
+}
+
+/// The embedded campaign's measurements with their profiles.
+pub fn measurements() -> Result<Vec<FieldMeasurement>> {
+    campaign()?
+        .measurements
+        .iter()
+        .map(|m| {
+            let text = file(&m.file_as_written).ok_or_else(|| {
+                Error::data(Path::new(DIR).join("campaign.toml").as_path(), m.line, format!("\"{}\" is not embedded", m.file_as_written))
+            })?;
+            Ok(FieldMeasurement {
+                name: m.file.display().to_string(),
+                wheelset_passes: m.wheelset_passes,
+                profile: read_profile_from(text.as_bytes(), &m.file)?,
+            })
+        })
+        .collect()
+}
+
+/// The embedded speed log (km/h).
+pub fn speeds_kmh() -> Result<Vec<f64>> {
+    let text = file("speeds.csv").unwrap_or_default();
+    read_speed_log_from(text.as_bytes(), &Path::new(DIR).join("speeds.csv"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::field::synthetic::{SyntheticCampaign, SyntheticSpeedLog};
+
+    /// The committed files are what the generator writes (to their printed
+    /// precision: 1 nm in height, 0.1 km/h in speed); regenerate with
+    /// `corrugation generate-examples --out examples` if this fails after a
+    /// deliberate change of the generator.
+    #[test]
+    fn committed_examples_match_the_generator() {
+        let generated = SyntheticCampaign::default().generate().unwrap();
+        let embedded = measurements().unwrap();
+        assert_eq!(generated.len(), embedded.len());
+        for (g, e) in generated.iter().zip(&embedded) {
+            assert_eq!(g.wheelset_passes, e.wheelset_passes);
+            assert_eq!(g.profile.heights_m.len(), e.profile.heights_m.len());
+            // 1 nm print resolution, plus a last-digit rounding difference.
+            let worst = g.profile.heights_m.iter().zip(&e.profile.heights_m).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            assert!(worst <= 1.01e-9, "{}: {worst}", e.name);
+        }
+        let log = SyntheticSpeedLog::default().generate().unwrap();
+        let file_log = speeds_kmh().unwrap();
+        assert_eq!(log.len(), 25_874);
+        assert!(log.iter().zip(&file_log).all(|(a, b)| (a - b).abs() < 0.051));
+    }
+}

@@ -15,4 +15,4 @@ pub mod third_octave;
 pub use filter::{detrend, BandPass};
 pub use spectrum::{amplitude_spectrum, averaged_spectrum, Peak, Spectrum};
 pub use third_octave::{third_octave, BandLevel};
-pub use analysis::{analyse_campaign, process_profile, FieldAnalysis, FieldMeasurement, FieldOptions, ProfileOptions};
+pub use analysis::{analyse_campaign, load_campaign, process_profile, FieldAnalysis, FieldMeasurement, FieldOptions, ProfileOptions};

@@ -7,8 +7,8 @@ mod speed_log;
 
 pub use campaign::{Campaign, Measurement};
 
-pub use profile::{read_profile, Profile, SPACING_TOLERANCE};
-pub use speed_log::read_speed_log;
+pub use profile::{read_profile, read_profile_from, Profile, SPACING_TOLERANCE};
+pub use speed_log::{read_speed_log, read_speed_log_from};
 
 use crate::error::{Error, Result};
 use std::io::Write;
@@ -60,11 +60,16 @@ pub fn create_dir(dir: &Path) -> Result<()> {
 /// A CSV reader for the project's data files: header row, `#` comments, trimmed.
 pub fn csv_reader(path: &Path) -> Result<csv::Reader<std::io::BufReader<std::fs::File>>> {
     let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    Ok(csv::ReaderBuilder::new()
+    Ok(csv_reader_from(std::io::BufReader::with_capacity(1 << 20, file)))
+}
+
+/// The same CSV conventions over any reader (embedded data, tests).
+pub fn csv_reader_from<R: std::io::Read>(reader: R) -> csv::Reader<R> {
+    csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
         .flexible(true)
-        .from_reader(std::io::BufReader::with_capacity(1 << 20, file)))
+        .from_reader(reader)
 }
 
 /// Index of `column` in the header of `path`, or an error naming the file.

@@ -4,7 +4,7 @@
 //! encoders quantise position; a larger jitter means a dropped or duplicated sample,
 //! which would smear the spectrum). Streaming: one pass, values only.
 
-use super::{column_index, csv_reader, parse_field};
+use super::{column_index, csv_reader, csv_reader_from, parse_field};
 use crate::error::{Error, Result};
 use std::path::Path;
 
@@ -62,7 +62,16 @@ impl Profile {
 
 /// Reads a profile CSV; errors name the file and line.
 pub fn read_profile(path: &Path) -> Result<Profile> {
-    let mut rdr = csv_reader(path)?;
+    read_rows(csv_reader(path)?, path)
+}
+
+/// Reads profile CSV text from any reader; `path` names it in errors.
+pub fn read_profile_from<R: std::io::Read>(reader: R, path: &Path) -> Result<Profile> {
+    read_rows(csv_reader_from(reader), path)
+}
+
+/// One streaming pass over the rows: values only, checks as they come.
+fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<Profile> {
     let dcol = column_index(&mut rdr, path, "distance_m")?;
     let hcol = column_index(&mut rdr, path, "height_um")?;
     let mut record = csv::StringRecord::new();

@@ -1,13 +1,21 @@
 //! Speed-log reader: CSV with a `speed_kmh` column (one row per bogie pass; other
 //! columns ignored), streamed so that logs of 10^7 passes need only their values.
 
-use super::{column_index, csv_reader, parse_field};
+use super::{column_index, csv_reader, csv_reader_from, parse_field};
 use crate::error::{Error, Result};
 use std::path::Path;
 
 /// Reads the `speed_kmh` column. Every speed must be finite and > 0; at least two rows.
 pub fn read_speed_log(path: &Path) -> Result<Vec<f64>> {
-    let mut rdr = csv_reader(path)?;
+    read_rows(csv_reader(path)?, path)
+}
+
+/// Reads a speed log from any reader; `path` names it in errors.
+pub fn read_speed_log_from<R: std::io::Read>(reader: R, path: &Path) -> Result<Vec<f64>> {
+    read_rows(csv_reader_from(reader), path)
+}
+
+fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<Vec<f64>> {
     let col = column_index(&mut rdr, path, "speed_kmh")?;
     let mut speeds = Vec::new();
     let mut record = csv::StringRecord::new();
