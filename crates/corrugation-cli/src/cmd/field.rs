@@ -209,7 +209,7 @@ pub fn charts(a: &FieldAnalysis) -> Vec<(&'static str, Chart)> {
         ..Chart::default()
     };
     let fig4a = Chart {
-        title: "Fig. 4a: Hann-windowed FFT amplitude spectrum".into(),
+        title: "Fig. 4a: Hann-windowed FFT amplitude spectrum (50 % overlap segments)".into(),
         x_label: "wavelength (mm)".into(),
         y_label: "amplitude (µm)".into(),
         series: a
@@ -218,11 +218,11 @@ pub fn charts(a: &FieldAnalysis) -> Vec<(&'static str, Chart)> {
             .map(|m| {
                 let pts = m
                     .processed
-                    .fft
-                    .amplitude_between(0.02, 0.5)
+                    .averaged
+                    .amplitude_between(0.025, 0.4)
                     .into_iter()
                     .map(|(l, amp)| (l * 1e3, amp * 1e6))
-                    .filter(|(_, amp)| *amp > 1e-4)
+                    .filter(|(_, amp)| *amp > 1e-3)
                     .collect();
                 Series::line(months_label(m.wheelset_passes, per_year), pts)
             })

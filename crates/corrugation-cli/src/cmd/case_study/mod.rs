@@ -3,6 +3,7 @@
 //! module of its own.
 
 mod analytic;
+mod field;
 
 use crate::common::{print_json, print_table, sci, write_text, OutputArg};
 use anyhow::Result;
@@ -68,6 +69,7 @@ pub fn run(args: Args) -> Result<()> {
         corrugation::io::create_dir(dir)?;
     }
     let mut rows = Vec::new();
+    rows.extend(field::rows(&ctx)?);
     rows.extend(analytic::rows(&ctx)?);
     if let Some(dir) = &args.out {
         write_text(&dir.join("case_study.csv"), &csv(&rows))?;
