@@ -113,4 +113,51 @@ mod tests {
             .zip(&file_log)
             .all(|(a, b)| (a - b).abs() < 0.051));
     }
+
+    #[test]
+    fn validation_field_synthetic() {
+        use crate::field::{analyse_campaign, speed_stats::SpeedLogStats, FieldOptions};
+        let case: toml::Table =
+            include_str!("../../../../validation/field_synthetic/expected.toml")
+                .parse()
+                .unwrap();
+        let num = |t: &str, k: &str| {
+            case[t][k]
+                .as_float()
+                .or_else(|| case[t][k].as_integer().map(|i| i as f64))
+                .unwrap()
+        };
+        let a = analyse_campaign(&measurements().unwrap(), FieldOptions::default()).unwrap();
+        let gr = num("expected", "growth_rate");
+        let rel = |x: f64, y: f64| (x / y - 1.0).abs();
+        assert!(rel(a.fft.fit.growth_rate, gr) < num("tolerance", "growth_rate_fft_relative"));
+        assert!(
+            rel(a.third_octave.fit.growth_rate, gr)
+                < num("tolerance", "growth_rate_third_octave_relative")
+        );
+        assert!(
+            rel(
+                a.dominant_wavelength_m,
+                num("expected", "dominant_wavelength_m")
+            ) < num("tolerance", "dominant_wavelength_relative")
+        );
+        let amp = num("tolerance", "amplitude_relative");
+        assert!(
+            rel(
+                a.measurements[3].fft_peak.amplitude_m * 1e6,
+                num("expected", "amplitude_9_months_um")
+            ) < amp
+        );
+        assert!(
+            rel(
+                a.fft.fit.initial_amplitude * 1e6,
+                num("expected", "initial_amplitude_um")
+            ) < amp
+        );
+        let s = SpeedLogStats::of(&speeds_kmh().unwrap()).unwrap();
+        assert_eq!(s.n as f64, num("expected", "speed_n"));
+        let tol = num("tolerance", "speed_kmh_absolute");
+        assert!((s.mean_kmh - num("expected", "speed_mean_kmh")).abs() < tol);
+        assert!((s.sd_kmh - num("expected", "speed_sd_kmh")).abs() < tol);
+    }
 }
