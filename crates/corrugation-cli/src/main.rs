@@ -28,6 +28,12 @@ enum Command {
     Traction(cmd::traction::Args),
     /// Contact forces of one wheel–rail contact (linear Kalker, SHE, Polach, FASTSIM).
     Creep(cmd::creep::Args),
+    /// Field campaign: spectra, dominant wavelength, field growth rate (Eq. 1).
+    Field(cmd::field::Args),
+    /// Speed-log statistics, KDE and normal fit.
+    Speeds(cmd::speeds::Args),
+    /// Write the synthetic example data of the case-study site (seeded generator).
+    GenerateExamples(cmd::generate_examples::Args),
 }
 
 fn main() {
@@ -39,6 +45,9 @@ fn main() {
         Command::Compliance(a) => cmd::compliance::run(a),
         Command::Traction(a) => cmd::traction::run(a),
         Command::Creep(a) => cmd::creep::run(a),
+        Command::Field(a) => cmd::field::run(a),
+        Command::Speeds(a) => cmd::speeds::run(a),
+        Command::GenerateExamples(a) => cmd::generate_examples::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -10,6 +10,7 @@
 pub mod contact;
 pub mod control;
 pub mod error;
+pub mod field;
 pub mod growth;
 pub mod io;
 pub mod plot;
