@@ -149,6 +149,45 @@ impl Chart {
         }
     }
 
+    /// The legend corner that covers the fewest data points (in axis fractions,
+    /// log-scaled where the axis is), so the legend hides as little as possible.
+    fn emptiest_corner(&self) -> SeriesLabelPosition {
+        let (x0, x1) = self.bounds(self.x_log, |p| p.0);
+        let (y0, y1) = self.bounds(self.y_log, |p| p.1);
+        let frac = |v: f64, lo: f64, hi: f64, log: bool| {
+            if log {
+                (v.ln() - lo.ln()) / (hi.ln() - lo.ln())
+            } else {
+                (v - lo) / (hi - lo)
+            }
+        };
+        let pts: Vec<(f64, f64)> = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .map(|&(x, y)| (frac(x, x0, x1, self.x_log), frac(y, y0, y1, self.y_log)))
+            .filter(|(u, v)| u.is_finite() && v.is_finite())
+            .collect();
+        let count = |right: bool, top: bool| {
+            pts.iter()
+                .filter(|(u, v)| {
+                    (if right { *u > 0.55 } else { *u < 0.45 })
+                        && (if top { *v > 0.65 } else { *v < 0.35 })
+                })
+                .count()
+        };
+        [
+            (SeriesLabelPosition::UpperRight, count(true, true)),
+            (SeriesLabelPosition::UpperLeft, count(false, true)),
+            (SeriesLabelPosition::LowerRight, count(true, false)),
+            (SeriesLabelPosition::LowerLeft, count(false, false)),
+        ]
+        .into_iter()
+        .min_by_key(|(_, n)| *n)
+        .map(|(p, _)| p)
+        .unwrap_or(SeriesLabelPosition::UpperRight)
+    }
+
     fn draw_in<DB, X, Y>(
         &self,
         root: DrawingArea<DB, plotters::coord::Shift>,
@@ -196,14 +235,27 @@ impl Chart {
             }
             .map_err(|x| e(&x))?;
             if !s.label.is_empty() {
+                let points = s.style == Style::Points;
                 anno.label(s.label.clone()).legend(move |(lx, ly)| {
-                    PathElement::new(vec![(lx, ly), (lx + 20, ly)], color.stroke_width(2))
+                    // A marker for point series, a line segment otherwise.
+                    let marker =
+                        Circle::new((lx + 10, ly), if points { 4 } else { 0 }, color.filled());
+                    let line = PathElement::new(
+                        if points {
+                            vec![]
+                        } else {
+                            vec![(lx, ly), (lx + 20, ly)]
+                        },
+                        color.stroke_width(2),
+                    );
+                    EmptyElement::at((0, 0)) + marker + line
                 });
             }
         }
         if self.series.iter().any(|s| !s.label.is_empty()) {
             chart
                 .configure_series_labels()
+                .position(self.emptiest_corner())
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK)
                 .label_font(("sans-serif", 16))
