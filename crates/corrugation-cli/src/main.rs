@@ -26,6 +26,9 @@ enum Command {
     Compliance(cmd::compliance::Args),
     /// Traction side effect before the site (Eq. 4, 5).
     Traction(cmd::traction::Args),
+    /// 2D time-domain model: the profile evolved pass by pass (Eq. 6, 19, 20).
+    #[command(name = "simulate-2d")]
+    Simulate2d(cmd::simulate_2d::Args),
 }
 
 fn main() {
@@ -36,6 +39,7 @@ fn main() {
         Command::Control(a) => cmd::control::run(a),
         Command::Compliance(a) => cmd::compliance::run(a),
         Command::Traction(a) => cmd::traction::run(a),
+        Command::Simulate2d(a) => cmd::simulate_2d::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
