@@ -29,6 +29,12 @@ enum Command {
     /// 2D time-domain model: the profile evolved pass by pass (Eq. 6, 19, 20).
     #[command(name = "simulate-2d")]
     Simulate2d(cmd::simulate_2d::Args),
+    /// Field campaign: spectra, dominant wavelength, field growth rate (Eq. 1).
+    Field(cmd::field::Args),
+    /// Speed-log statistics, KDE and normal fit.
+    Speeds(cmd::speeds::Args),
+    /// Write the synthetic example data of the case-study site (seeded generator).
+    GenerateExamples(cmd::generate_examples::Args),
 }
 
 fn main() {
@@ -40,6 +46,9 @@ fn main() {
         Command::Compliance(a) => cmd::compliance::run(a),
         Command::Traction(a) => cmd::traction::run(a),
         Command::Simulate2d(a) => cmd::simulate_2d::run(a),
+        Command::Field(a) => cmd::field::run(a),
+        Command::Speeds(a) => cmd::speeds::run(a),
+        Command::GenerateExamples(a) => cmd::generate_examples::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -1,6 +1,9 @@
 pub mod case_study;
 pub mod compliance;
 pub mod control;
+pub mod field;
+pub mod generate_examples;
 pub mod growth;
 pub mod simulate_2d;
+pub mod speeds;
 pub mod traction;
