@@ -20,7 +20,8 @@ fn write_profile(path: &Path, n: usize, spacing: impl Fn(usize) -> f64) {
     let mut s = String::from("distance_m,height_um\n");
     let mut x = 0.0;
     for i in 0..n {
-        let h = (2.0 * std::f64::consts::PI * x / 0.1).sin() + 0.2 * ((i * 7919) % 13) as f64 / 13.0;
+        let h =
+            (2.0 * std::f64::consts::PI * x / 0.1).sin() + 0.2 * ((i * 7919) % 13) as f64 / 13.0;
         s.push_str(&format!("{x:.6},{h:.6}\n"));
         x += spacing(i);
     }
@@ -42,8 +43,18 @@ fn writes_profile_and_json() {
     write_profile(&p, 3000, |_| 0.001);
     let out = d.join("out");
     let o = run(&[
-        "simulate-2d", "--profile", p.to_str().unwrap(), "--passes", "2000", "--accel", "20",
-        "--seed", "3", "--out", out.to_str().unwrap(), "--json",
+        "simulate-2d",
+        "--profile",
+        p.to_str().unwrap(),
+        "--passes",
+        "2000",
+        "--accel",
+        "20",
+        "--seed",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
@@ -52,7 +63,12 @@ fn writes_profile_and_json() {
     let text = std::fs::read_to_string(out.join("profile_final.csv")).unwrap();
     assert!(text.starts_with("distance_m,height_um\n"));
     assert_eq!(text.lines().count(), 3001);
-    for f in ["fig7a_profiles.png", "fig7b_peak_growth.svg", "peak_history.csv", "summary.json"] {
+    for f in [
+        "fig7a_profiles.png",
+        "fig7b_peak_growth.svg",
+        "peak_history.csv",
+        "summary.json",
+    ] {
         assert!(out.join(f).exists(), "{f}");
     }
     assert!(!out.join("checkpoint.bin").exists());
@@ -72,12 +88,41 @@ fn bad_input_is_a_clear_error() {
     let out = d.join("out");
     let (g, o) = (good.to_str().unwrap(), out.to_str().unwrap());
     let cases: Vec<(Vec<&str>, &str)> = vec![
-        (vec!["--profile", uneven.to_str().unwrap(), "--passes", "10"], "non-uniform spacing"),
-        (vec!["--profile", g, "--passes", "10", "--speed-log", zero.to_str().unwrap()], "zero.csv:3"),
-        (vec!["--profile", g, "--passes", "10", "--speed-log", neg.to_str().unwrap()], "must be > 0"),
+        (
+            vec!["--profile", uneven.to_str().unwrap(), "--passes", "10"],
+            "non-uniform spacing",
+        ),
+        (
+            vec![
+                "--profile",
+                g,
+                "--passes",
+                "10",
+                "--speed-log",
+                zero.to_str().unwrap(),
+            ],
+            "zero.csv:3",
+        ),
+        (
+            vec![
+                "--profile",
+                g,
+                "--passes",
+                "10",
+                "--speed-log",
+                neg.to_str().unwrap(),
+            ],
+            "must be > 0",
+        ),
         (vec!["--profile", g, "--passes", "0"], "--passes"),
-        (vec!["--profile", g, "--passes", "10", "--accel", "0.5"], "--accel"),
-        (vec!["--profile", g, "--passes", "10", "--resume"], "checkpoint"),
+        (
+            vec!["--profile", g, "--passes", "10", "--accel", "0.5"],
+            "--accel",
+        ),
+        (
+            vec!["--profile", g, "--passes", "10", "--resume"],
+            "checkpoint",
+        ),
     ];
     for (args, needle) in cases {
         let mut all = vec!["simulate-2d", "--out", o, "--quiet"];
@@ -95,8 +140,18 @@ fn interrupted_run_resumes_to_the_same_bits() {
     write_profile(&p, 2000, |_| 0.001);
     let base = |out: &Path| -> Vec<String> {
         [
-            "simulate-2d", "--profile", p.to_str().unwrap(), "--passes", "3000", "--seed", "5",
-            "--snapshot-every", "250", "--quiet", "--out", out.to_str().unwrap(),
+            "simulate-2d",
+            "--profile",
+            p.to_str().unwrap(),
+            "--passes",
+            "3000",
+            "--seed",
+            "5",
+            "--snapshot-every",
+            "250",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
         ]
         .iter()
         .map(|s| s.to_string())
@@ -108,16 +163,32 @@ fn interrupted_run_resumes_to_the_same_bits() {
     // Interrupted exactly as by Ctrl-C (the same stop flag), at a pass between
     // snapshots and checkpoints.
     let part = d.join("part");
-    let r = bin().args(base(&part)).args(["--stop-after", "1234"]).output().unwrap();
-    assert!(!r.status.success() && stderr(&r).contains("--resume"), "{}", stderr(&r));
+    let r = bin()
+        .args(base(&part))
+        .args(["--stop-after", "1234"])
+        .output()
+        .unwrap();
+    assert!(
+        !r.status.success() && stderr(&r).contains("--resume"),
+        "{}",
+        stderr(&r)
+    );
     assert!(part.join("checkpoint.bin").exists());
     let r = bin().args(base(&part)).arg("--resume").output().unwrap();
     assert!(r.status.success(), "{}", stderr(&r));
     for f in ["profile_final.csv", "peak_history.csv"] {
-        assert_eq!(std::fs::read(full.join(f)).unwrap(), std::fs::read(part.join(f)).unwrap(), "{f}");
+        assert_eq!(
+            std::fs::read(full.join(f)).unwrap(),
+            std::fs::read(part.join(f)).unwrap(),
+            "{f}"
+        );
     }
     // A resume with other arguments is refused.
-    let r = bin().args(base(&part)).args(["--seed", "6", "--resume"]).output().unwrap();
+    let r = bin()
+        .args(base(&part))
+        .args(["--seed", "6", "--resume"])
+        .output()
+        .unwrap();
     assert!(!r.status.success());
 }
 
@@ -129,10 +200,22 @@ fn sigint_leaves_a_checkpoint() {
     write_profile(&p, 4000, |_| 0.001);
     let out = d.join("out");
     let args = [
-        "simulate-2d", "--profile", p.to_str().unwrap(), "--passes", "200000", "--quiet",
-        "--checkpoint-every-s", "0.05", "--out", out.to_str().unwrap(),
+        "simulate-2d",
+        "--profile",
+        p.to_str().unwrap(),
+        "--passes",
+        "200000",
+        "--quiet",
+        "--checkpoint-every-s",
+        "0.05",
+        "--out",
+        out.to_str().unwrap(),
     ];
-    let mut child = bin().args(args).stderr(std::process::Stdio::piped()).spawn().unwrap();
+    let child = bin()
+        .args(args)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
     let ck = out.join("checkpoint.bin");
     for _ in 0..400 {
         if ck.exists() {
@@ -140,7 +223,9 @@ fn sigint_leaves_a_checkpoint() {
         }
         std::thread::sleep(std::time::Duration::from_millis(10));
     }
-    let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+    let _ = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
     let o = child.wait_with_output().unwrap();
     assert!(!o.status.success(), "run ended before the signal");
     assert!(stderr(&o).contains("checkpoint written"), "{}", stderr(&o));

@@ -120,8 +120,8 @@ fn inputs(args: &Args) -> Result<Inputs> {
         .with_context(|| format!("cannot read profile {}", args.profile.display()))?;
     let speeds = match &args.speed_log {
         Some(p) => {
-            let kmh =
-                read_speed_log(p).with_context(|| format!("cannot read speed log {}", p.display()))?;
+            let kmh = read_speed_log(p)
+                .with_context(|| format!("cannot read speed log {}", p.display()))?;
             SpeedSource::log(kmh.into_iter().map(kmh_to_ms).collect())?
         }
         None => SpeedSource::Random {
@@ -138,7 +138,9 @@ fn inputs(args: &Args) -> Result<Inputs> {
     let simulated = (args.passes as f64 / args.accel).ceil().max(1.0) as u64;
     let method = match (args.contact, args.path) {
         (Contact::Hertz, Path2d::Periodic) => {
-            bail!("--contact hertz is nonlinear: it has no periodic spectral path (use --path time)")
+            bail!(
+                "--contact hertz is nonlinear: it has no periodic spectral path (use --path time)"
+            )
         }
         (Contact::Hertz, Path2d::Time) => Method::Hertz(HertzContact {
             static_load_n: args.static_load_kn * 1e3,
@@ -173,10 +175,21 @@ pub fn run(args: Args) -> Result<()> {
     let mut sim = if args.resume {
         let bytes = std::fs::read(&checkpoint)
             .with_context(|| format!("--resume: cannot read {}", checkpoint.display()))?;
-        Simulation::resume(&inp.model, &inp.profile, inp.speeds.clone(), inp.config.clone(), &bytes)
-            .with_context(|| format!("--resume from {}", checkpoint.display()))?
+        Simulation::resume(
+            &inp.model,
+            &inp.profile,
+            inp.speeds.clone(),
+            inp.config.clone(),
+            &bytes,
+        )
+        .with_context(|| format!("--resume from {}", checkpoint.display()))?
     } else {
-        Simulation::new(&inp.model, &inp.profile, inp.speeds.clone(), inp.config.clone())?
+        Simulation::new(
+            &inp.model,
+            &inp.profile,
+            inp.speeds.clone(),
+            inp.config.clone(),
+        )?
     };
     if sim.done() == 0 {
         write_snapshot(&snap_dir, &sim)?;
@@ -187,7 +200,11 @@ pub fn run(args: Args) -> Result<()> {
         // A second handler cannot be installed in one process; ignore that case.
         let _ = ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst));
     }
-    let bar = progress(inp.config.passes, args.output.quiet || args.output.json, "simulate-2d");
+    let bar = progress(
+        inp.config.passes,
+        args.output.quiet || args.output.json,
+        "simulate-2d",
+    );
     bar.set_position(sim.done());
     let every = Duration::from_secs_f64(args.checkpoint_every_s.max(0.0));
     let mut last_checkpoint = Instant::now();
@@ -230,13 +247,15 @@ pub fn run(args: Args) -> Result<()> {
     }
     finish(&args, &inp, &sim)?;
     if checkpoint.exists() {
-        std::fs::remove_file(&checkpoint).with_context(|| format!("cannot remove {}", checkpoint.display()))?;
+        std::fs::remove_file(&checkpoint)
+            .with_context(|| format!("cannot remove {}", checkpoint.display()))?;
     }
     Ok(())
 }
 
 fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
-    corrugation::io::atomic_write(path, bytes).with_context(|| format!("cannot write {}", path.display()))
+    corrugation::io::atomic_write(path, bytes)
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 fn snapshot_path(dir: &Path, wheelset_passes: f64) -> PathBuf {
@@ -253,20 +272,28 @@ fn finish(args: &Args, inp: &Inputs, sim: &Simulation) -> Result<()> {
     let out = sim.outcome()?;
     write_text(&args.out.join("profile_final.csv"), &sim.profile().to_csv())?;
     let mut hist = String::from("wheelset_passes,peak_wavelength_m,peak_um,dominant_um\n");
-    let j = sim
-        .history()
-        .last()
-        .and_then(|s| s.spectrum.wavelengths_m.iter().position(|&l| l == out.dominant_wavelength_m));
+    let j = sim.history().last().and_then(|s| {
+        s.spectrum
+            .wavelengths_m
+            .iter()
+            .position(|&l| l == out.dominant_wavelength_m)
+    });
     for s in sim.history() {
         let (l, a) = s.peak();
         let dom = j.map(|j| s.spectrum.amplitudes_m[j]).unwrap_or(f64::NAN);
-        hist.push_str(&format!("{},{l:.6e},{:.6e},{:.6e}\n", s.wheelset_passes, a * 1e6, dom * 1e6));
+        hist.push_str(&format!(
+            "{},{l:.6e},{:.6e},{:.6e}\n",
+            s.wheelset_passes,
+            a * 1e6,
+            dom * 1e6
+        ));
     }
     write_text(&args.out.join("peak_history.csv"), &hist)?;
     let analytic = match &inp.speeds {
-        SpeedSource::Random { distribution, .. } => {
-            Some(inp.model.growth_rate(distribution, WavelengthRange::default())?)
-        }
+        SpeedSource::Random { distribution, .. } => Some(
+            inp.model
+                .growth_rate(distribution, WavelengthRange::default())?,
+        ),
         SpeedSource::Log(_) => None,
     };
     let err = accel_error(
@@ -276,7 +303,8 @@ fn finish(args: &Args, inp: &Inputs, sim: &Simulation) -> Result<()> {
         inp.config.accel,
         out.wheelset_passes,
     );
-    profiles_chart(&args.out.join("snapshots"), sim, &inp.profile)?.write(&args.out.join("fig7a_profiles"))?;
+    profiles_chart(&args.out.join("snapshots"), sim, &inp.profile)?
+        .write(&args.out.join("fig7a_profiles"))?;
     peak_chart(sim, out.dominant_wavelength_m).write(&args.out.join("fig7b_peak_growth"))?;
     let summary = json!({
         "passes": out.wheelset_passes,
@@ -300,7 +328,10 @@ fn finish(args: &Args, inp: &Inputs, sim: &Simulation) -> Result<()> {
         "speeds": inp.speeds.describe(),
         "profile_final": args.out.join("profile_final.csv"),
     });
-    write_text(&args.out.join("summary.json"), &serde_json::to_string_pretty(&summary)?)?;
+    write_text(
+        &args.out.join("summary.json"),
+        &serde_json::to_string_pretty(&summary)?,
+    )?;
     if args.output.json {
         return print_json(&summary);
     }
@@ -309,9 +340,18 @@ fn finish(args: &Args, inp: &Inputs, sim: &Simulation) -> Result<()> {
         &[
             vec!["wheelset passes".into(), sci(out.wheelset_passes)],
             vec!["simulated passes".into(), out.simulated_passes.to_string()],
-            vec!["peak growth rate (fit, per pass)".into(), sci(out.peak_growth_rate)],
-            vec!["analytic Gr (per pass)".into(), analytic.map(|a| sci(a.growth_rate)).unwrap_or("-".into())],
-            vec!["dominant wavelength (mm)".into(), sci(out.dominant_wavelength_m * 1e3)],
+            vec![
+                "peak growth rate (fit, per pass)".into(),
+                sci(out.peak_growth_rate),
+            ],
+            vec![
+                "analytic Gr (per pass)".into(),
+                analytic.map(|a| sci(a.growth_rate)).unwrap_or("-".into()),
+            ],
+            vec![
+                "dominant wavelength (mm)".into(),
+                sci(out.dominant_wavelength_m * 1e3),
+            ],
             vec!["initial peak (µm)".into(), sci(out.initial_peak_m * 1e6)],
             vec!["final peak (µm)".into(), sci(out.final_peak_m * 1e6)],
             vec!["accel bias (relative)".into(), sci(err.relative_bias)],
@@ -332,7 +372,9 @@ fn profiles_chart(dir: &Path, sim: &Simulation, initial: &Profile) -> Result<Cha
     let pick: Vec<PathBuf> = if files.len() <= 5 {
         files
     } else {
-        (0..5).map(|i| files[i * (files.len() - 1) / 4].clone()).collect()
+        (0..5)
+            .map(|i| files[i * (files.len() - 1) / 4].clone())
+            .collect()
     };
     let x0 = sim.analysis_start_m();
     let mut series = Vec::new();
@@ -340,7 +382,12 @@ fn profiles_chart(dir: &Path, sim: &Simulation, initial: &Profile) -> Result<Cha
         let p = read_profile(f)?;
         let label = f
             .file_stem()
-            .map(|s| s.to_string_lossy().trim_start_matches("profile_").trim_start_matches('0').to_string())
+            .map(|s| {
+                s.to_string_lossy()
+                    .trim_start_matches("profile_")
+                    .trim_start_matches('0')
+                    .to_string()
+            })
             .unwrap_or_default();
         let label = if label.is_empty() { "0".into() } else { label };
         let pts = excerpt(&p, x0, 1.0, i as f64 * 0.0);
@@ -378,10 +425,16 @@ fn peak_chart(sim: &Simulation, dominant: f64) -> Chart {
         .iter()
         .filter_map(|s| j.map(|j| (s.wheelset_passes, s.spectrum.amplitudes_m[j] * 1e6)))
         .collect();
-    let peak: Vec<(f64, f64)> = hist.iter().map(|s| (s.wheelset_passes, s.peak().1 * 1e6)).collect();
+    let peak: Vec<(f64, f64)> = hist
+        .iter()
+        .map(|s| (s.wheelset_passes, s.peak().1 * 1e6))
+        .collect();
     let mut series = vec![
         Series::points("largest FFT peak (30–300 mm)", peak),
-        Series::line(format!("component at {:.1} mm", dominant * 1e3), dom.clone()),
+        Series::line(
+            format!("component at {:.1} mm", dominant * 1e3),
+            dom.clone(),
+        ),
     ];
     if let (Some(first), Some(g)) = (dom.first(), sim.outcome().ok().map(|o| o.peak_growth_rate)) {
         let fit: Vec<(f64, f64)> = dom

@@ -1,0 +1,327 @@
+//! Case-study rows and figures of the 2D time-domain model (Sections 4.1, 5, Fig. 7,
+//! 13, 14): 9 months of traffic on the example site's 0-month profile at the
+//! measured and at twice the measured speed spread.
+
+use super::{Context, Row};
+use anyhow::{Context as _, Result};
+use corrugation::control::spread_scaled;
+use corrugation::field::{examples, filter::detrend};
+use corrugation::growth::{GrowthModel, WavelengthRange};
+use corrugation::io::Profile;
+use corrugation::plot::{Chart, Series};
+use corrugation::reference::paper_value;
+use corrugation::sim2d::accel::accel_error;
+use corrugation::sim2d::peak::BandSpectrum;
+use corrugation::sim2d::{Method, Outcome, RunConfig, Simulation, SpeedSource};
+use corrugation::speed::SpeedDistribution;
+
+/// Accelerated-wear factor of the case-study runs: its bias at the dominant
+/// wavelength is ~2e-5 relative (reported as a row), and it keeps the section at a
+/// few seconds. The unaccelerated run is the `nine_months_time_domain` benchmark.
+const ACCEL: f64 = 10.0;
+/// Months of traffic (Section 5: "after 9 months").
+const MONTHS: f64 = 9.0;
+/// Seed of the pass speeds.
+const SEED: u64 = 2024;
+
+/// One simulated scenario.
+struct Scenario {
+    outcome: Outcome,
+    analytic: f64,
+    /// (wheelset passes, profile) at 90,000-pass intervals and at the end (Fig. 7a).
+    profiles: Vec<(f64, Profile)>,
+    /// (wheelset passes, dominant amplitude µm).
+    history: Vec<(f64, f64)>,
+    accel_bias: f64,
+    sampling_sd: f64,
+}
+
+/// The example site's 0-month profile, detrended: the trolley's offset and slope are
+/// not rail geometry, and an offset would start every pass with a step transient.
+fn initial_profile() -> Result<(Profile, String)> {
+    let m = examples::measurements().context("example profiles")?;
+    let first = m
+        .iter()
+        .min_by_key(|m| m.wheelset_passes)
+        .context("the example campaign has no measurement")?;
+    let p = &first.profile;
+    Ok((
+        Profile::new(p.start_m, p.spacing_m, detrend(&p.heights_m))?,
+        first.name.clone(),
+    ))
+}
+
+fn simulate(
+    model: &GrowthModel,
+    profile: &Profile,
+    dist: &SpeedDistribution,
+    passes: f64,
+) -> Result<Scenario> {
+    let simulated = (passes / ACCEL).ceil() as u64;
+    let speeds = SpeedSource::Random {
+        distribution: dist.clone(),
+        seed: SEED,
+    };
+    let config = RunConfig {
+        passes: simulated,
+        accel: ACCEL,
+        snapshot_every: 500,
+        method: Method::TimeDomain,
+        band_m: (0.03, 0.3),
+    };
+    let interval = (90_000.0 / ACCEL) as u64;
+    let mut sim = Simulation::new(model, profile, speeds.clone(), config)?;
+    let mut profiles = vec![(0.0, profile.clone())];
+    sim.run(&|| false, &mut |s, _| {
+        if s.done() % interval == 0 || s.finished() {
+            profiles.push((s.done() as f64 * ACCEL, s.profile()));
+        }
+    });
+    let outcome = sim.outcome()?;
+    let j = sim
+        .history()
+        .last()
+        .and_then(|s| {
+            s.spectrum
+                .wavelengths_m
+                .iter()
+                .position(|&l| l == outcome.dominant_wavelength_m)
+        })
+        .context("no dominant component")?;
+    let history = sim
+        .history()
+        .iter()
+        .map(|s| (s.wheelset_passes, s.spectrum.amplitudes_m[j] * 1e6))
+        .collect();
+    let err = accel_error(
+        model,
+        &speeds,
+        outcome.dominant_wavelength_m,
+        ACCEL,
+        outcome.wheelset_passes,
+    );
+    Ok(Scenario {
+        analytic: model
+            .growth_rate(dist, WavelengthRange::default())?
+            .growth_rate,
+        outcome,
+        profiles,
+        history,
+        accel_bias: err.relative_bias,
+        sampling_sd: err.relative_sampling_sd,
+    })
+}
+
+/// Long-term growth (Fig. 14 bottom) with the periodic fast path: 3 years at A = 100.
+fn long_term(
+    model: &GrowthModel,
+    profile: &Profile,
+    dist: &SpeedDistribution,
+    passes_per_year: f64,
+) -> Result<Vec<(f64, f64)>> {
+    let accel = 100.0;
+    let speeds = SpeedSource::Random {
+        distribution: dist.clone(),
+        seed: SEED,
+    };
+    let config = RunConfig {
+        passes: (3.0 * passes_per_year / accel).ceil() as u64,
+        accel,
+        snapshot_every: 200,
+        method: Method::Periodic,
+        band_m: (0.03, 0.3),
+    };
+    let mut sim = Simulation::new(model, profile, speeds, config)?;
+    sim.run(&|| false, &mut |_, _| {});
+    Ok(sim
+        .history()
+        .iter()
+        .map(|s| (s.wheelset_passes / passes_per_year, s.peak().1 * 1e6))
+        .collect())
+}
+
+pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
+    let model = ctx.site.model()?;
+    let existing = ctx.site.speed()?;
+    let doubled = spread_scaled(existing, 2.0)?;
+    let per_year = ctx.site.passes_per_year()?;
+    let passes = (per_year * MONTHS / 12.0).round();
+    let (profile, source) = initial_profile()?;
+    let ((a, b), (la, lb)) = rayon::join(
+        || {
+            rayon::join(
+                || simulate(model, &profile, existing, passes),
+                || simulate(model, &profile, &doubled, passes),
+            )
+        },
+        || {
+            rayon::join(
+                || long_term(model, &profile, existing, per_year),
+                || long_term(model, &profile, &doubled, per_year),
+            )
+        },
+    );
+    let (a, b, la, lb) = (a?, b?, la?, lb?);
+    if let Some(dir) = &ctx.figures {
+        fig7a(&a).write(&dir.join("fig7a_2d_profiles"))?;
+        fig7b(&a)?.write(&dir.join("fig7b_2d_peak_growth"))?;
+        fig13(&a, &b).write(&dir.join("fig13_2d_existing_vs_controlled"))?;
+        fig14(&la, &lb).write(&dir.join("fig14_2d_long_term"))?;
+    }
+    let reduction = 1.0 - b.outcome.final_peak_m / a.outcome.final_peak_m;
+    let note_run = format!(
+        "time domain, {source} detrended, {passes} wheelset passes (9 months) at A = {ACCEL}, seed {SEED}; exponential fit of the dominant ({:.1} mm) FFT component",
+        a.outcome.dominant_wavelength_m * 1e3
+    );
+    Ok(vec![
+        Row::new(
+            "2D simulated Gr at measured sd",
+            a.outcome.peak_growth_rate,
+            paper_value("field.growth_rate_fft"),
+            "per wheelset pass",
+            &format!("{note_run}; paper: the 2D model reproduces the field growth (Fig. 7b)"),
+        ),
+        Row::new(
+            "2D simulated / analytic Gr at measured sd",
+            a.outcome.peak_growth_rate / a.analytic,
+            Some(1.0),
+            "-",
+            &format!(
+                "analytic Gr = {:.4e} (Eq. 23); expected spread: speed sampling sd {:.2} %, accelerated-wear bias {:+.4} %; target within 2 %",
+                a.analytic,
+                100.0 * a.sampling_sd,
+                100.0 * a.accel_bias
+            ),
+        ),
+        Row::new(
+            "2D simulated Gr at 2 x sd",
+            b.outcome.peak_growth_rate,
+            paper_value("results.growth_rate_2x_sd_analytic"),
+            "per wheelset pass",
+            "as above with sd 9.2 km/h; paper column: the paper's analytic 2 x sd value (Section 5)",
+        ),
+        Row::new(
+            "2D simulated / analytic Gr at 2 x sd",
+            b.outcome.peak_growth_rate / b.analytic,
+            Some(1.0),
+            "-",
+            &format!(
+                "analytic Gr = {:.4e}; speed sampling sd {:.2} %, accelerated-wear bias {:+.4} %",
+                b.analytic,
+                100.0 * b.sampling_sd,
+                100.0 * b.accel_bias
+            ),
+        ),
+        Row::new(
+            "final corrugation height after 9 months, measured sd (2D)",
+            a.outcome.final_peak_m * 1e6,
+            None,
+            "um",
+            &format!("largest FFT peak 30-300 mm; initial {:.2} um", a.outcome.initial_peak_m * 1e6),
+        ),
+        Row::new(
+            "reduction of final corrugation height after 9 months, 2 x sd (2D)",
+            reduction,
+            paper_value("results.final_height_reduction_9_months"),
+            "fraction",
+            &format!(
+                "1 - peak(2 sd)/peak(sd) after 9 months; from the same initial profile and speeds seed; exp(-n dGr) = {:.3} expected from the analytic rates",
+                1.0 - (-(passes) * (a.analytic.ln_1p() - b.analytic.ln_1p())).exp()
+            ),
+        ),
+    ])
+}
+
+fn excerpt(p: &Profile, from: f64, length: f64) -> Vec<(f64, f64)> {
+    p.heights_m
+        .iter()
+        .enumerate()
+        .map(|(i, h)| (p.distance_m(i), h * 1e6))
+        .filter(|(x, _)| *x >= from && *x <= from + length)
+        .collect()
+}
+
+fn fig7a(a: &Scenario) -> Chart {
+    let from = a.profiles[0].1.start_m + 12.0;
+    Chart {
+        title: "2D model: profile at 90,000-pass intervals, measured sd (Fig. 7a)".into(),
+        x_label: "distance (m)".into(),
+        y_label: "height (µm)".into(),
+        series: a
+            .profiles
+            .iter()
+            .map(|(n, p)| Series::line(format!("{n:.0} passes"), excerpt(p, from, 0.5)))
+            .collect(),
+        x_log: false,
+        y_log: false,
+    }
+}
+
+fn fig7b(a: &Scenario) -> Result<Chart> {
+    // The example campaign's measured (synthetic) FFT peaks for comparison, with the
+    // same analysis (detrended, Hann, 30-300 mm).
+    let field: Vec<(f64, f64)> = examples::measurements()?
+        .iter()
+        .map(|m| {
+            let s = BandSpectrum::of(
+                &detrend(&m.profile.heights_m),
+                m.profile.spacing_m,
+                0.03,
+                0.3,
+            );
+            let peak = s.peak_index().map(|i| s.amplitudes_m[i]).unwrap_or(0.0);
+            (m.wheelset_passes as f64, peak * 1e6)
+        })
+        .collect();
+    let g = a.outcome.peak_growth_rate;
+    let first = a.history[0];
+    Ok(Chart {
+        title: "2D model: growth of the FFT corrugation peak (Fig. 7b)".into(),
+        x_label: "wheelset passes".into(),
+        y_label: "FFT peak amplitude (µm)".into(),
+        series: vec![
+            Series::line("2D simulation, measured sd", a.history.clone()),
+            Series::dashed(
+                format!("exponential fit, Gr = {g:.3e}"),
+                a.history
+                    .iter()
+                    .map(|(n, _)| (*n, first.1 * (n * g.ln_1p()).exp()))
+                    .collect(),
+            ),
+            Series::points("example field measurements", field),
+        ],
+        x_log: false,
+        y_log: true,
+    })
+}
+
+fn fig13(a: &Scenario, b: &Scenario) -> Chart {
+    let pa = &a.profiles.last().expect("final profile").1;
+    let pb = &b.profiles.last().expect("final profile").1;
+    let from = pa.start_m + 12.0;
+    Chart {
+        title: "2D model after 9 months: existing vs controlled speeds (Fig. 13)".into(),
+        x_label: "distance (m)".into(),
+        y_label: "height (µm)".into(),
+        series: vec![
+            Series::line("existing, sd 4.6 km/h", excerpt(pa, from, 0.5)),
+            Series::dashed("controlled, sd 9.2 km/h", excerpt(pb, from, 0.5)),
+        ],
+        x_log: false,
+        y_log: false,
+    }
+}
+
+fn fig14(la: &[(f64, f64)], lb: &[(f64, f64)]) -> Chart {
+    Chart {
+        title: "2D model: long-term corrugation growth (Fig. 14, bottom)".into(),
+        x_label: "time after grinding (years)".into(),
+        y_label: "FFT peak amplitude (µm)".into(),
+        series: vec![
+            Series::line("measured sd 4.6 km/h", la.to_vec()),
+            Series::dashed("2 x sd 9.2 km/h", lb.to_vec()),
+        ],
+        x_log: false,
+        y_log: true,
+    }
+}
