@@ -71,17 +71,34 @@ impl PeriodicSpectrum {
         2.0 * PI * j as f64 / (self.samples as f64 * self.spacing_m)
     }
 
-    /// One simulated pass at `speed` (m/s) standing for `accel` wheelset passes.
+    /// One simulated pass at `speed` (m/s) standing for `accel` wheelset passes:
+    /// each bin is multiplied by 1 + A·w, w = H − 1 = Kb (1 − Σᵢ Kcᵢ/Dᵢ),
+    /// Dᵢ = 1 − S² + 2jζᵢS, S = Ω/ωᵢ (the same expression as
+    /// [`GrowthModel::transfer`], in real arithmetic: 1/D = (a − jb)/(a² + b²)).
     pub fn pass(&mut self, model: &GrowthModel, speed: f64, accel: f64) {
-        let k1 = self.wavenumber(1);
+        let k1 = self.wavenumber(1) * speed;
+        let kb = model.kb;
+        let modes: Vec<(f64, f64, f64)> = model
+            .modes
+            .iter()
+            .map(|m| (m.kc, 1.0 / m.omega, 2.0 * m.zeta))
+            .collect();
         self.bins
             .par_chunks_mut(CHUNK)
             .enumerate()
             .for_each(|(c, chunk)| {
                 for (i, b) in chunk.iter_mut().enumerate() {
-                    let j = c * CHUNK + i;
-                    let w = model.transfer(k1 * j as f64 * speed) - 1.0;
-                    *b *= 1.0 + accel * w;
+                    let om = k1 * (c * CHUNK + i) as f64;
+                    let (mut re, mut im) = (0.0, 0.0);
+                    for &(kc, inv_omega, two_zeta) in &modes {
+                        let s = om * inv_omega;
+                        let (a, d) = (1.0 - s * s, two_zeta * s);
+                        let scale = kc / (a * a + d * d);
+                        re += a * scale;
+                        im -= d * scale;
+                    }
+                    let factor = Complex64::new(1.0 + accel * kb * (1.0 - re), -accel * kb * im);
+                    *b *= factor;
                 }
             });
     }
@@ -108,7 +125,12 @@ mod tests {
             assert!((a - b).abs() < 1e-20);
         }
         let v = 15.0;
+        let before = s.bins[j];
         s.pass(&model, v, 1.0);
+        // The bin is multiplied by H itself (phase included), to rounding.
+        let ratio = s.bins[j] / before;
+        let h_exact = model.transfer(2.0 * PI * v / 0.1);
+        assert!((ratio - h_exact).norm() < 1e-14, "{ratio} vs {h_exact}");
         let h = model.transfer(2.0 * PI * v / 0.1);
         let after = s.heights();
         // z_{n+1} = Re(H) z + Im(H)·(quadrature component): a sinusoid scaled by |H|.

@@ -61,9 +61,17 @@ impl StateStep {
     /// Φ, Γa, Γb for modal sensitivity `kc`, natural frequency `omega` (rad/s),
     /// damping ratio `zeta`, time step `h` (s) = Δx/V.
     pub fn new(kc: f64, omega: f64, zeta: f64, h: f64, hold: Hold) -> Self {
-        let theta = omega * h;
-        // A = [[0, 1], [−1, −2ζ]], B = [0, −Kc] (input z), augmented with the input
-        // and its slope per step as states.
+        if zeta < 1.0 && hold == Hold::FirstOrder {
+            Self::closed_form(kc, omega * h, zeta)
+        } else {
+            Self::by_matrix_exponential(kc, omega * h, zeta, hold)
+        }
+    }
+
+    /// The general route: exponential of the augmented matrix
+    /// [[Aθ, Bθ, 0], [0, 0, 1], [0, 0, 0]] (input and its slope per step as states).
+    pub fn by_matrix_exponential(kc: f64, theta: f64, zeta: f64, hold: Hold) -> Self {
+        // A = [[0, 1], [−1, −2ζ]], B = [0, −Kc] (input z).
         let mut m = Matrix4::<f64>::zeros();
         m[(0, 1)] = theta;
         m[(1, 0)] = -theta;
@@ -80,6 +88,37 @@ impl StateStep {
             ),
             Hold::ZeroOrder => ([e[(0, 2)], e[(1, 2)]], [0.0, 0.0]),
         };
+        StateStep { phi, ga, gb }
+    }
+
+    /// Closed form for an underdamped mode (ζ < 1), first-order hold — the same
+    /// quantities as [`StateStep::by_matrix_exponential`] without its cost
+    /// (tens of µs a pass): with β = √(1 − ζ²), E = e^{−ζθ},
+    /// Φ = E [[c + ζs/β, s/β], [−s/β, c − ζs/β]] (c = cos βθ, s = sin βθ),
+    /// ∫₀^θ e^{Aτ}dτ = A⁻¹(Φ − I), ∫₀^θ e^{Aσ}(θ − σ)dσ = A⁻¹[A⁻¹(Φ − I) − θI],
+    /// A⁻¹ = [[−2ζ, −1], [1, 0]]. The cancellation in A⁻¹(Φ − I) − θI costs
+    /// ~ε/θ² relative (3e-14 at θ = 0.06), far below anything the model resolves.
+    fn closed_form(kc: f64, theta: f64, zeta: f64) -> Self {
+        let beta = (1.0 - zeta * zeta).sqrt();
+        let e = (-zeta * theta).exp();
+        let (s, c) = (beta * theta).sin_cos();
+        let phi = [
+            [e * (c + zeta / beta * s), e * s / beta],
+            [-e * s / beta, e * (c - zeta / beta * s)],
+        ];
+        let inv_a = |v: [f64; 2]| [-2.0 * zeta * v[0] - v[1], v[0]];
+        // (Φ − I) B with B = [0, −Kc]: −Kc times the second column of Φ − I;
+        // Φ₂₂ − 1 formed without cancelling against 1.
+        let half = (0.5 * beta * theta).sin();
+        let phi22_m1 =
+            (-zeta * theta).exp_m1() * (c - zeta / beta * s) - 2.0 * half * half - zeta / beta * s;
+        let pb = [-kc * phi[0][1], -kc * phi22_m1];
+        let m0 = inv_a(pb); // ∫ e^{Aτ}dτ B
+        let theta_b = [0.0, -kc * theta];
+        let inner = [m0[0] - theta_b[0], m0[1] - theta_b[1]];
+        let m1 = inv_a(inner); // ∫ e^{Aσ}(θ − σ)dσ B
+        let gb = [m1[0] / theta, m1[1] / theta];
+        let ga = [m0[0] - gb[0], m0[1] - gb[1]];
         StateStep { phi, ga, gb }
     }
 }
@@ -208,6 +247,45 @@ mod tests {
             let uh = (-ZETA * OMEGA * t).exp() * (a * (wd * t).cos() + b * (wd * t).sin());
             let exact = up + uh;
             assert!((uk - exact).abs() < 1e-12, "k={k}: {uk} vs {exact}");
+        }
+    }
+
+    #[test]
+    fn closed_form_equals_matrix_exponential() {
+        for theta in [1e-3, 0.02, 0.057, 0.3, 2.0] {
+            for zeta in [0.001, 0.014, 0.3, 0.9] {
+                let a = StateStep::closed_form(KC, theta, zeta);
+                let b = StateStep::by_matrix_exponential(KC, theta, zeta, Hold::FirstOrder);
+                let (fa, fb) = (
+                    [
+                        a.phi[0][0],
+                        a.phi[0][1],
+                        a.phi[1][0],
+                        a.phi[1][1],
+                        a.ga[0],
+                        a.ga[1],
+                        a.gb[0],
+                        a.gb[1],
+                    ],
+                    [
+                        b.phi[0][0],
+                        b.phi[0][1],
+                        b.phi[1][0],
+                        b.phi[1][1],
+                        b.ga[0],
+                        b.ga[1],
+                        b.gb[0],
+                        b.gb[1],
+                    ],
+                );
+                for (x, y) in fa.iter().zip(&fb) {
+                    // The closed form cancels O(Kcθ) terms down to O(Kcθ²) in
+                    // A⁻¹(Φ − I) − θI: relative error ~ε/θ² (2e-10 at θ = 1e-3,
+                    // 7e-14 at the case study's θ = 0.057), plus ~ε of the O(1) norm.
+                    let tol = (f64::EPSILON / (theta * theta)) * y.abs() + 1e-14;
+                    assert!((x - y).abs() <= tol, "θ={theta} ζ={zeta}: {x} vs {y}");
+                }
+            }
         }
     }
 
