@@ -72,6 +72,25 @@ fn writes_profile_and_json() {
         assert!(out.join(f).exists(), "{f}");
     }
     assert!(!out.join("checkpoint.bin").exists());
+    // The Hertz option and the periodic path run through the same command.
+    for extra in [["--contact", "hertz"], ["--path", "periodic"]] {
+        let o = run(&[
+            "simulate-2d",
+            "--profile",
+            p.to_str().unwrap(),
+            "--passes",
+            "200",
+            "--accel",
+            "20",
+            "--detrend",
+            "--out",
+            out.to_str().unwrap(),
+            "--json",
+            extra[0],
+            extra[1],
+        ]);
+        assert!(o.status.success(), "{extra:?}: {}", stderr(&o));
+    }
 }
 
 #[test]

@@ -89,6 +89,10 @@ pub struct Args {
     pub band_min_mm: f64,
     #[arg(long, default_value_t = 300.0)]
     pub band_max_mm: f64,
+    /// Remove the least-squares line (a trolley's offset and tilt) from the profile
+    /// before simulating.
+    #[arg(long)]
+    pub detrend: bool,
     /// Continue from DIR/checkpoint.bin (same arguments as the interrupted run).
     #[arg(long)]
     pub resume: bool,
@@ -116,8 +120,11 @@ pub struct Inputs {
 fn inputs(args: &Args) -> Result<Inputs> {
     let site = args.site.load()?;
     let model = site.model()?.clone();
-    let profile = read_profile(&args.profile)
+    let mut profile = read_profile(&args.profile)
         .with_context(|| format!("cannot read profile {}", args.profile.display()))?;
+    if args.detrend {
+        profile.heights_m = corrugation::field::filter::detrend(&profile.heights_m);
+    }
     let speeds = match &args.speed_log {
         Some(p) => {
             let kmh = read_speed_log(p)

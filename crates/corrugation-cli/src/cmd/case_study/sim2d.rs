@@ -28,6 +28,8 @@ const SEED: u64 = 2024;
 struct Scenario {
     outcome: Outcome,
     analytic: f64,
+    /// Analytic G at the simulated dominant wavelength (Eq. 23 at that λ).
+    analytic_at_dominant: f64,
     /// (wheelset passes, profile) at 90,000-pass intervals and at the end (Fig. 7a).
     profiles: Vec<(f64, Profile)>,
     /// (wheelset passes, dominant amplitude µm).
@@ -213,6 +215,18 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
             ),
         ),
         Row::new(
+            "2D simulated / analytic G at the simulated dominant wavelength, 2 x sd",
+            b.outcome.peak_growth_rate / b.analytic_at_dominant,
+            Some(1.0),
+            "-",
+            &format!(
+                "at 2 x sd the analytic maximum moves to shorter wavelengths (Gr above), but the profile's {:.1} mm component, 6 um at grinding, stays dominant and grows at G({:.1} mm) = {:.4e}; this is the like-for-like comparison",
+                b.outcome.dominant_wavelength_m * 1e3,
+                b.outcome.dominant_wavelength_m * 1e3,
+                b.analytic_at_dominant
+            ),
+        ),
+        Row::new(
             "final corrugation height after 9 months, measured sd (2D)",
             a.outcome.final_peak_m * 1e6,
             None,
@@ -225,7 +239,8 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
             paper_value("results.final_height_reduction_9_months"),
             "fraction",
             &format!(
-                "1 - peak(2 sd)/peak(sd) after 9 months; from the same initial profile and speeds seed; exp(-n dGr) = {:.3} expected from the analytic rates",
+                "1 - peak(2 sd)/peak(sd) after 9 months, same initial profile and seed; expected 1 - exp(-n dG) = {:.3} from the analytic G at the dominant wavelength ({:.3} from the two Gr maxima); the paper's 54 % implies a smaller dG over 9 months",
+                1.0 - (-(passes) * (a.analytic_at_dominant.ln_1p() - b.analytic_at_dominant.ln_1p())).exp(),
                 1.0 - (-(passes) * (a.analytic.ln_1p() - b.analytic.ln_1p())).exp()
             ),
         ),
