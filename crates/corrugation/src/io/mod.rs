@@ -84,6 +84,13 @@ pub fn column_index<R: std::io::Read>(
     let headers = rdr
         .headers()
         .map_err(|e| Error::data(path, 1, format!("cannot read header: {e}")))?;
+    if headers.is_empty() {
+        return Err(Error::data(
+            path,
+            1,
+            format!("empty file: no header row, missing column `{column}`"),
+        ));
+    }
     headers.iter().position(|h| h == column).ok_or_else(|| {
         Error::data(
             path,

@@ -55,7 +55,7 @@ impl PeriodicSpectrum {
         // The imaginary parts of the DC and (even N) Nyquist bins must be zero for the
         // inverse; they are, up to rounding of the multiplications by H.
         bins[0].im = 0.0;
-        if n % 2 == 0 {
+        if n.is_multiple_of(2) {
             bins[n / 2].im = 0.0;
         }
         let mut out = ifft.make_output_vec();

@@ -104,7 +104,7 @@ impl HertzContact {
         let mut x = vec![[0.0f64; 2]; steps.len()];
         let mut e_prev = input(0.0, z[0]);
         let mut sum_u = 0.0;
-        for k in 0..z.len() {
+        for (k, zk) in z.iter_mut().enumerate() {
             if k > 0 {
                 // Free part of the step (without the Γb e_{k+1} term).
                 let free: Vec<[f64; 2]> = steps
@@ -119,9 +119,9 @@ impl HertzContact {
                     .collect();
                 let gb_sum: f64 = steps.iter().map(|s| s.gb[0]).sum();
                 let free_sum: f64 = free.iter().map(|f| f[0]).sum();
-                let mut e = input(sum_u, z[k]);
+                let mut e = input(sum_u, *zk);
                 for _ in 0..3 {
-                    e = input(free_sum + gb_sum * e, z[k]);
+                    e = input(free_sum + gb_sum * e, *zk);
                 }
                 for ((xi, f), s) in x.iter_mut().zip(&free).zip(&steps) {
                     *xi = [f[0] + s.gb[0] * e, f[1] + s.gb[1] * e];
@@ -129,8 +129,8 @@ impl HertzContact {
                 sum_u = x.iter().map(|xi| xi[0]).sum();
                 e_prev = e;
             }
-            let ratio = self.load_ratio(d0 + sum_u + z[k]);
-            z[k] += wear * (ratio.powf(self.creep_coefficient) - 1.0);
+            let ratio = self.load_ratio(d0 + sum_u + *zk);
+            *zk += wear * (ratio.powf(self.creep_coefficient) - 1.0);
         }
     }
 }

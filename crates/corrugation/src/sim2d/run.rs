@@ -237,7 +237,7 @@ impl Simulation {
             let v = stream.next_speed();
             self.pass(v);
             self.done += 1;
-            let snap = self.done % self.config.snapshot_every == 0 || self.finished();
+            let snap = self.done.is_multiple_of(self.config.snapshot_every) || self.finished();
             if snap {
                 self.take_snapshot();
             }
