@@ -106,6 +106,7 @@ fn simulate(
         analytic: model
             .growth_rate(dist, WavelengthRange::default())?
             .growth_rate,
+        analytic_at_dominant: model.growth_at(dist, outcome.dominant_wavelength_m),
         outcome,
         profiles,
         history,
