@@ -28,6 +28,9 @@ enum Command {
     Traction(cmd::traction::Args),
     /// Contact forces of one wheel–rail contact (linear Kalker, SHE, Polach, FASTSIM).
     Creep(cmd::creep::Args),
+    /// 2D time-domain model: the profile evolved pass by pass (Eq. 6, 19, 20).
+    #[command(name = "simulate-2d")]
+    Simulate2d(cmd::simulate_2d::Args),
     /// Field campaign: spectra, dominant wavelength, field growth rate (Eq. 1).
     Field(cmd::field::Args),
     /// Speed-log statistics, KDE and normal fit.
@@ -45,6 +48,7 @@ fn main() {
         Command::Compliance(a) => cmd::compliance::run(a),
         Command::Traction(a) => cmd::traction::run(a),
         Command::Creep(a) => cmd::creep::run(a),
+        Command::Simulate2d(a) => cmd::simulate_2d::run(a),
         Command::Field(a) => cmd::field::run(a),
         Command::Speeds(a) => cmd::speeds::run(a),
         Command::GenerateExamples(a) => cmd::generate_examples::run(a),

@@ -16,6 +16,7 @@ pub mod io;
 pub mod plot;
 pub mod reference;
 pub mod roots;
+pub mod sim2d;
 pub mod site;
 pub mod speed;
 pub mod units;

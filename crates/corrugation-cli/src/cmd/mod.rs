@@ -5,5 +5,6 @@ pub mod creep;
 pub mod field;
 pub mod generate_examples;
 pub mod growth;
+pub mod simulate_2d;
 pub mod speeds;
 pub mod traction;
