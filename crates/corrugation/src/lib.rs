@@ -8,7 +8,9 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod control;
+pub mod dynamics;
 pub mod error;
+pub mod fit;
 pub mod growth;
 pub mod io;
 pub mod plot;

@@ -2,9 +2,11 @@
 //! every error, and atomic writes (a file is written whole or not at all).
 
 mod profile;
+mod receptance;
 mod speed_log;
 
 pub use profile::{read_profile, Profile, SPACING_TOLERANCE};
+pub use receptance::{read_receptance, receptance_csv};
 pub use speed_log::read_speed_log;
 
 use crate::error::{Error, Result};

@@ -1,0 +1,174 @@
+//! Wheel–rail coupling: the dynamic normal contact force a profile irregularity
+//! excites (Eq. 12, Fig. 17) and the lateral rail impedance against the contact
+//! damping (Eq. 15, 18, Fig. 16).
+
+use super::RailReceptance;
+use crate::error::{require_positive, Error, Result};
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+/// The vertical wheel–rail system of Fig. 17: a rigid unsprung mass on a Hertz
+/// contact spring (linearised about the static load) on the rail receptance.
+#[derive(Debug, Clone)]
+pub struct VerticalCoupling {
+    pub rail: RailReceptance,
+    /// Unsprung mass per wheel (kg); the wheel receptance is −1/(m ω²).
+    pub unsprung_mass_kg: f64,
+    /// Linearised contact stiffness k_c = dP/dδ (N/m), from Hertz.
+    pub contact_stiffness_n_per_m: f64,
+}
+
+impl VerticalCoupling {
+    pub fn new(
+        rail: RailReceptance,
+        unsprung_mass_kg: f64,
+        contact_stiffness_n_per_m: f64,
+    ) -> Result<Self> {
+        require_positive("unsprung_mass_kg", unsprung_mass_kg)?;
+        require_positive("contact_stiffness_n_per_m", contact_stiffness_n_per_m)?;
+        Ok(VerticalCoupling {
+            rail,
+            unsprung_mass_kg,
+            contact_stiffness_n_per_m,
+        })
+    }
+
+    /// Dynamic normal force per unit profile amplitude, P/z (N/m), at f (Hz).
+    ///
+    /// Eq. (12) with c_c = 0: P = k_c (w − r + z) with the wheel w = −R_w P and the
+    /// rail r = R_r P (both positive towards each other), so
+    /// P/z = 1/(R_w + R_r + 1/k_c), R_w = −1/(m ω²): the classical roughness-excited
+    /// contact force. Its modulus is the spectrum of Fig. 17 for a unit profile.
+    pub fn force_per_profile(&self, f: f64) -> Complex64 {
+        let w = 2.0 * PI * f;
+        let wheel = Complex64::new(-1.0 / (self.unsprung_mass_kg * w * w), 0.0);
+        (wheel + self.rail.at_hz(f) + 1.0 / self.contact_stiffness_n_per_m).inv()
+    }
+
+    /// Frequency of the maximum |P/z| inside [f_min, f_max] (Hz): a 1 Hz-or-finer scan
+    /// then a golden-section refinement of the best bracket to 1e-6 Hz.
+    pub fn dominant_frequency(&self, f_min: f64, f_max: f64) -> Result<DominantFrequency> {
+        require_positive("f_min_hz", f_min)?;
+        if !(f_max > f_min) {
+            return Err(Error::param("f_max_hz", "must be > f_min_hz"));
+        }
+        let n = ((f_max - f_min).ceil() as usize).clamp(100, 100_000);
+        let grid: Vec<f64> = (0..=n)
+            .map(|i| f_min + (f_max - f_min) * i as f64 / n as f64)
+            .collect();
+        let mag = |f: f64| self.force_per_profile(f).norm();
+        let (best, _) = grid
+            .iter()
+            .enumerate()
+            .map(|(i, &f)| (i, mag(f)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .ok_or_else(|| Error::Numerical("empty frequency band".into()))?;
+        let lo = grid[best.saturating_sub(1)];
+        let hi = grid[(best + 1).min(n)];
+        let f = golden_max(mag, lo, hi, 1e-6);
+        Ok(DominantFrequency {
+            frequency_hz: f,
+            force_per_profile_n_per_m: mag(f),
+            at_band_edge: best == 0 || best == n,
+        })
+    }
+}
+
+/// Maximum of |P/z| in a band.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct DominantFrequency {
+    pub frequency_hz: f64,
+    pub force_per_profile_n_per_m: f64,
+    /// True when the maximum is at an end of the band (no interior peak).
+    pub at_band_edge: bool,
+}
+
+/// Golden-section search for the maximum of a unimodal `f` on [a, b].
+fn golden_max(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, tol: f64) -> f64 {
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let (mut fc, mut fd) = (f(c), f(d));
+    while b - a > tol {
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = f(d);
+        }
+    }
+    0.5 * (a + b)
+}
+
+/// Lateral contact damping coefficient c = ∂Q/∂ẏ (Ns/m) of the linearised creep law.
+///
+/// Eq. (10), (11): at constant normal load Δξ/ξ₀ = C_ξQ ΔQ/Q₀ and Δξ = Δẏ/V, so
+/// c = Q₀/(C_ξQ ξ₀ V) = (∂Q/∂ξ)/V: the creep-force gradient over the rolling speed.
+/// This is the coefficient of Eq. (15): the lateral dynamics matter when
+/// |Z_rail| / c is not small (Eq. 18 → 19).
+pub fn lateral_contact_damping(creep_force_gradient_n: f64, speed_m_s: f64) -> Result<f64> {
+    require_positive("creep_force_gradient_n", creep_force_gradient_n)?;
+    require_positive("speed_m_s", speed_m_s)?;
+    Ok(creep_force_gradient_n / speed_m_s)
+}
+
+/// |Z_l(f)| / c: lateral rail impedance Z_l = 1/(jωR_l) (Ns/m) over the lateral
+/// contact damping coefficient (Fig. 16). Much less than one ⇒ Eq. (18) reduces to
+/// Eq. (19) and the lateral dynamics do not affect the growth.
+pub fn lateral_impedance_ratio(
+    lateral: &RailReceptance,
+    contact_damping_ns_per_m: f64,
+    f: f64,
+) -> f64 {
+    let w = 2.0 * PI * f;
+    let impedance = (Complex64::new(0.0, w) * lateral.at_hz(f)).inv();
+    impedance.norm() / contact_damping_ns_per_m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::{ModalReceptance, SdofTerm};
+
+    #[test]
+    fn rigid_rail_gives_mass_on_contact_spring() {
+        // A very stiff rail (1e15 N/m): P/z = 1/(1/k_c − 1/(mω²)) has its pole at
+        // f = √(k_c/m)/2π exactly; with slight damping in the rail the maximum is there.
+        let rail = RailReceptance::Modal(ModalReceptance::new(vec![
+            SdofTerm::new(1.0, 1e15, 1e3).unwrap()
+        ]));
+        let c = VerticalCoupling::new(rail, 400.0, 1e9).unwrap();
+        let f0 = (1e9f64 / 400.0).sqrt() / (2.0 * PI);
+        // Check the closed form at a frequency away from the pole.
+        let f = 100.0;
+        let w = 2.0 * PI * f;
+        let expect = 1.0 / (1.0 / 1e9 - 1.0 / (400.0 * w * w));
+        assert!((c.force_per_profile(f).re / expect - 1.0).abs() < 1e-5);
+        let d = c.dominant_frequency(100.0, 1500.0).unwrap();
+        assert!(
+            (d.frequency_hz / f0 - 1.0).abs() < 1e-4,
+            "{} vs {f0}",
+            d.frequency_hz
+        );
+        assert!(!d.at_band_edge);
+    }
+
+    #[test]
+    fn impedance_ratio_of_a_damper_rail() {
+        // A rail that is a pure damper c_r (k, m → 0): |Z| = c_r at every frequency.
+        let rail =
+            RailReceptance::Modal(ModalReceptance::new(vec![
+                SdofTerm::new(1e-12, 1e-6, 5e4).unwrap()
+            ]));
+        let r = lateral_impedance_ratio(&rail, 1e6, 200.0);
+        assert!((r / 0.05 - 1.0).abs() < 1e-6, "{r}");
+        assert_eq!(lateral_contact_damping(1e7, 20.0).unwrap(), 5e5);
+    }
+}

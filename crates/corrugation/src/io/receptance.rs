@@ -1,0 +1,119 @@
+//! Receptance reader and writer: CSV `frequency_hz,real_m_per_n,imag_m_per_n`
+//! (DESIGN.md), strictly increasing positive frequencies, finite values.
+
+use super::{column_index, csv_reader, parse_field};
+use crate::dynamics::MeasuredReceptance;
+use crate::error::{Error, Result};
+use num_complex::Complex64;
+use std::path::Path;
+
+/// Reads a receptance CSV; errors name the file and line.
+pub fn read_receptance(path: &Path) -> Result<MeasuredReceptance> {
+    let mut rdr = csv_reader(path)?;
+    let cf = column_index(&mut rdr, path, "frequency_hz")?;
+    let cr = column_index(&mut rdr, path, "real_m_per_n")?;
+    let ci = column_index(&mut rdr, path, "imag_m_per_n")?;
+    let (mut freq, mut values) = (Vec::new(), Vec::new());
+    let mut record = csv::StringRecord::new();
+    loop {
+        match rdr.read_record(&mut record) {
+            Ok(false) => break,
+            Ok(true) => {}
+            Err(e) => {
+                let line = e.position().map(|p| p.line()).unwrap_or(0);
+                return Err(Error::data(path, line, e.to_string()));
+            }
+        }
+        let line = record.position().map(|p| p.line()).unwrap_or(0);
+        let f = parse_field(&record, cf, "frequency_hz", path)?;
+        if f <= 0.0 {
+            return Err(Error::data(
+                path,
+                line,
+                format!("frequency_hz must be > 0, got {f}"),
+            ));
+        }
+        if let Some(&prev) = freq.last() {
+            if f <= prev {
+                return Err(Error::data(
+                    path,
+                    line,
+                    format!("frequency_hz must increase strictly ({prev} then {f})"),
+                ));
+            }
+        }
+        let re = parse_field(&record, cr, "real_m_per_n", path)?;
+        let im = parse_field(&record, ci, "imag_m_per_n", path)?;
+        freq.push(f);
+        values.push(Complex64::new(re, im));
+    }
+    if freq.len() < 2 {
+        return Err(Error::data(
+            path,
+            1,
+            format!("needs at least two rows, found {}", freq.len()),
+        ));
+    }
+    MeasuredReceptance::new(freq, values, &path.display().to_string())
+}
+
+/// The receptance as CSV text, with `comment` lines (`# …`) first.
+pub fn receptance_csv(data: &MeasuredReceptance, comment: &str) -> String {
+    let mut s = String::new();
+    for line in comment.lines() {
+        s.push_str(&format!("# {line}\n"));
+    }
+    s.push_str("frequency_hz,real_m_per_n,imag_m_per_n\n");
+    for (f, r) in data.frequency_hz.iter().zip(&data.receptance_m_per_n) {
+        s.push_str(&format!("{f},{:.9e},{:.9e}\n", r.re, r.im));
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn with_file(name: &str, text: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("corr-recept-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    #[test]
+    fn reads_round_trip_and_rejects() {
+        let h = "frequency_hz,real_m_per_n,imag_m_per_n\n";
+        let ok = with_file("ok.csv", &format!("# c\n{h}10,1e-9,-2e-9\n20,3e-9,-1e-9\n"));
+        let r = read_receptance(&ok).unwrap();
+        assert_eq!(r.receptance_m_per_n[1], Complex64::new(3e-9, -1e-9));
+        let again = with_file("again.csv", &receptance_csv(&r, "x"));
+        assert_eq!(read_receptance(&again).unwrap(), r);
+        for (name, text, needle) in [
+            ("zero.csv", format!("{h}0,1e-9,0\n10,1e-9,0\n"), ":2:"),
+            (
+                "neg.csv",
+                format!("{h}10,1e-9,0\n-5,1e-9,0\n"),
+                "must be > 0",
+            ),
+            ("nan.csv", format!("{h}10,1e-9,0\n20,NaN,0\n"), ":3:"),
+            (
+                "order.csv",
+                format!("{h}10,1e-9,0\n10,1e-9,0\n"),
+                "increase",
+            ),
+            (
+                "col.csv",
+                "frequency_hz,real\n1,2\n".to_string(),
+                "real_m_per_n",
+            ),
+            ("one.csv", format!("{h}10,1e-9,0\n"), "at least two"),
+        ] {
+            let e = read_receptance(&with_file(name, &text))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(needle) && e.contains(name), "{name}: {e}");
+        }
+    }
+}
