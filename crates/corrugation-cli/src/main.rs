@@ -28,6 +28,12 @@ enum Command {
     Traction(cmd::traction::Args),
     /// Write the synthetic example data of the case-study site (seeded generator).
     GenerateExamples(cmd::generate_examples::Args),
+    /// Modal fit of a measured receptance (Section 4.2, Fig. 8, 9).
+    FitReceptance(cmd::fit_receptance::Args),
+    /// Dominant corrugation frequency and wavelength from the rail receptance (Fig. 16, 17).
+    Wavelength(cmd::wavelength::Args),
+    /// Write the synthetic example receptances (Appendix B modes, seeded noise).
+    GenerateReceptances(cmd::generate_receptances::Args),
 }
 
 fn main() {
@@ -39,6 +45,9 @@ fn main() {
         Command::Compliance(a) => cmd::compliance::run(a),
         Command::Traction(a) => cmd::traction::run(a),
         Command::GenerateExamples(a) => cmd::generate_examples::run(a),
+        Command::FitReceptance(a) => cmd::fit_receptance::run(a),
+        Command::Wavelength(a) => cmd::wavelength::run(a),
+        Command::GenerateReceptances(a) => cmd::generate_receptances::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

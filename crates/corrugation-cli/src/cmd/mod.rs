@@ -1,6 +1,9 @@
 pub mod case_study;
 pub mod compliance;
 pub mod control;
+pub mod fit_receptance;
 pub mod generate_examples;
+pub mod generate_receptances;
 pub mod growth;
 pub mod traction;
+pub mod wavelength;

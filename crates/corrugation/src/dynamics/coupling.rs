@@ -171,4 +171,86 @@ mod tests {
         assert!((r / 0.05 - 1.0).abs() < 1e-6, "{r}");
         assert_eq!(lateral_contact_damping(1e7, 20.0).unwrap(), 5e5);
     }
+
+    #[test]
+    fn vermeulen_johnson_limits() {
+        // Small creep: the linear slope; saturation: zero; in between the closed form
+        // differentiated numerically.
+        let (k0, mu, p) = (1e7, 0.3, 6e4);
+        assert!((vermeulen_johnson_gradient(k0, mu, p, 1e-12).unwrap() / k0 - 1.0).abs() < 1e-9);
+        assert_eq!(vermeulen_johnson_gradient(k0, mu, p, 1.0).unwrap(), 0.0);
+        let q = |e: f64| mu * p * (1.0 - (1.0 - k0 * e / (3.0 * mu * p)).powi(3));
+        let (e, h) = (2e-3, 1e-8);
+        let num = (q(e + h) - q(e - h)) / (2.0 * h);
+        assert!((vermeulen_johnson_gradient(k0, mu, p, e).unwrap() / num - 1.0).abs() < 1e-6);
+    }
+}
+
+/// Lateral creep-force gradient ∂Q/∂η (N) of the Vermeulen–Johnson law
+/// Q = μP[1 − (1 − ψ)³], ψ = k₀η/(3μP) ≤ 1, at the steady creepage η₀, where
+/// k₀ = G a b C₂₂ is Kalker's linear coefficient (the small-creep slope):
+/// ∂Q/∂η = k₀(1 − ψ)², zero beyond saturation (ψ ≥ 1). Appendix A.2 (Fig. 16 uses
+/// Vermeulen–Johnson theory).
+pub fn vermeulen_johnson_gradient(
+    linear_coefficient_n: f64,
+    friction: f64,
+    normal_force_n: f64,
+    creepage: f64,
+) -> Result<f64> {
+    require_positive("linear_creep_coefficient_n", linear_coefficient_n)?;
+    require_positive("friction", friction)?;
+    require_positive("normal_force_n", normal_force_n)?;
+    crate::error::require_finite("creepage", creepage)?;
+    let psi = (linear_coefficient_n * creepage.abs() / (3.0 * friction * normal_force_n)).min(1.0);
+    Ok(linear_coefficient_n * (1.0 - psi).powi(2))
+}
+
+/// The wheel–rail contact of the coupling: static load, radii and material, giving the
+/// Hertz contact stiffness (Eq. 12, 24) and Kalker's lateral creep coefficient.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactPoint {
+    pub normal_force_n: f64,
+    pub wheel_rolling_radius_m: f64,
+    /// Transverse radius of the wheel tread (∞ for a conical tread).
+    pub wheel_transverse_radius_m: f64,
+    /// Transverse (crown) radius of the rail head.
+    pub rail_transverse_radius_m: f64,
+    pub material: crate::contact::Material,
+}
+
+impl ContactPoint {
+    /// The case-study contact. Static wheel load (20,000 kg wagon per bogie + 4,000 kg
+    /// bogie + 2 × 800 kg wheelsets)·g/4 = 62.8 kN and rolling radius 421 mm from
+    /// Appendix B; the tread and crown radii are not in the paper: conical tread (∞)
+    /// and a 300 mm rail crown are assumed; steel G = 82 GPa, ν = 0.28.
+    pub fn case_study() -> Self {
+        ContactPoint {
+            normal_force_n: (20_000.0 + 4_000.0 + 2.0 * 800.0) * 9.81 / 4.0,
+            wheel_rolling_radius_m: 0.421,
+            wheel_transverse_radius_m: f64::INFINITY,
+            rail_transverse_radius_m: 0.300,
+            material: crate::contact::Material {
+                shear_modulus_pa: 82e9,
+                poisson_ratio: 0.28,
+            },
+        }
+    }
+
+    /// The Hertz solution at this load.
+    pub fn hertz(&self) -> Result<crate::contact::HertzContact> {
+        let c = crate::contact::Curvatures::from_radii(
+            self.wheel_rolling_radius_m,
+            self.wheel_transverse_radius_m,
+            f64::INFINITY,
+            self.rail_transverse_radius_m,
+        )?;
+        crate::contact::hertz(c, self.normal_force_n, &self.material)
+    }
+
+    /// Kalker's linear lateral creep coefficient k₀ = G a b C₂₂ (N).
+    pub fn lateral_creep_coefficient_n(&self) -> Result<f64> {
+        let h = self.hertz()?;
+        let k = crate::contact::kalker_coefficients(h.a_m, h.b_m, self.material.poisson_ratio)?;
+        Ok(self.material.shear_modulus_pa * h.a_m * h.b_m * k.c22)
+    }
 }

@@ -11,6 +11,7 @@
 //! with the contact damping (Fig. 16).
 
 pub mod coupling;
+pub mod examples;
 pub mod synthetic;
 
 use crate::error::{Error, Result};

@@ -5,12 +5,30 @@
 
 /// (file name, contents) of the example files, as committed in examples/.
 pub const FILES: [(&str, &str); 6] = [
-    ("campaign.toml", include_str!("../../../../examples/campaign.toml")),
-    ("profile_00_months.csv", include_str!("../../../../examples/profile_00_months.csv")),
-    ("profile_03_months.csv", include_str!("../../../../examples/profile_03_months.csv")),
-    ("profile_06_months.csv", include_str!("../../../../examples/profile_06_months.csv")),
-    ("profile_09_months.csv", include_str!("../../../../examples/profile_09_months.csv")),
-    ("speeds.csv", include_str!("../../../../examples/speeds.csv")),
+    (
+        "campaign.toml",
+        include_str!("../../../../examples/campaign.toml"),
+    ),
+    (
+        "profile_00_months.csv",
+        include_str!("../../../../examples/profile_00_months.csv"),
+    ),
+    (
+        "profile_03_months.csv",
+        include_str!("../../../../examples/profile_03_months.csv"),
+    ),
+    (
+        "profile_06_months.csv",
+        include_str!("../../../../examples/profile_06_months.csv"),
+    ),
+    (
+        "profile_09_months.csv",
+        include_str!("../../../../examples/profile_09_months.csv"),
+    ),
+    (
+        "speeds.csv",
+        include_str!("../../../../examples/speeds.csv"),
+    ),
 ];
 
 /// Contents of an embedded example file by name.

@@ -10,7 +10,9 @@
 //! outside the band is 2 × 24 = 48 dB per octave.
 
 use crate::error::{Error, Result};
-use sci_rs::signal::filter::design::{butter_dyn, DigitalFilter, FilterBandType, FilterOutputType, Sos};
+use sci_rs::signal::filter::design::{
+    butter_dyn, DigitalFilter, FilterBandType, FilterOutputType, Sos,
+};
 use sci_rs::signal::filter::sosfiltfilt_dyn;
 
 /// Order of the Butterworth prototype (the band-pass has twice as many poles).
@@ -92,7 +94,11 @@ impl BandPass {
         );
         let sections = match design {
             DigitalFilter::Sos(s) => s.sos,
-            _ => return Err(Error::Numerical("Butterworth design returned no sections".into())),
+            _ => {
+                return Err(Error::Numerical(
+                    "Butterworth design returned no sections".into(),
+                ))
+            }
         };
         Ok(BandPass {
             short_wavelength_m: short_m,
@@ -166,7 +172,11 @@ mod tests {
             .map(|i| (2.0 * std::f64::consts::PI * i as f64 / 100.0).sin())
             .collect();
         let r = detrend(&x);
-        let max_diff = x.iter().zip(&r).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let max_diff = x
+            .iter()
+            .zip(&r)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
         assert!(max_diff < 0.01, "{max_diff}");
     }
 
@@ -178,7 +188,9 @@ mod tests {
             .map(|i| (2.0 * std::f64::consts::PI * i as f64 * bp.spacing_m / wavelength_m).sin())
             .collect();
         let y = bp.apply(&x).unwrap();
-        y[n / 3..2 * n / 3].iter().fold(0.0, |m: f64, v| m.max(v.abs()))
+        y[n / 3..2 * n / 3]
+            .iter()
+            .fold(0.0, |m: f64, v| m.max(v.abs()))
     }
 
     #[test]
@@ -191,7 +203,11 @@ mod tests {
         for corner in [0.030, 0.300] {
             let a = filtered_amplitude(&bp, corner);
             assert!((a - 0.5).abs() < 0.01, "corner {corner}: {a}");
-            assert!((bp.response(corner) - 0.5).abs() < 1e-9, "{}", bp.response(corner));
+            assert!(
+                (bp.response(corner) - 0.5).abs() < 1e-9,
+                "{}",
+                bp.response(corner)
+            );
         }
         // Geometric centre ≈ 95 mm: flat pass band of a Butterworth, gain 1 ± 1e-3.
         let a = filtered_amplitude(&bp, 0.1);

@@ -132,7 +132,11 @@ impl Spectrum {
         let at = |i: usize| a.get(i).copied().unwrap_or(0.0);
         let left = if k > 1 { at(k - 1) } else { 0.0 };
         let right = at(k + 1);
-        let (r, sign) = if right >= left { (right, 1.0) } else { (left, -1.0) };
+        let (r, sign) = if right >= left {
+            (right, 1.0)
+        } else {
+            (left, -1.0)
+        };
         let ratio = if a[k] > 0.0 { r / a[k] } else { 0.0 };
         // δ ∈ [0, 0.5] for the larger neighbour; clamp against noise.
         let delta = ((2.0 * ratio - 1.0) / (ratio + 1.0)).clamp(0.0, 0.5);
@@ -259,7 +263,11 @@ mod tests {
         let s = amplitude_spectrum(&x, 0.001).unwrap();
         // On a bin the Hann amplitude is exact up to the negative-frequency image,
         // ~1e-12 relative at bin 100; 1e-9 leaves room for rounding.
-        assert!((s.amplitude_m[100] / 7e-6 - 1.0).abs() < 1e-9, "{}", s.amplitude_m[100]);
+        assert!(
+            (s.amplitude_m[100] / 7e-6 - 1.0).abs() < 1e-9,
+            "{}",
+            s.amplitude_m[100]
+        );
         assert!((s.amplitude_m[101] / 3.5e-6 - 1.0).abs() < 1e-9);
         // Parseval for the windowed record: Σ P_k = mean square of the sinusoid.
         assert!((s.total_mean_square() / (0.5 * 49e-12) - 1.0).abs() < 1e-9);

@@ -137,7 +137,8 @@ impl SyntheticCampaign {
         let mut rng = Pcg64Mcg::seed_from_u64(self.seed);
         let roughness = self.roughness(&mut rng)?;
         let phase = rng.random::<f64>() * std::f64::consts::TAU;
-        let noise = Normal::new(0.0, self.noise_rms_m).map_err(|e| Error::param("noise", e.to_string()))?;
+        let noise =
+            Normal::new(0.0, self.noise_rms_m).map_err(|e| Error::param("noise", e.to_string()))?;
         let mut out = Vec::with_capacity(self.months.len());
         for &months in &self.months {
             let passes = self.passes_after(months);
@@ -149,8 +150,8 @@ impl SyntheticCampaign {
                 .enumerate()
                 .map(|(i, r)| {
                     let x = i as f64 * self.spacing_m;
-                    let corrugation =
-                        amp * (std::f64::consts::TAU * x / self.corrugation_wavelength_m + phase).sin();
+                    let corrugation = amp
+                        * (std::f64::consts::TAU * x / self.corrugation_wavelength_m + phase).sin();
                     // Quantised to 1 nm, as written in the file.
                     let h = corrugation + r + offset + slope * x + noise.sample(&mut rng);
                     (h * 1e9).round() * 1e-9
@@ -267,7 +268,11 @@ impl SyntheticSpeedLog {
                 "component means too far apart for the overall sd",
             ));
         }
-        Ok((self.mean_kmh - (1.0 - f) * d, self.mean_kmh + f * d, within.sqrt()))
+        Ok((
+            self.mean_kmh - (1.0 - f) * d,
+            self.mean_kmh + f * d,
+            within.sqrt(),
+        ))
     }
 
     /// The log (km/h), one speed per bogie pass.
@@ -277,7 +282,11 @@ impl SyntheticSpeedLog {
         let raw: Vec<f64> = (0..self.passes)
             .map(|_| {
                 let z: f64 = rng.sample(StandardNormal);
-                let m = if rng.random::<f64>() < self.stopping_fraction { stop } else { express };
+                let m = if rng.random::<f64>() < self.stopping_fraction {
+                    stop
+                } else {
+                    express
+                };
                 m + sd * z
             })
             .collect();
@@ -338,6 +347,9 @@ mod tests {
         let log = SyntheticSpeedLog { passes: 2000, ..s }.generate().unwrap();
         let st = crate::speed::kde::SampleStats::of(&log).unwrap();
         // Rounding to 0.1 km/h perturbs mean and sd by ≲ 0.1/√(12·2000) ≈ 1e-3.
-        assert!((st.mean - 54.7).abs() < 5e-3 && (st.sd - 4.6).abs() < 5e-3, "{st:?}");
+        assert!(
+            (st.mean - 54.7).abs() < 5e-3 && (st.sd - 4.6).abs() < 5e-3,
+            "{st:?}"
+        );
     }
 }

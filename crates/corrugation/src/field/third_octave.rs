@@ -138,14 +138,19 @@ mod tests {
             if i > 0 {
                 assert!((b[i - 1].upper_wavenumber / band.lower_wavenumber - 1.0).abs() < 1e-12);
             }
-            assert!((band.upper_wavenumber / band.lower_wavenumber - 10f64.powf(0.1)).abs() < 1e-12);
+            assert!(
+                (band.upper_wavenumber / band.lower_wavenumber - 10f64.powf(0.1)).abs() < 1e-12
+            );
             // Centre is the geometric mean of the edges.
             let gm = (band.upper_wavenumber * band.lower_wavenumber).sqrt();
             assert!((gm / band.centre_wavenumber - 1.0).abs() < 1e-12);
             // Nominal R10 wavelength within 1.5 % of the exact 10^(−j/10) m
             // (R10 rounding: 31.5 vs 31.62 mm, 63 vs 63.10 mm, …).
             let exact = 1.0 / band.centre_wavenumber;
-            assert!((band.nominal_wavelength_m / exact - 1.0).abs() < 0.015, "{band:?}");
+            assert!(
+                (band.nominal_wavelength_m / exact - 1.0).abs() < 0.015,
+                "{band:?}"
+            );
         }
         // 100 mm band: k = 10 /m, edges 8.913 and 11.220 /m (EN 15610 table).
         let hundred = b.iter().find(|x| x.nominal_wavelength_m == 0.1).unwrap();
@@ -168,11 +173,21 @@ mod tests {
             averaged_spectrum(&x, 0.001, 4096).unwrap(),
         ] {
             let levels = third_octave(&s);
-            let l = levels.iter().find(|b| b.band.nominal_wavelength_m == 0.1).unwrap();
+            let l = levels
+                .iter()
+                .find(|b| b.band.nominal_wavelength_m == 0.1)
+                .unwrap();
             let expected = 20.0 * (a / 2f64.sqrt() / 1e-6).log10();
-            assert!((l.level_db - expected).abs() < 0.1, "{} vs {expected}", l.level_db);
+            assert!(
+                (l.level_db - expected).abs() < 0.1,
+                "{} vs {expected}",
+                l.level_db
+            );
             // Its neighbours see only the far leakage of the window: < −40 dB below.
-            let other = levels.iter().find(|b| b.band.nominal_wavelength_m == 0.125).unwrap();
+            let other = levels
+                .iter()
+                .find(|b| b.band.nominal_wavelength_m == 0.125)
+                .unwrap();
             assert!(other.level_db < expected - 40.0, "{}", other.level_db);
         }
     }
@@ -195,19 +210,31 @@ mod tests {
         let lines: Vec<(f64, f64, f64)> = (1..n / 2)
             .map(|i| i as f64 * dk)
             .filter(|k| *k > k_lo + 3.0 * dk && *k < k_hi - 3.0 * dk)
-            .map(|k| (k, rng.random::<f64>() * 1e-7 / k.sqrt(), rng.random::<f64>() * 6.3))
+            .map(|k| {
+                (
+                    k,
+                    rng.random::<f64>() * 1e-7 / k.sqrt(),
+                    rng.random::<f64>() * 6.3,
+                )
+            })
             .collect();
         let x: Vec<f64> = (0..n)
             .map(|i| {
                 let s = i as f64 * dx;
-                lines.iter().map(|(k, a, p)| a * (2.0 * PI * k * s + p).sin()).sum()
+                lines
+                    .iter()
+                    .map(|(k, a, p)| a * (2.0 * PI * k * s + p).sin())
+                    .sum()
             })
             .collect();
         let spec = amplitude_spectrum(&x, dx).unwrap();
         let total_bands: f64 = third_octave(&spec).iter().map(|l| l.mean_square_m2).sum();
         assert!((total_bands / spec.total_mean_square() - 1.0).abs() < 1e-6);
         let exact: f64 = lines.iter().map(|(_, a, _)| 0.5 * a * a).sum();
-        assert!((total_bands / exact - 1.0).abs() < 0.03, "{total_bands} vs {exact}");
+        assert!(
+            (total_bands / exact - 1.0).abs() < 0.03,
+            "{total_bands} vs {exact}"
+        );
     }
 
     #[test]
