@@ -26,6 +26,10 @@ enum Command {
     Compliance(cmd::compliance::Args),
     /// Traction side effect before the site (Eq. 4, 5).
     Traction(cmd::traction::Args),
+    /// Field campaign: spectra, dominant wavelength, field growth rate (Eq. 1).
+    Field(cmd::field::Args),
+    /// Speed-log statistics, KDE and normal fit.
+    Speeds(cmd::speeds::Args),
     /// Write the synthetic example data of the case-study site (seeded generator).
     GenerateExamples(cmd::generate_examples::Args),
     /// Modal fit of a measured receptance (Section 4.2, Fig. 8, 9).
@@ -44,6 +48,8 @@ fn main() {
         Command::Control(a) => cmd::control::run(a),
         Command::Compliance(a) => cmd::compliance::run(a),
         Command::Traction(a) => cmd::traction::run(a),
+        Command::Field(a) => cmd::field::run(a),
+        Command::Speeds(a) => cmd::speeds::run(a),
         Command::GenerateExamples(a) => cmd::generate_examples::run(a),
         Command::FitReceptance(a) => cmd::fit_receptance::run(a),
         Command::Wavelength(a) => cmd::wavelength::run(a),

@@ -1,9 +1,11 @@
 pub mod case_study;
 pub mod compliance;
 pub mod control;
+pub mod field;
 pub mod fit_receptance;
 pub mod generate_examples;
 pub mod generate_receptances;
 pub mod growth;
+pub mod speeds;
 pub mod traction;
 pub mod wavelength;
