@@ -4,3 +4,6 @@
 pub mod receptance;
 
 pub use receptance::{fit_receptance, FittedMode, ReceptanceFit};
+pub mod tune;
+
+pub use tune::{tune, FieldData, GrowthPoint, Tuning};
