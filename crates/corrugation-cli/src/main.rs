@@ -38,6 +38,8 @@ enum Command {
     Wavelength(cmd::wavelength::Args),
     /// Write the synthetic example receptances (Appendix B modes, seeded noise).
     GenerateReceptances(cmd::generate_receptances::Args),
+    /// Tune the 2D model (Kb, Kc, ω, ζ; Table 1) to field data.
+    Tune(cmd::tune::Args),
 }
 
 fn main() {
@@ -54,6 +56,7 @@ fn main() {
         Command::FitReceptance(a) => cmd::fit_receptance::run(a),
         Command::Wavelength(a) => cmd::wavelength::run(a),
         Command::GenerateReceptances(a) => cmd::generate_receptances::run(a),
+        Command::Tune(a) => cmd::tune::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

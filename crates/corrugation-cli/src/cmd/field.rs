@@ -139,7 +139,16 @@ fn print_summary(a: &FieldAnalysis, name: &str) {
         })
         .collect();
     print_table(
-        &["measurement", "wheelset passes", "FFT peak (µm)", "at λ (mm)", &format!("{} mm band (dB re 1 µm)", a.dominant_band.nominal_wavelength_m * 1e3)],
+        &[
+            "measurement",
+            "wheelset passes",
+            "FFT peak (µm)",
+            "at λ (mm)",
+            &format!(
+                "{} mm band (dB re 1 µm)",
+                a.dominant_band.nominal_wavelength_m * 1e3
+            ),
+        ],
         &rows,
     );
     println!();
@@ -152,15 +161,41 @@ fn print_summary(a: &FieldAnalysis, name: &str) {
     print_table(
         &["quantity", "FFT peak", "third octave"],
         &[
-            vec!["growth rate Gr (per wheelset pass)".into(), sci(a.fft.fit.growth_rate), sci(a.third_octave.fit.growth_rate)],
+            vec![
+                "growth rate Gr (per wheelset pass)".into(),
+                sci(a.fft.fit.growth_rate),
+                sci(a.third_octave.fit.growth_rate),
+            ],
             vec!["95 % CI".into(), ci(&a.fft), ci(&a.third_octave)],
-            vec!["annual rate Gr·n_year".into(), opt(a.fft.annual_rate), opt(a.third_octave.annual_rate)],
-            vec!["amplitude factor per year (1+Gr)^n_year".into(), opt(a.fft.annual_factor), opt(a.third_octave.annual_factor)],
-            vec![format!("passes since grinding to {} µm", sci(a.options.limit_amplitude_m * 1e6)), opt(a.fft.passes_to_limit), opt(a.third_octave.passes_to_limit)],
-            vec!["years since grinding to the limit".into(), opt(a.fft.years_to_limit), opt(a.third_octave.years_to_limit)],
+            vec![
+                "annual rate Gr·n_year".into(),
+                opt(a.fft.annual_rate),
+                opt(a.third_octave.annual_rate),
+            ],
+            vec![
+                "amplitude factor per year (1+Gr)^n_year".into(),
+                opt(a.fft.annual_factor),
+                opt(a.third_octave.annual_factor),
+            ],
+            vec![
+                format!(
+                    "passes since grinding to {} µm",
+                    sci(a.options.limit_amplitude_m * 1e6)
+                ),
+                opt(a.fft.passes_to_limit),
+                opt(a.third_octave.passes_to_limit),
+            ],
+            vec![
+                "years since grinding to the limit".into(),
+                opt(a.fft.years_to_limit),
+                opt(a.third_octave.years_to_limit),
+            ],
         ],
     );
-    println!("dominant wavelength: {} mm", sci(a.dominant_wavelength_m * 1e3));
+    println!(
+        "dominant wavelength: {} mm",
+        sci(a.dominant_wavelength_m * 1e3)
+    );
 }
 
 fn months_label(passes: u64, per_year: Option<f64>) -> String {
@@ -194,7 +229,10 @@ pub fn charts(a: &FieldAnalysis) -> Vec<(&'static str, Chart)> {
         title: format!("Fig. 2: profile before regrinding ({bp})"),
         x_label: "distance (m)".into(),
         y_label: "height (µm)".into(),
-        series: vec![Series::line(months_label(a.measurements[last].wheelset_passes, per_year), window(a, last, 2.0))],
+        series: vec![Series::line(
+            months_label(a.measurements[last].wheelset_passes, per_year),
+            window(a, last, 2.0),
+        )],
         ..Chart::default()
     };
     let early = 1.min(last);
@@ -203,8 +241,14 @@ pub fn charts(a: &FieldAnalysis) -> Vec<(&'static str, Chart)> {
         x_label: "distance (m)".into(),
         y_label: "height (µm)".into(),
         series: vec![
-            Series::line(months_label(a.measurements[early].wheelset_passes, per_year), window(a, early, 1.0)),
-            Series::line(months_label(a.measurements[last].wheelset_passes, per_year), window(a, last, 1.0)),
+            Series::line(
+                months_label(a.measurements[early].wheelset_passes, per_year),
+                window(a, early, 1.0),
+            ),
+            Series::line(
+                months_label(a.measurements[last].wheelset_passes, per_year),
+                window(a, last, 1.0),
+            ),
         ],
         ..Chart::default()
     };
@@ -246,7 +290,10 @@ pub fn charts(a: &FieldAnalysis) -> Vec<(&'static str, Chart)> {
         .collect();
     octave_series.push(Series::dashed(
         "ISO 3095 limit",
-        bands().iter().map(|b| (b.nominal_wavelength_m * 1e3, b.iso_3095_limit_db)).collect(),
+        bands()
+            .iter()
+            .map(|b| (b.nominal_wavelength_m * 1e3, b.iso_3095_limit_db))
+            .collect(),
     ));
     let fig4b = Chart {
         title: "Fig. 4b: third-octave roughness spectrum".into(),
@@ -272,17 +319,34 @@ pub fn charts(a: &FieldAnalysis) -> Vec<(&'static str, Chart)> {
         series: vec![
             Series::points(
                 format!("FFT peak at {:.0} mm", a.dominant_wavelength_m * 1e3),
-                a.measurements.iter().map(|m| (m.wheelset_passes as f64, m.fft_peak.amplitude_m * 1e6)).collect(),
-            ),
-            Series::line(format!("fit, Gr = {:.3e} per pass", a.fft.fit.growth_rate), fit_curve(&a.fft)),
-            Series::points(
-                format!("{} mm band, √2·r_rms", a.dominant_band.nominal_wavelength_m * 1e3),
                 a.measurements
                     .iter()
-                    .map(|m| (m.wheelset_passes as f64, 2f64.sqrt() * 10f64.powf(m.dominant_band_level_db / 20.0)))
+                    .map(|m| (m.wheelset_passes as f64, m.fft_peak.amplitude_m * 1e6))
                     .collect(),
             ),
-            Series::dashed(format!("fit, Gr = {:.3e} per pass", a.third_octave.fit.growth_rate), fit_curve(&a.third_octave)),
+            Series::line(
+                format!("fit, Gr = {:.3e} per pass", a.fft.fit.growth_rate),
+                fit_curve(&a.fft),
+            ),
+            Series::points(
+                format!(
+                    "{} mm band, √2·r_rms",
+                    a.dominant_band.nominal_wavelength_m * 1e3
+                ),
+                a.measurements
+                    .iter()
+                    .map(|m| {
+                        (
+                            m.wheelset_passes as f64,
+                            2f64.sqrt() * 10f64.powf(m.dominant_band_level_db / 20.0),
+                        )
+                    })
+                    .collect(),
+            ),
+            Series::dashed(
+                format!("fit, Gr = {:.3e} per pass", a.third_octave.fit.growth_rate),
+                fit_curve(&a.third_octave),
+            ),
         ],
         x_log: false,
         y_log: true,

@@ -8,4 +8,5 @@ pub mod generate_receptances;
 pub mod growth;
 pub mod speeds;
 pub mod traction;
+pub mod tune;
 pub mod wavelength;

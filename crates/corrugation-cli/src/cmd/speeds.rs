@@ -25,7 +25,8 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let speeds = read_speed_log(&args.file)?;
-    let stats = SpeedLogStats::of(&speeds).with_context(|| format!("speed log {}", args.file.display()))?;
+    let stats =
+        SpeedLogStats::of(&speeds).with_context(|| format!("speed log {}", args.file.display()))?;
     if let Some(stem) = &args.plot {
         corrugation::error::require_positive("bin_kmh", args.bin_kmh)?;
         chart(&stats, &speeds, args.bin_kmh)
@@ -41,15 +42,25 @@ pub fn run(args: Args) -> Result<()> {
         vec!["passes n".into(), stats.n.to_string()],
         vec!["mean (km/h)".into(), sci(stats.mean_kmh)],
         vec!["sd, n−1 (km/h)".into(), sci(stats.sd_kmh)],
-        vec!["min / max (km/h)".into(), format!("{} / {}", sci(stats.min_kmh), sci(stats.max_kmh))],
+        vec![
+            "min / max (km/h)".into(),
+            format!("{} / {}", sci(stats.min_kmh), sci(stats.max_kmh)),
+        ],
     ];
     for (p, q) in &stats.quantiles_kmh {
         rows.push(vec![format!("quantile {:.0} % (km/h)", 100.0 * p), sci(*q)]);
     }
-    rows.push(vec!["KDE bandwidth, Silverman (km/h)".into(), sci(stats.kde_bandwidth_kmh)]);
+    rows.push(vec![
+        "KDE bandwidth, Silverman (km/h)".into(),
+        sci(stats.kde_bandwidth_kmh),
+    ]);
     rows.push(vec![
         "normal fit (km/h)".into(),
-        format!("N({}, {})", sci(stats.normal_mean_kmh), sci(stats.normal_sd_kmh)),
+        format!(
+            "N({}, {})",
+            sci(stats.normal_mean_kmh),
+            sci(stats.normal_sd_kmh)
+        ),
     ]);
     print_table(&["quantity", "value"], &rows);
     Ok(())
@@ -78,8 +89,13 @@ pub fn chart(s: &SpeedLogStats, speeds_kmh: &[f64], bin_kmh: f64) -> Chart {
         steps.push((c - 0.5 * bin_kmh, d));
         steps.push((c + 0.5 * bin_kmh, d));
     }
-    let (lo, hi) = (s.min_kmh - 3.0 * s.kde_bandwidth_kmh - 2.0, s.max_kmh + 3.0 * s.kde_bandwidth_kmh + 2.0);
-    let grid: Vec<f64> = (0..=400).map(|i| lo + (hi - lo) * i as f64 / 400.0).collect();
+    let (lo, hi) = (
+        s.min_kmh - 3.0 * s.kde_bandwidth_kmh - 2.0,
+        s.max_kmh + 3.0 * s.kde_bandwidth_kmh + 2.0,
+    );
+    let grid: Vec<f64> = (0..=400)
+        .map(|i| lo + (hi - lo) * i as f64 / 400.0)
+        .collect();
     Chart {
         title: format!("Fig. 6: pass-speed distribution ({} bogie passes)", s.n),
         x_label: "pass speed (km/h)".into(),
@@ -88,11 +104,18 @@ pub fn chart(s: &SpeedLogStats, speeds_kmh: &[f64], bin_kmh: f64) -> Chart {
             Series::line(format!("histogram, {bin_kmh} km/h bins"), steps),
             Series::line(
                 format!("KDE, Silverman h = {:.2} km/h", s.kde_bandwidth_kmh),
-                grid.iter().map(|&v| (v, s.kde_density_per_kmh(v))).collect(),
+                grid.iter()
+                    .map(|&v| (v, s.kde_density_per_kmh(v)))
+                    .collect(),
             ),
             Series::dashed(
-                format!("normal fit N({:.1}, {:.1}) km/h", s.normal_mean_kmh, s.normal_sd_kmh),
-                grid.iter().map(|&v| (v, s.normal_density_per_kmh(v))).collect(),
+                format!(
+                    "normal fit N({:.1}, {:.1}) km/h",
+                    s.normal_mean_kmh, s.normal_sd_kmh
+                ),
+                grid.iter()
+                    .map(|&v| (v, s.normal_density_per_kmh(v)))
+                    .collect(),
             ),
         ],
         x_log: false,

@@ -63,7 +63,11 @@ pub fn segment_len(samples: usize, spacing_m: f64) -> usize {
 
 /// Runs the pipeline on one profile.
 pub fn process_profile(profile: &Profile, options: ProfileOptions) -> Result<ProcessedProfile> {
-    let bp = BandPass::new(options.short_wavelength_m, options.long_wavelength_m, profile.spacing_m)?;
+    let bp = BandPass::new(
+        options.short_wavelength_m,
+        options.long_wavelength_m,
+        profile.spacing_m,
+    )?;
     let detrended = detrend(&profile.heights_m);
     let filtered = bp.apply(&detrended)?;
     let dx = profile.spacing_m;
@@ -176,13 +180,25 @@ fn in_file(name: &str) -> impl Fn(Error) -> Error + '_ {
 }
 
 /// Analyses a campaign (measurements in increasing passes, at least two).
-pub fn analyse_campaign(measurements: &[FieldMeasurement], options: FieldOptions) -> Result<FieldAnalysis> {
+pub fn analyse_campaign(
+    measurements: &[FieldMeasurement],
+    options: FieldOptions,
+) -> Result<FieldAnalysis> {
     crate::error::require_positive("limit_amplitude_um", options.limit_amplitude_m)?;
     if measurements.len() < 2 {
-        return Err(Error::param("measurements", "a campaign needs at least two measurements"));
+        return Err(Error::param(
+            "measurements",
+            "a campaign needs at least two measurements",
+        ));
     }
-    if measurements.windows(2).any(|w| w[1].wheelset_passes <= w[0].wheelset_passes) {
-        return Err(Error::param("wheelset_passes", "measurements must be in strictly increasing order"));
+    if measurements
+        .windows(2)
+        .any(|w| w[1].wheelset_passes <= w[0].wheelset_passes)
+    {
+        return Err(Error::param(
+            "wheelset_passes",
+            "measurements must be in strictly increasing order",
+        ));
     }
     let processed = measurements
         .iter()
@@ -194,7 +210,11 @@ pub fn analyse_campaign(measurements: &[FieldMeasurement], options: FieldOptions
     let dominant_band = super::third_octave::bands()
         .into_iter()
         .find(|b| k >= b.lower_wavenumber && k < b.upper_wavenumber)
-        .ok_or_else(|| Error::Numerical(format!("no third-octave band holds {dominant_wavelength_m} m")))?;
+        .ok_or_else(|| {
+            Error::Numerical(format!(
+                "no third-octave band holds {dominant_wavelength_m} m"
+            ))
+        })?;
     let mut results = Vec::with_capacity(measurements.len());
     for (m, p) in measurements.iter().zip(processed) {
         let fft_peak = p.fft.peak_near(dominant_wavelength_m);
@@ -203,14 +223,12 @@ pub fn analyse_campaign(measurements: &[FieldMeasurement], options: FieldOptions
             .iter()
             .find(|l| l.band.centre_wavenumber == dominant_band.centre_wavenumber)
             .map(|l| l.level_db)
-            .ok_or_else(|| {
-                Error::Parse {
-                    file: m.name.clone(),
-                    message: format!(
-                        "record too short to resolve the {} mm band",
-                        dominant_band.nominal_wavelength_m * 1e3
-                    ),
-                }
+            .ok_or_else(|| Error::Parse {
+                file: m.name.clone(),
+                message: format!(
+                    "record too short to resolve the {} mm band",
+                    dominant_band.nominal_wavelength_m * 1e3
+                ),
             })?;
         results.push(MeasurementResult {
             name: m.name.clone(),
@@ -294,7 +312,11 @@ mod tests {
         )
         .unwrap();
         // Wavelength: sub-bin refinement of a sinusoid over roughness; 0.5 %.
-        assert!((a.dominant_wavelength_m / g.corrugation_wavelength_m - 1.0).abs() < 5e-3, "{}", a.dominant_wavelength_m);
+        assert!(
+            (a.dominant_wavelength_m / g.corrugation_wavelength_m - 1.0).abs() < 5e-3,
+            "{}",
+            a.dominant_wavelength_m
+        );
         assert_eq!(a.dominant_band.nominal_wavelength_m, 0.1);
         // FFT rate: the fixed roughness in the peak's lines adds to the early, small
         // amplitudes (here +0.3 µm on 6 µm at n = 0: 10.24 m records put 2.5× more
@@ -303,25 +325,44 @@ mod tests {
         // which reflects only the scatter about the fitted line, need not cover it.
         let fft = a.fft.fit;
         eprintln!("fft {fft:?}\noctave {:?}", a.third_octave.fit);
-        assert!((fft.growth_rate / g.growth_rate - 1.0).abs() < 0.05, "{fft:?}");
+        assert!(
+            (fft.growth_rate / g.growth_rate - 1.0).abs() < 0.05,
+            "{fft:?}"
+        );
         // Third octave: the whole band's roughness adds a non-growing floor → biased
         // low, by < 10 % here.
         let oct = a.third_octave.fit;
-        assert!(oct.growth_rate < fft.growth_rate * 1.02 && oct.growth_rate > 0.9 * g.growth_rate, "{oct:?}");
+        assert!(
+            oct.growth_rate < fft.growth_rate * 1.02 && oct.growth_rate > 0.9 * g.growth_rate,
+            "{oct:?}"
+        );
         // Initial amplitude ≈ 6 µm; the limit reached after ln(100/6)/ln(1+Gr) passes.
         assert!((fft.initial_amplitude / 6e-6 - 1.0).abs() < 0.1);
         let years = a.fft.years_to_limit.unwrap();
-        assert!((years - (100.0f64 / 6.0).ln() / g.growth_rate.ln_1p() / 353_000.0).abs() < 0.1, "{years}");
+        assert!(
+            (years - (100.0f64 / 6.0).ln() / g.growth_rate.ln_1p() / 353_000.0).abs() < 0.1,
+            "{years}"
+        );
     }
 
     #[test]
     fn too_short_a_profile_names_its_file() {
         let p = Profile::new(0.0, 0.001, vec![0.0; 800]).unwrap();
         let ms = vec![
-            FieldMeasurement { name: "short.csv".into(), wheelset_passes: 0, profile: p.clone() },
-            FieldMeasurement { name: "b.csv".into(), wheelset_passes: 5, profile: p },
+            FieldMeasurement {
+                name: "short.csv".into(),
+                wheelset_passes: 0,
+                profile: p.clone(),
+            },
+            FieldMeasurement {
+                name: "b.csv".into(),
+                wheelset_passes: 5,
+                profile: p,
+            },
         ];
-        let e = analyse_campaign(&ms, FieldOptions::default()).unwrap_err().to_string();
+        let e = analyse_campaign(&ms, FieldOptions::default())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("short.csv") && e.contains("too short"), "{e}");
     }
 }

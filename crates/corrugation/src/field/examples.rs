@@ -57,7 +57,11 @@ pub fn measurements() -> Result<Vec<FieldMeasurement>> {
         .iter()
         .map(|m| {
             let text = file(&m.file_as_written).ok_or_else(|| {
-                Error::data(Path::new(DIR).join("campaign.toml").as_path(), m.line, format!("\"{}\" is not embedded", m.file_as_written))
+                Error::data(
+                    Path::new(DIR).join("campaign.toml").as_path(),
+                    m.line,
+                    format!("\"{}\" is not embedded", m.file_as_written),
+                )
             })?;
             Ok(FieldMeasurement {
                 name: m.file.display().to_string(),
@@ -92,12 +96,21 @@ mod tests {
             assert_eq!(g.wheelset_passes, e.wheelset_passes);
             assert_eq!(g.profile.heights_m.len(), e.profile.heights_m.len());
             // 1 nm print resolution, plus a last-digit rounding difference.
-            let worst = g.profile.heights_m.iter().zip(&e.profile.heights_m).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            let worst = g
+                .profile
+                .heights_m
+                .iter()
+                .zip(&e.profile.heights_m)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
             assert!(worst <= 1.01e-9, "{}: {worst}", e.name);
         }
         let log = SyntheticSpeedLog::default().generate().unwrap();
         let file_log = speeds_kmh().unwrap();
         assert_eq!(log.len(), 25_874);
-        assert!(log.iter().zip(&file_log).all(|(a, b)| (a - b).abs() < 0.051));
+        assert!(log
+            .iter()
+            .zip(&file_log)
+            .all(|(a, b)| (a - b).abs() < 0.051));
     }
 }

@@ -59,11 +59,17 @@ pub fn fit_exponential(passes: &[f64], amplitudes: &[f64]) -> Result<GrowthFit> 
     if passes.len() != amplitudes.len() || passes.len() < 2 {
         return Err(Error::param(
             "measurements",
-            format!("an exponential fit needs at least two measurements, got {}", passes.len()),
+            format!(
+                "an exponential fit needs at least two measurements, got {}",
+                passes.len()
+            ),
         ));
     }
     if let Some(a) = amplitudes.iter().find(|a| !(a.is_finite() && **a > 0.0)) {
-        return Err(Error::param("amplitude", format!("must be finite and > 0, got {a}")));
+        return Err(Error::param(
+            "amplitude",
+            format!("must be finite and > 0, got {a}"),
+        ));
     }
     let logs: Vec<f64> = amplitudes.iter().map(|a| a.ln()).collect();
     fit_log_linear(passes, &logs)
@@ -74,14 +80,20 @@ pub fn fit_exponential(passes: &[f64], amplitudes: &[f64]) -> Result<GrowthFit> 
 pub fn fit_log_linear(passes: &[f64], log_amplitudes: &[f64]) -> Result<GrowthFit> {
     let m = passes.len();
     if m != log_amplitudes.len() || m < 2 {
-        return Err(Error::param("measurements", "an exponential fit needs at least two measurements"));
+        return Err(Error::param(
+            "measurements",
+            "an exponential fit needs at least two measurements",
+        ));
     }
     let mf = m as f64;
     let n_mean = passes.iter().sum::<f64>() / mf;
     let y_mean = log_amplitudes.iter().sum::<f64>() / mf;
     let sxx: f64 = passes.iter().map(|n| (n - n_mean).powi(2)).sum();
     if !(sxx > 0.0) {
-        return Err(Error::param("wheelset_passes", "all measurements have the same number of passes"));
+        return Err(Error::param(
+            "wheelset_passes",
+            "all measurements have the same number of passes",
+        ));
     }
     let sxy: f64 = passes
         .iter()
@@ -101,7 +113,10 @@ pub fn fit_log_linear(passes: &[f64], log_amplitudes: &[f64]) -> Result<GrowthFi
         let t = StudentsT::new(0.0, 1.0, mf - 2.0)
             .map_err(|e| Error::Numerical(format!("Student t: {e}")))?
             .inverse_cdf(0.975);
-        (Some(se), Some(((b - t * se).exp_m1(), (b + t * se).exp_m1())))
+        (
+            Some(se),
+            Some(((b - t * se).exp_m1(), (b + t * se).exp_m1())),
+        )
     } else {
         (None, None)
     };
@@ -111,7 +126,11 @@ pub fn fit_log_linear(passes: &[f64], log_amplitudes: &[f64]) -> Result<GrowthFi
         initial_amplitude: a.exp(),
         log_slope: b,
         log_slope_se: se,
-        r_squared: if ss_tot > 0.0 { 1.0 - ss_res / ss_tot } else { 1.0 },
+        r_squared: if ss_tot > 0.0 {
+            1.0 - ss_res / ss_tot
+        } else {
+            1.0
+        },
         measurements: m,
     })
 }
@@ -190,6 +209,9 @@ mod tests {
         assert!(fit_exponential(&[0.0], &[1.0]).is_err());
         assert!(fit_exponential(&[0.0, 1.0], &[1.0, 0.0]).is_err());
         assert!(fit_exponential(&[5.0, 5.0], &[1.0, 2.0]).is_err());
-        assert!(fit_exponential(&[0.0, 1.0], &[1.0, 2.0]).unwrap().ci95.is_none());
+        assert!(fit_exponential(&[0.0, 1.0], &[1.0, 2.0])
+            .unwrap()
+            .ci95
+            .is_none());
     }
 }

@@ -7,12 +7,15 @@ pub mod analysis;
 pub mod examples;
 pub mod filter;
 pub mod growth_fit;
-pub mod speed_stats;
 pub mod spectrum;
+pub mod speed_stats;
 pub mod synthetic;
 pub mod third_octave;
 
+pub use analysis::{
+    analyse_campaign, load_campaign, process_profile, FieldAnalysis, FieldMeasurement,
+    FieldOptions, ProfileOptions,
+};
 pub use filter::{detrend, BandPass};
 pub use spectrum::{amplitude_spectrum, averaged_spectrum, Peak, Spectrum};
 pub use third_octave::{third_octave, BandLevel};
-pub use analysis::{analyse_campaign, load_campaign, process_profile, FieldAnalysis, FieldMeasurement, FieldOptions, ProfileOptions};

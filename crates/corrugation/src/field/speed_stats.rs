@@ -77,7 +77,10 @@ impl SpeedLogStats {
 
     /// The normal fit as a distribution for the models.
     pub fn normal_fit(&self) -> Result<SpeedDistribution> {
-        SpeedDistribution::normal(kmh_to_ms(self.normal_mean_kmh), kmh_to_ms(self.normal_sd_kmh))
+        SpeedDistribution::normal(
+            kmh_to_ms(self.normal_mean_kmh),
+            kmh_to_ms(self.normal_sd_kmh),
+        )
     }
 
     /// The KDE as a distribution for the models.
@@ -94,7 +97,9 @@ pub fn histogram(speeds_kmh: &[f64], width_kmh: f64) -> Vec<(f64, f64)> {
     }
     let (lo, hi) = speeds_kmh
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
     let first = (lo / width_kmh).floor() as i64;
     let bins = ((hi / width_kmh).floor() as i64 - first + 1).max(1) as usize;
     let mut counts = vec![0usize; bins];
@@ -106,7 +111,12 @@ pub fn histogram(speeds_kmh: &[f64], width_kmh: f64) -> Vec<(f64, f64)> {
     counts
         .iter()
         .enumerate()
-        .map(|(i, &c)| ((first + i as i64) as f64 * width_kmh + 0.5 * width_kmh, c as f64 * scale))
+        .map(|(i, &c)| {
+            (
+                (first + i as i64) as f64 * width_kmh + 0.5 * width_kmh,
+                c as f64 * scale,
+            )
+        })
         .collect()
 }
 
@@ -131,7 +141,10 @@ mod tests {
         let integral = |f: &dyn Fn(f64) -> f64| -> f64 {
             let (a, b, m) = (25.0, 65.0, 4000);
             let d = (b - a) / m as f64;
-            (0..=m).map(|i| f(a + i as f64 * d) * if i == 0 || i == m { 0.5 } else { 1.0 }).sum::<f64>() * d
+            (0..=m)
+                .map(|i| f(a + i as f64 * d) * if i == 0 || i == m { 0.5 } else { 1.0 })
+                .sum::<f64>()
+                * d
         };
         // The tabulated KDE integrates to one to its interpolation accuracy (~1e-3).
         let kde_mass = integral(&|v| s.kde_density_per_kmh(v));

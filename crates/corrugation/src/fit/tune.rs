@@ -14,8 +14,9 @@
 //! Cov = (JᵀJ)⁻¹ on the identifiable subspace (residuals are already divided by their
 //! standard deviations, so no rescaling by s²). A parameter is reported as **not
 //! identified** when a direction of parameter space with a singular value of J below
-//! 10⁻⁴ of the largest has a component > 0.1 on it: the data cannot move it, and LM
-//! leaves it at its start value (the site's).
+//! 10⁻⁴ of the largest — the null space — holds more than 0.1 of its unit vector
+//! (projection norm): the data cannot fix it, LM moves it only along the directions
+//! the data do fix, and its value depends on the start (the site's).
 
 use crate::error::{Error, Result};
 use crate::growth::{GrowthModel, Mode, WavelengthRange};
@@ -76,7 +77,12 @@ pub struct Tuning {
 }
 
 /// Tunes `start` (its Kb and modes are the start values) to `data` under `dist`.
-pub fn tune(start: &GrowthModel, dist: &SpeedDistribution, data: &FieldData, range: WavelengthRange) -> Result<Tuning> {
+pub fn tune(
+    start: &GrowthModel,
+    dist: &SpeedDistribution,
+    data: &FieldData,
+    range: WavelengthRange,
+) -> Result<Tuning> {
     for (k, v) in [
         ("growth_rate_sd", data.growth_rate_sd),
         ("dominant_wavelength_sd_m", data.dominant_wavelength_sd_m),
@@ -99,7 +105,9 @@ pub fn tune(start: &GrowthModel, dist: &SpeedDistribution, data: &FieldData, ran
         range,
         params: DVector::from_vec(params),
     };
-    let (done, report) = LevenbergMarquardt::new().with_patience(50).minimize(problem);
+    let (done, report) = LevenbergMarquardt::new()
+        .with_patience(50)
+        .minimize(problem);
     let model = done
         .model()
         .ok_or_else(|| Error::Numerical("tuning left the valid parameter range".into()))?;
@@ -127,7 +135,11 @@ pub fn tune(start: &GrowthModel, dist: &SpeedDistribution, data: &FieldData, ran
     let residuals = done
         .residual_names()
         .into_iter()
-        .zip(done.residuals().map(|r| r.as_slice().to_vec()).unwrap_or_default())
+        .zip(
+            done.residuals()
+                .map(|r| r.as_slice().to_vec())
+                .unwrap_or_default(),
+        )
         .collect();
     Ok(Tuning {
         kb: est(0, model.kb),
@@ -148,26 +160,23 @@ fn linearised_errors(j: &DMatrix<f64>) -> (Vec<f64>, Vec<bool>) {
     let v_t = svd.v_t.expect("requested");
     let s = &svd.singular_values;
     let s_max = s.iter().cloned().fold(0.0, f64::max);
-    let mut identified = vec![true; n];
+    // Squared projection of each coordinate's unit vector on the row space of the
+    // well-conditioned directions; the rest, 1 − that, lies in the null space (this
+    // holds also when J has fewer rows than columns and the thin SVD omits null rows).
+    let mut range_projection = vec![0.0; n];
     let mut var = vec![0.0; n];
     for (r, &sv) in s.iter().enumerate() {
-        if sv <= 1e-4 * s_max {
+        if sv > 1e-4 * s_max {
             for c in 0..n {
-                if v_t[(r, c)].abs() > 0.1 {
-                    identified[c] = false;
-                }
-            }
-        } else {
-            for c in 0..n {
+                range_projection[c] += v_t[(r, c)].powi(2);
                 var[c] += (v_t[(r, c)] / sv).powi(2);
             }
         }
     }
-    // Fewer singular values than columns (more parameters than residuals): the
-    // missing directions are null directions too.
-    if s.len() < n {
-        identified.iter_mut().for_each(|x| *x = false);
-    }
+    let identified: Vec<bool> = range_projection
+        .iter()
+        .map(|p| (1.0 - p).max(0.0).sqrt() <= 0.1)
+        .collect();
     (var.into_iter().map(f64::sqrt).collect(), identified)
 }
 
@@ -182,7 +191,15 @@ struct TuneProblem {
 impl TuneProblem {
     fn model_at(&self, p: &DVector<f64>) -> Option<GrowthModel> {
         let modes = (0..(p.len() - 1) / 3)
-            .map(|i| Mode::new(i, p[1 + 3 * i].exp(), p[2 + 3 * i].exp(), p[3 + 3 * i].exp()).ok())
+            .map(|i| {
+                Mode::new(
+                    i,
+                    p[1 + 3 * i].exp(),
+                    p[2 + 3 * i].exp(),
+                    p[3 + 3 * i].exp(),
+                )
+                .ok()
+            })
             .collect::<Option<Vec<_>>>()?;
         GrowthModel::new(p[0].exp(), modes).ok()
     }
@@ -192,7 +209,10 @@ impl TuneProblem {
     }
 
     fn residual_names(&self) -> Vec<String> {
-        let mut names = vec!["growth_rate".to_string(), "dominant_wavelength_m".to_string()];
+        let mut names = vec![
+            "growth_rate".to_string(),
+            "dominant_wavelength_m".to_string(),
+        ];
         for p in &self.data.spectrum {
             names.push(format!("growth_at_{:.1}_mm", p.wavelength_m * 1e3));
         }
@@ -294,7 +314,11 @@ mod tests {
             .iter()
             .map(|&l| {
                 let g = truth.growth_at(&d, l);
-                GrowthPoint { wavelength_m: l, growth_per_pass: g, sd: 0.01 * rate.growth_rate }
+                GrowthPoint {
+                    wavelength_m: l,
+                    growth_per_pass: g,
+                    sd: 0.01 * rate.growth_rate,
+                }
             })
             .collect();
         let data = FieldData {
@@ -309,7 +333,11 @@ mod tests {
         let check = |e: Estimate, truth: f64, what: &str| {
             assert!(e.identified, "{what} not identified: {e:?}");
             let sd = e.sd.unwrap();
-            assert!((e.value - truth).abs() < 3.0 * sd, "{what}: {} vs {truth} (sd {sd})", e.value);
+            assert!(
+                (e.value - truth).abs() < 3.0 * sd,
+                "{what}: {} vs {truth} (sd {sd})",
+                e.value
+            );
         };
         check(t.kb, 2.4e-6, "kb");
         check(t.modes[0].kc, 0.785, "kc");
@@ -332,9 +360,22 @@ mod tests {
             damping_prior: vec![Some((0.014, 0.1))],
         };
         let t = tune(&table1(), &d, &data, range).unwrap();
-        assert!(!t.kb.identified && !t.modes[0].kc.identified, "{:?} {:?}", t.kb, t.modes[0]);
+        assert!(
+            !t.kb.identified && !t.modes[0].kc.identified,
+            "{:?} {:?}",
+            t.kb,
+            t.modes[0]
+        );
         // Reproduced within the data's sd (the LM optimum of a consistent system).
-        assert!((t.growth_rate - 8.77e-6).abs() < 0.1e-6, "{}", t.growth_rate);
-        assert!((t.dominant_wavelength_m - 0.101).abs() < 0.0004, "{}", t.dominant_wavelength_m);
+        assert!(
+            (t.growth_rate - 8.77e-6).abs() < 0.1e-6,
+            "{}",
+            t.growth_rate
+        );
+        assert!(
+            (t.dominant_wavelength_m - 0.101).abs() < 0.0004,
+            "{}",
+            t.dominant_wavelength_m
+        );
     }
 }

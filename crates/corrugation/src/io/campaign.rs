@@ -75,7 +75,11 @@ impl Campaign {
                 return Err(Error::data(
                     path,
                     m.line,
-                    format!("profile file \"{}\" not found (looked for {})", m.file_as_written, m.file.display()),
+                    format!(
+                        "profile file \"{}\" not found (looked for {})",
+                        m.file_as_written,
+                        m.file.display()
+                    ),
                 ));
             }
         }
@@ -147,7 +151,10 @@ impl Campaign {
                 return Err(Error::data(
                     source,
                     line,
-                    format!("duplicate measurement: file \"{}\" also at line {}", m.file, dup.line),
+                    format!(
+                        "duplicate measurement: file \"{}\" also at line {}",
+                        m.file, dup.line
+                    ),
                 ));
             }
             measurements.push(Measurement {
@@ -187,15 +194,38 @@ mod tests {
 
     #[test]
     fn rejects_bad_campaigns_naming_file_and_line() {
-        let m = |f: &str, n: &str| format!("[[measurement]]\nfile = \"{f}\"\nwheelset_passes = {n}\n");
+        let m =
+            |f: &str, n: &str| format!("[[measurement]]\nfile = \"{f}\"\nwheelset_passes = {n}\n");
         for (text, needle) in [
-            (format!("{}{}", m("a.csv", "0"), m("b.csv", "0")), "campaign.toml:7: duplicate"),
-            (format!("{}{}", m("a.csv", "10"), m("b.csv", "5")), "campaign.toml:7: measurements must be listed in increasing"),
-            (format!("{}{}", m("a.csv", "0"), m("a.csv", "5")), "campaign.toml:4: duplicate measurement: file"),
-            (format!("{}{}", m("a.csv", "-1"), m("b.csv", "5")), "campaign.toml:3: wheelset_passes must be"),
+            (
+                format!("{}{}", m("a.csv", "0"), m("b.csv", "0")),
+                "campaign.toml:7: duplicate",
+            ),
+            (
+                format!("{}{}", m("a.csv", "10"), m("b.csv", "5")),
+                "campaign.toml:7: measurements must be listed in increasing",
+            ),
+            (
+                format!("{}{}", m("a.csv", "0"), m("a.csv", "5")),
+                "campaign.toml:4: duplicate measurement: file",
+            ),
+            (
+                format!("{}{}", m("a.csv", "-1"), m("b.csv", "5")),
+                "campaign.toml:3: wheelset_passes must be",
+            ),
             (m("a.csv", "0"), "at least two"),
-            (format!("{}{}", m("a.csv", "0"), "[[measurement]]\nfile = \"b.csv\"\npasses = 4\n"), "passes"),
-            (format!("{}{}", m("a.csv", "0"), m("b.csv", "\"many\"")), "campaign.toml"),
+            (
+                format!(
+                    "{}{}",
+                    m("a.csv", "0"),
+                    "[[measurement]]\nfile = \"b.csv\"\npasses = 4\n"
+                ),
+                "passes",
+            ),
+            (
+                format!("{}{}", m("a.csv", "0"), m("b.csv", "\"many\"")),
+                "campaign.toml",
+            ),
         ] {
             let e = parse(&text).unwrap_err().to_string();
             assert!(e.contains(needle), "expected `{needle}` in: {e}");
@@ -209,7 +239,10 @@ mod tests {
         let p = dir.join("campaign.toml");
         std::fs::write(&p, OK).unwrap();
         let e = Campaign::from_file(&p).unwrap_err().to_string();
-        assert!(e.contains("campaign.toml:2") && e.contains("\"a.csv\" not found"), "{e}");
+        assert!(
+            e.contains("campaign.toml:2") && e.contains("\"a.csv\" not found"),
+            "{e}"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -62,7 +62,10 @@ pub fn create_dir(dir: &Path) -> Result<()> {
 /// A CSV reader for the project's data files: header row, `#` comments, trimmed.
 pub fn csv_reader(path: &Path) -> Result<csv::Reader<std::io::BufReader<std::fs::File>>> {
     let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    Ok(csv_reader_from(std::io::BufReader::with_capacity(1 << 20, file)))
+    Ok(csv_reader_from(std::io::BufReader::with_capacity(
+        1 << 20,
+        file,
+    )))
 }
 
 /// The same CSV conventions over any reader (embedded data, tests).
