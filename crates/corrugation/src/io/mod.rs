@@ -9,7 +9,7 @@ mod speed_log;
 pub use campaign::{Campaign, Measurement};
 
 pub use profile::{read_profile, read_profile_from, Profile, SPACING_TOLERANCE};
-pub use receptance::{read_receptance, receptance_csv};
+pub use receptance::{read_receptance, read_receptance_from, receptance_csv};
 pub use speed_log::{read_speed_log, read_speed_log_from};
 
 use crate::error::{Error, Result};

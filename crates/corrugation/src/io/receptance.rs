@@ -1,7 +1,7 @@
 //! Receptance reader and writer: CSV `frequency_hz,real_m_per_n,imag_m_per_n`
 //! (DESIGN.md), strictly increasing positive frequencies, finite values.
 
-use super::{column_index, csv_reader, parse_field};
+use super::{column_index, csv_reader, csv_reader_from, parse_field};
 use crate::dynamics::MeasuredReceptance;
 use crate::error::{Error, Result};
 use num_complex::Complex64;
@@ -9,7 +9,18 @@ use std::path::Path;
 
 /// Reads a receptance CSV; errors name the file and line.
 pub fn read_receptance(path: &Path) -> Result<MeasuredReceptance> {
-    let mut rdr = csv_reader(path)?;
+    read_rows(csv_reader(path)?, path)
+}
+
+/// Reads receptance CSV text from any reader; `path` names it in errors.
+pub fn read_receptance_from<R: std::io::Read>(
+    reader: R,
+    path: &Path,
+) -> Result<MeasuredReceptance> {
+    read_rows(csv_reader_from(reader), path)
+}
+
+fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<MeasuredReceptance> {
     let cf = column_index(&mut rdr, path, "frequency_hz")?;
     let cr = column_index(&mut rdr, path, "real_m_per_n")?;
     let ci = column_index(&mut rdr, path, "imag_m_per_n")?;

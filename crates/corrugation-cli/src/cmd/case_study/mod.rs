@@ -4,6 +4,7 @@
 
 mod analytic;
 mod field;
+mod tuning;
 
 use crate::common::{print_json, print_table, sci, write_text, OutputArg};
 use anyhow::Result;
@@ -71,6 +72,7 @@ pub fn run(args: Args) -> Result<()> {
     let mut rows = Vec::new();
     rows.extend(field::rows(&ctx)?);
     rows.extend(analytic::rows(&ctx)?);
+    rows.extend(tuning::rows(&ctx)?);
     if let Some(dir) = &args.out {
         write_text(&dir.join("case_study.csv"), &csv(&rows))?;
         write_text(

@@ -1,0 +1,221 @@
+//! Case-study rows of the tuning step (Sections 4.1, 4.2, Appendix A, B): modal fits
+//! of the embedded **synthetic** example receptances (examples/receptance/) against
+//! the Appendix B modes that generated them (Figs. 8, 9), the dominant frequency and
+//! wavelength from the coupled vertical receptance (Fig. 17) with the impedance
+//! ratio (Fig. 16), and the 2D model tuned to the example campaign (Table 1).
+
+use super::{Context, Row};
+use crate::cmd::{fit_receptance, tune, wavelength};
+use anyhow::{Context as _, Result};
+use corrugation::dynamics::{appendix_b, examples, RailSet};
+use corrugation::fit::fit_receptance as fit;
+use corrugation::growth::WavelengthRange;
+use corrugation::reference::paper_value;
+use std::path::Path;
+
+pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
+    let mut rows = receptance_rows(ctx)?;
+    rows.extend(wavelength_rows(ctx)?);
+    rows.extend(tuning_rows(ctx)?);
+    Ok(rows)
+}
+
+fn receptance_rows(ctx: &Context) -> Result<Vec<Row>> {
+    let mut rows = Vec::new();
+    for set in RailSet::ALL {
+        let text = examples::file(set);
+        let name = format!("examples/receptance/{}.csv", set.name());
+        let data = corrugation::io::read_receptance_from(text.as_bytes(), Path::new(&name))?;
+        let f = fit(&data, 5).with_context(|| format!("fit of {name}"))?;
+        if let Some(dir) = &ctx.figures {
+            let fig = if set.name().starts_with("lateral") {
+                "fig8"
+            } else {
+                "fig9"
+            };
+            fit_receptance::write_figures(
+                &data,
+                &f,
+                set.name(),
+                &dir.join(format!("{fig}_{}", set.name())),
+            )?;
+        }
+        let truth = appendix_b(set);
+        let mut worst_zeta: f64 = 0.0;
+        for (i, t) in truth.terms.iter().enumerate() {
+            let overdamped = t.damping_ratio() >= 1.0;
+            // An overdamped term is matched to the most damped fitted mode, the others
+            // to the nearest natural frequency.
+            let near = f
+                .modes
+                .iter()
+                .min_by(|a, b| {
+                    let d = |m: &corrugation::fit::FittedMode| {
+                        if overdamped {
+                            -m.damping_ratio
+                        } else {
+                            (m.natural_frequency_hz / t.natural_frequency_hz())
+                                .ln()
+                                .abs()
+                        }
+                    };
+                    d(a).total_cmp(&d(b))
+                })
+                .context("empty fit")?;
+            if !overdamped {
+                worst_zeta = worst_zeta.max((near.damping_ratio / t.damping_ratio() - 1.0).abs());
+            }
+            rows.push(Row::new(
+                &format!("{} mode {} natural frequency (fit)", set.name(), i + 1),
+                near.natural_frequency_hz,
+                Some(t.natural_frequency_hz()),
+                "Hz",
+                &if overdamped {
+                    format!(
+                        "Appendix B term is overdamped (zeta = {:.1}): its mass, hence f_n, is not identifiable from 10-2000 Hz; fitted k {:.3e} vs {:.3e} N/m, c {:.3e} vs {:.3e} Ns/m",
+                        t.damping_ratio(),
+                        near.term.stiffness_n_per_m,
+                        t.stiffness_n_per_m,
+                        near.term.damping_ns_per_m,
+                        t.damping_ns_per_m
+                    )
+                } else {
+                    format!(
+                        "synthetic receptance (1 % noise) of Appendix B; fitted zeta {:.4} vs {:.4} (sd f_n {:.2} %)",
+                        near.damping_ratio,
+                        t.damping_ratio(),
+                        100.0 * near.natural_frequency_rel_sd
+                    )
+                },
+            ));
+        }
+        rows.push(Row::new(
+            &format!(
+                "{} largest damping-ratio error (underdamped modes)",
+                set.name()
+            ),
+            worst_zeta,
+            None,
+            "relative",
+            &format!(
+                "RMS relative residual {:.4} (noise sqrt(2) x 1 %)",
+                f.rms_relative_residual
+            ),
+        ));
+    }
+    Ok(rows)
+}
+
+fn wavelength_args(position: &str, unsprung_mass_kg: f64) -> wavelength::Args {
+    use clap::Parser;
+    #[derive(clap::Parser)]
+    struct Wrap {
+        #[command(flatten)]
+        args: wavelength::Args,
+    }
+    let mass = unsprung_mass_kg.to_string();
+    let mut w = Wrap::parse_from([
+        "wavelength",
+        "--position",
+        position,
+        "--unsprung-mass-kg",
+        &mass,
+    ]);
+    w.args.site.site = None;
+    w.args
+}
+
+fn wavelength_rows(ctx: &Context) -> Result<Vec<Row>> {
+    let mean = ctx.site.speed()?.mean();
+    let mut rows = Vec::new();
+    let f_paper = paper_value("results.dominant_frequency_receptance_hz");
+    let l_paper = paper_value("results.dominant_wavelength_receptance_m");
+    for (position, mass) in [
+        ("average", 800.0),
+        ("sleeper", 800.0),
+        ("midspan", 800.0),
+        ("average", 400.0),
+    ] {
+        let p = wavelength::predict(&wavelength_args(position, mass), mean)?;
+        if position == "average" && mass == 800.0 {
+            if let Some(dir) = &ctx.figures {
+                p.write_figures(&dir.join("wavelength"))?;
+            }
+            rows.push(Row::new(
+                "max |Z_lat| / c_contact, 50-500 Hz, linear Kalker (Fig. 16)",
+                p.max_ratio(p.damping_linear_ns_per_m),
+                None,
+                "-",
+                "paper: much less than 1; small-creep Kalker damping G a b C22 / V at the Hertz contact (62.8 kN, crown 300 mm assumed)",
+            ));
+            rows.push(Row::new(
+                "max |Z_lat| / c_contact, Vermeulen-Johnson at creepage 5.2e-3",
+                p.max_ratio(p.damping_saturated_ns_per_m),
+                None,
+                "-",
+                "creepage = wheelbase/(2R) (assumed; the paper does not give it), mu = 0.3: near saturation the contact damping falls and the ratio exceeds 1",
+            ));
+        }
+        let note = format!(
+            "Appendix B vertical {position} receptance, unsprung mass {mass:.0} kg, Hertz k_c {:.3e} N/m, peak of |P/z| in 30-300 mm at 54.7 km/h; the paper used the measured receptance (Fig. 9a)",
+            p.coupling.contact_stiffness_n_per_m
+        );
+        rows.push(Row::new(
+            &format!("dominant frequency, {position}, {mass:.0} kg (Fig. 17)"),
+            p.dominant.frequency_hz,
+            f_paper,
+            "Hz",
+            &note,
+        ));
+        rows.push(Row::new(
+            &format!("dominant wavelength, {position}, {mass:.0} kg"),
+            p.dominant_wavelength_m,
+            l_paper,
+            "m",
+            "at the mean speed 54.7 km/h",
+        ));
+    }
+    Ok(rows)
+}
+
+fn tuning_rows(ctx: &Context) -> Result<Vec<Row>> {
+    let start = ctx.site.model()?;
+    let dist = ctx.site.speed()?;
+    let analysis = tune::analyse(&None, &ctx.site)?;
+    let data = tune::field_data(&analysis, start.modes.len())?;
+    let t = corrugation::fit::tune(start, dist, &data, WavelengthRange::default())?;
+    let tuned = tune::tuned_site(&ctx.site, &t)?;
+    let regrowth = tuned
+        .model()?
+        .growth_rate(tuned.speed()?, WavelengthRange::default())?;
+    let id = |e: &corrugation::fit::tune::Estimate| {
+        if e.identified {
+            format!("identified, sd {:.3e}", e.sd.unwrap_or(f64::NAN))
+        } else {
+            "NOT identified by Gr and wavelength alone (ridge); value depends on the start (Table 1)".to_string()
+        }
+    };
+    let m = &t.modes[0];
+    Ok(vec![
+        Row::new("tuned Kb", t.kb.value, paper_value("model_2d.kb"), "-", &id(&t.kb)),
+        Row::new("tuned Kc", m.kc.value, paper_value("model_2d.kc"), "-", &id(&m.kc)),
+        Row::new(
+            "tuned omega",
+            m.natural_frequency_rad_s.value,
+            paper_value("model_2d.natural_frequency_rad_s"),
+            "rad/s",
+            &format!("{}; fixed by the dominant wavelength {:.1} mm of the synthetic campaign", id(&m.natural_frequency_rad_s), data.dominant_wavelength_m * 1e3),
+        ),
+        Row::new("tuned zeta", m.damping_ratio.value, paper_value("model_2d.damping_ratio"), "-", &id(&m.damping_ratio)),
+        Row::new(
+            "Gr of the tuned site (growth)",
+            regrowth.growth_rate,
+            Some(data.growth_rate),
+            "per wheelset pass",
+            &format!(
+                "paper column here: the FFT field rate of the synthetic campaign ({:.4e} ± {:.1e}); its generator used 8.77e-6",
+                data.growth_rate, data.growth_rate_sd
+            ),
+        ),
+    ])
+}
