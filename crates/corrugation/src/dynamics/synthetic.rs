@@ -59,39 +59,6 @@ pub fn noisy_receptance(
     MeasuredReceptance::new(clean.frequency_hz, values, "synthetic receptance")
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::dynamics::{appendix_b, RailSet};
-
-    #[test]
-    fn noise_is_seeded_and_of_the_stated_size() {
-        let modes = appendix_b(RailSet::LateralMidspan);
-        let f = linear_grid(10.0, 2000.0, 4000).unwrap();
-        let noise = Noise {
-            relative_sd: 0.01,
-            seed: 7,
-        };
-        let a = noisy_receptance(&modes, &f, noise).unwrap();
-        let b = noisy_receptance(&modes, &f, noise).unwrap();
-        assert_eq!(a, b);
-        // Sample sd of the relative error; 4000 complex draws → 8000 values, so the
-        // estimate of σ has a relative standard error 1/√(2·8000) ≈ 0.8 %; 5 % is > 6σ.
-        let clean = modes.sample(&f);
-        let rel: Vec<f64> = a
-            .receptance_m_per_n
-            .iter()
-            .zip(&clean.receptance_m_per_n)
-            .flat_map(|(m, c)| {
-                let e = m / c - 1.0;
-                [e.re, e.im]
-            })
-            .collect();
-        let sd = (rel.iter().map(|x| x * x).sum::<f64>() / rel.len() as f64).sqrt();
-        assert!((sd / 0.01 - 1.0).abs() < 0.05, "sd {sd}");
-    }
-}
-
 /// Frequency grid of the example receptances: 10–2000 Hz at 1 Hz (1991 points), the
 /// resolution of a hammer test with a 1 s record.
 pub fn example_grid() -> Vec<f64> {
@@ -135,4 +102,37 @@ pub fn example_files() -> Result<Vec<(String, String)>> {
             Ok((format!("{}.csv", set.name()), crate::io::receptance_csv(&data, &comment)))
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::{appendix_b, RailSet};
+
+    #[test]
+    fn noise_is_seeded_and_of_the_stated_size() {
+        let modes = appendix_b(RailSet::LateralMidspan);
+        let f = linear_grid(10.0, 2000.0, 4000).unwrap();
+        let noise = Noise {
+            relative_sd: 0.01,
+            seed: 7,
+        };
+        let a = noisy_receptance(&modes, &f, noise).unwrap();
+        let b = noisy_receptance(&modes, &f, noise).unwrap();
+        assert_eq!(a, b);
+        // Sample sd of the relative error; 4000 complex draws → 8000 values, so the
+        // estimate of σ has a relative standard error 1/√(2·8000) ≈ 0.8 %; 5 % is > 6σ.
+        let clean = modes.sample(&f);
+        let rel: Vec<f64> = a
+            .receptance_m_per_n
+            .iter()
+            .zip(&clean.receptance_m_per_n)
+            .flat_map(|(m, c)| {
+                let e = m / c - 1.0;
+                [e.re, e.im]
+            })
+            .collect();
+        let sd = (rel.iter().map(|x| x * x).sum::<f64>() / rel.len() as f64).sqrt();
+        assert!((sd / 0.01 - 1.0).abs() < 0.05, "sd {sd}");
+    }
 }
