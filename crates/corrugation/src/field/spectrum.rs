@@ -225,7 +225,7 @@ pub fn averaged_spectrum(x: &[f64], spacing_m: f64, segment_len: usize) -> Resul
         .iter()
         .enumerate()
         .map(|(i, p)| {
-            let edge = i == 0 || (n % 2 == 0 && i == n / 2);
+            let edge = i == 0 || 2 * i == n;
             p / s * if edge { 0.5 * ms_scale } else { ms_scale }
         })
         .collect();

@@ -117,7 +117,7 @@ impl SyntheticCampaign {
         let ifft = planner.plan_fft_inverse(n);
         let mut spec = ifft.make_input_vec();
         for (i, c) in spec.iter_mut().enumerate() {
-            if i == 0 || (n % 2 == 0 && i == n / 2) {
+            if i == 0 || 2 * i == n {
                 continue;
             }
             let sigma = (self.roughness_psd(i as f64 * dk) * dk).sqrt();
@@ -262,7 +262,7 @@ impl SyntheticSpeedLog {
         let f = self.stopping_fraction;
         let d = self.mean_difference_kmh;
         let within = self.sd_kmh.powi(2) - f * (1.0 - f) * d * d;
-        if !(within > 0.0) || !(f > 0.0 && f < 1.0) {
+        if !(within > 0.0 && f > 0.0 && f < 1.0) {
             return Err(Error::param(
                 "mean_difference_kmh",
                 "component means too far apart for the overall sd",

@@ -199,11 +199,11 @@ mod tests {
         for (text, needle) in [
             (
                 format!("{}{}", m("a.csv", "0"), m("b.csv", "0")),
-                "campaign.toml:7: duplicate",
+                "campaign.toml:6: duplicate",
             ),
             (
                 format!("{}{}", m("a.csv", "10"), m("b.csv", "5")),
-                "campaign.toml:7: measurements must be listed in increasing",
+                "campaign.toml:6: measurements must be listed in increasing",
             ),
             (
                 format!("{}{}", m("a.csv", "0"), m("a.csv", "5")),
