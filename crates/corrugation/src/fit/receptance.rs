@@ -42,6 +42,10 @@ const CANDIDATE_DAMPING: [f64; 12] = [
 ];
 /// Candidates refined by LM at each greedy step.
 const STARTS_PER_STEP: usize = 3;
+/// LM patience (evaluations per parameter + 1). Superfluous modes (more modes than
+/// the data hold) drift without bound in ln m and would otherwise use the whole
+/// budget; 50 is ample for the converging fits (they take 10–40 evaluations).
+const PATIENCE: usize = 50;
 /// Largest number of modes accepted.
 pub const MAX_MODES: usize = 20;
 /// A mode is reported as identified when the relative standard errors of its natural
@@ -333,7 +337,7 @@ impl Problem {
         start: Vec<f64>,
     ) -> (Vec<f64>, levenberg_marquardt::MinimizationReport<f64>) {
         let (done, report) = LevenbergMarquardt::new()
-            .with_patience(200)
+            .with_patience(PATIENCE)
             .minimize(self.with_params(start));
         (done.params.as_slice().to_vec(), report)
     }
@@ -603,7 +607,7 @@ mod tests {
             [40.0, 1021e6, 29_000.0],
         ])
         .unwrap();
-        let f = linear_grid(10.0, 2000.0, 600).unwrap();
+        let f = linear_grid(10.0, 2000.0, 300).unwrap();
         let data = noisy_receptance(
             &truth,
             &f,
@@ -615,6 +619,12 @@ mod tests {
         .unwrap();
         let three = fit_receptance(&data, 3).unwrap();
         let five = fit_receptance(&data, 5).unwrap();
+        assert!(
+            five.converged && three.converged,
+            "{} / {}",
+            three.termination,
+            five.termination
+        );
         // Sensible: finite positive parameters, a residual no worse than the 3-mode fit
         // (nested models; 1e-3 slack for LM's tolerance), every true mode recovered.
         assert!(five.rms_relative_residual <= three.rms_relative_residual * 1.001);
