@@ -225,6 +225,23 @@ fn backfit(problem: &Problem, mut params: Vec<f64>) -> Result<Vec<f64>> {
             params = candidate;
         }
     }
+    // An overdamped term (ζ > 1) has a mass the band barely sees: LM can stop with a
+    // mass far too large. Try the same k and c with the mass 100× smaller
+    // (ωₙ and ζ ×10) as another start, keep it when it fits better.
+    for i in 0..n {
+        if params[3 * i + 1].exp() > 1.0 {
+            let mut start = params.clone();
+            start[3 * i] += 10f64.ln();
+            start[3 * i + 1] += 10f64.ln();
+            start[3 * i + 2] -= 100f64.ln();
+            let (p, _) = problem.minimize(start);
+            let c = problem.with_params(p.clone()).cost();
+            if c < cost {
+                cost = c;
+                params = p;
+            }
+        }
+    }
     Ok(params)
 }
 
@@ -514,14 +531,28 @@ mod tests {
     #[test]
     fn recovers_appendix_b_sets_with_one_percent_noise() {
         // The grid of the example files (examples/receptance/): 10–2000 Hz, 1991 points.
+        // Seeds 100–103 and the committed example files (seeds 20110400–03).
         let f = linear_grid(10.0, 2000.0, 1991).unwrap();
-        for (seed, set) in RailSet::ALL.into_iter().enumerate() {
+        let cases = RailSet::ALL
+            .into_iter()
+            .enumerate()
+            .flat_map(|(seed, set)| {
+                let noise = Noise {
+                    relative_sd: 0.01,
+                    seed: 100 + seed as u64,
+                };
+                let example = crate::io::read_receptance_from(
+                    crate::dynamics::examples::file(set).as_bytes(),
+                    std::path::Path::new(set.name()),
+                )
+                .unwrap();
+                [
+                    (set, noisy_receptance(&appendix_b(set), &f, noise).unwrap()),
+                    (set, example),
+                ]
+            });
+        for (set, data) in cases {
             let truth = appendix_b(set);
-            let noise = Noise {
-                relative_sd: 0.01,
-                seed: 100 + seed as u64,
-            };
-            let data = noisy_receptance(&truth, &f, noise).unwrap();
             let fit = fit_receptance(&data, 5).unwrap();
             // 1 % complex noise → RMS relative residual √2 · 1 %; 20 % slack for the
             // finite sample and the fitted degrees of freedom.
