@@ -37,6 +37,14 @@ enum Command {
     Speeds(cmd::speeds::Args),
     /// Write the synthetic example data of the case-study site (seeded generator).
     GenerateExamples(cmd::generate_examples::Args),
+    /// Modal fit of a measured receptance (Section 4.2, Fig. 8, 9).
+    FitReceptance(cmd::fit_receptance::Args),
+    /// Dominant corrugation frequency and wavelength from the rail receptance (Fig. 16, 17).
+    Wavelength(cmd::wavelength::Args),
+    /// Write the synthetic example receptances (Appendix B modes, seeded noise).
+    GenerateReceptances(cmd::generate_receptances::Args),
+    /// Tune the 2D model (Kb, Kc, ω, ζ; Table 1) to field data.
+    Tune(cmd::tune::Args),
 }
 
 fn main() {
@@ -52,6 +60,10 @@ fn main() {
         Command::Field(a) => cmd::field::run(a),
         Command::Speeds(a) => cmd::speeds::run(a),
         Command::GenerateExamples(a) => cmd::generate_examples::run(a),
+        Command::FitReceptance(a) => cmd::fit_receptance::run(a),
+        Command::Wavelength(a) => cmd::wavelength::run(a),
+        Command::GenerateReceptances(a) => cmd::generate_receptances::run(a),
+        Command::Tune(a) => cmd::tune::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -9,8 +9,10 @@
 
 pub mod contact;
 pub mod control;
+pub mod dynamics;
 pub mod error;
 pub mod field;
+pub mod fit;
 pub mod growth;
 pub mod io;
 pub mod plot;

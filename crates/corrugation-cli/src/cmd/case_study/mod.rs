@@ -5,6 +5,7 @@
 mod analytic;
 mod field;
 mod sim2d;
+mod tuning;
 
 use crate::common::{print_json, print_table, sci, write_text, OutputArg};
 use anyhow::Result;
@@ -73,6 +74,7 @@ pub fn run(args: Args) -> Result<()> {
     rows.extend(field::rows(&ctx)?);
     rows.extend(analytic::rows(&ctx)?);
     rows.extend(sim2d::rows(&ctx)?);
+    rows.extend(tuning::rows(&ctx)?);
     if let Some(dir) = &args.out {
         write_text(&dir.join("case_study.csv"), &csv(&rows))?;
         write_text(
