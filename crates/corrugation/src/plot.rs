@@ -216,6 +216,8 @@ impl Chart {
             .y_desc(&self.y_label)
             .label_style(("sans-serif", 16))
             .axis_desc_style(("sans-serif", 18))
+            .x_label_formatter(&|v| tick_label(*v))
+            .y_label_formatter(&|v| tick_label(*v))
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(|x| e(&x))?;
@@ -267,8 +269,45 @@ impl Chart {
     }
 }
 
+/// A short tick label: up to 4 significant digits, trailing zeros dropped, and
+/// scientific notation outside 1e-3 ≤ |v| < 1e5 (log axes give values such as
+/// 4.000000004e-9 that must not print as such).
+fn tick_label(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let a = v.abs();
+    if (1e-3..1e5).contains(&a) {
+        let decimals = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
+        let s = format!("{v:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        let s = format!("{v:.3e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = if m.contains('.') {
+            m.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            m
+        };
+        format!("{m}e{e}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn tick_labels_are_short() {
+        assert_eq!(super::tick_label(4.000000004e-9), "4e-9");
+        assert_eq!(super::tick_label(100.0), "100");
+        assert_eq!(super::tick_label(0.25), "0.25");
+        assert_eq!(super::tick_label(1.5e6), "1.5e6");
+        assert_eq!(super::tick_label(-12.5), "-12.5");
+    }
+
     use super::*;
 
     #[test]
