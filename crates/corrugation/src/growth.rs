@@ -235,7 +235,7 @@ impl GrowthModel {
 }
 
 /// Points of the coarse scan in [`GrowthModel::growth_rate`].
-const SCAN_POINTS: usize = 12;
+const SCAN_POINTS: usize = 8;
 
 /// Wavelength range of the search (m).
 #[derive(Debug, Clone, Copy, PartialEq)]
