@@ -13,6 +13,7 @@ pub mod growth;
 pub mod io;
 pub mod plot;
 pub mod reference;
+pub mod sim3d;
 pub mod site;
 pub mod speed;
 pub mod units;

@@ -73,6 +73,17 @@ pub struct RawSite {
     pub speed: Option<RawSpeed>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub model: Option<RawModel>,
+    /// Sections of the 3D model (`simulate-3d`), see `crate::sim3d::params`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub curve: Option<crate::sim3d::params::RawCurve>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wheelset: Option<crate::sim3d::params::RawWheelset>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub suspension: Option<crate::sim3d::params::RawSuspension>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rail_modes: Option<crate::sim3d::params::RawRailModes>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model_3d: Option<crate::sim3d::params::RawModel3d>,
 }
 
 /// A parsed and validated site.
@@ -141,6 +152,7 @@ impl Site {
             Some(m) => Some(model_from_raw(m).map_err(in_file)?),
             None => None,
         };
+        crate::sim3d::params::validate_sections(&raw).map_err(in_file)?;
         Ok(Site {
             name: raw.name.clone(),
             source: source.to_string(),

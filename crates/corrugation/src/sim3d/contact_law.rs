@@ -1,0 +1,276 @@
+//! Thin contact adapter of the 3D model (Hertz normal contact, Polach creep forces
+//! with falling friction, frictional power).
+//!
+//! The project's contact module (`crate::contact`, branch `contact`) was not available
+//! when this was written; this adapter implements what the 3D model needs with the
+//! same published ingredients, and is the single place to switch over:
+//! - Hertz: semi-axes from the classical m, n table (shared/reference/data/hertz_m_n.csv),
+//!   normal force N = C_H δ^{3/2} with the equivalent-sphere coefficient
+//!   C_H = (4/3) E* √R_e, R_e = 1/(2√(AB)) (within 2 % of the exact elliptic solution for
+//!   the near-circular wheel–rail ellipse, b/a ≈ 0.8).
+//! - Kalker c11, c22 (ν = 0.25, Kalker 1990 Table E.3, shared/reference/data).
+//! - Polach (2005): F = (2 N μ/π)(k_A ε/(1+(k_A ε)²) + arctan(k_S ε)),
+//!   ε = (2/3) C π a² b s /(N μ), C = 3 G c/(8 a), falling friction
+//!   μ = μ0 ((1−A) e^{−B w} + A), w the slip velocity, A = μ∞/μ0.
+//!   Spin creepage is neglected on the tread (conicity 0.05: spin ≈ 0.1 1/m).
+
+/// Steel.
+pub const YOUNG_PA: f64 = 210e9;
+pub const POISSON: f64 = 0.3;
+pub const SHEAR_PA: f64 = YOUNG_PA / (2.0 * (1.0 + POISSON));
+/// Polach's reduction factors for dry contact (Polach 2005).
+pub const POLACH_KA: f64 = 1.0;
+pub const POLACH_KS: f64 = 0.4;
+
+/// Hertz m, n versus β (deg), from hertz_m_n.csv.
+const HERTZ_TABLE: [(f64, f64, f64); 9] = [
+    (10.0, 6.612, 0.319),
+    (20.0, 3.778, 0.408),
+    (30.0, 2.731, 0.493),
+    (40.0, 2.130, 0.567),
+    (50.0, 1.754, 0.641),
+    (60.0, 1.486, 0.717),
+    (70.0, 1.284, 0.802),
+    (80.0, 1.128, 0.893),
+    (90.0, 1.000, 1.000),
+];
+
+/// Kalker (c11, c22) at ν = 0.25 versus b/a for b ≤ a (a in the rolling direction).
+const KALKER_B_OVER_A: [(f64, f64, f64); 10] = [
+    (0.1, 11.7, 12.8),
+    (0.2, 7.78, 8.14),
+    (0.3, 6.34, 6.40),
+    (0.4, 5.57, 5.48),
+    (0.5, 5.10, 4.90),
+    (0.6, 4.78, 4.50),
+    (0.7, 4.54, 4.21),
+    (0.8, 4.36, 3.99),
+    (0.9, 4.22, 3.81),
+    (1.0, 4.12, 3.67),
+];
+/// Kalker (c11, c22) at ν = 0.25 versus a/b for a ≤ b.
+const KALKER_A_OVER_B: [(f64, f64, f64); 10] = [
+    (0.1, 3.31, 2.52),
+    (0.2, 3.37, 2.63),
+    (0.3, 3.44, 2.75),
+    (0.4, 3.53, 2.88),
+    (0.5, 3.62, 3.01),
+    (0.6, 3.72, 3.14),
+    (0.7, 3.81, 3.28),
+    (0.8, 3.91, 3.41),
+    (0.9, 4.01, 3.54),
+    (1.0, 4.12, 3.67),
+];
+
+fn interp(table: &[(f64, f64, f64)], x: f64) -> (f64, f64) {
+    let x = x.clamp(table[0].0, table[table.len() - 1].0);
+    for w in table.windows(2) {
+        if x <= w[1].0 {
+            let t = (x - w[0].0) / (w[1].0 - w[0].0);
+            return (w[0].1 + t * (w[1].1 - w[0].1), w[0].2 + t * (w[1].2 - w[0].2));
+        }
+    }
+    let l = table[table.len() - 1];
+    (l.1, l.2)
+}
+
+/// Geometry of one contact: principal radii (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactGeometry {
+    /// Wheel rolling radius (curvature in the rolling direction).
+    pub wheel_radius: f64,
+    /// Rail head transverse radius (curvature across the rail).
+    pub rail_transverse_radius: f64,
+}
+
+/// Hertz constants of a contact, fixed for a geometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hertz {
+    /// N = c_h δ^{3/2}.
+    pub c_h: f64,
+    /// a = a_coef N^{1/3} (rolling direction), b = b_coef N^{1/3}.
+    pub a_coef: f64,
+    pub b_coef: f64,
+    /// Kalker coefficients for this ellipse.
+    pub c11: f64,
+    pub c22: f64,
+}
+
+impl Hertz {
+    pub fn new(g: ContactGeometry) -> Self {
+        let a_curv = 0.5 / g.wheel_radius; // rolling direction (rail straight)
+        let b_curv = 0.5 / g.rail_transverse_radius; // across (conical tread straight)
+        let sum = a_curv + b_curv;
+        let beta = ((b_curv - a_curv).abs() / sum).acos().to_degrees();
+        let (m, n) = interp(&HERTZ_TABLE, beta);
+        let base = (3.0 * (1.0 - POISSON * POISSON) / (2.0 * YOUNG_PA * sum)).cbrt();
+        // The larger semi-axis (m) lies along the direction of smaller curvature.
+        let (a_coef, b_coef) = if a_curv <= b_curv {
+            (m * base, n * base)
+        } else {
+            (n * base, m * base)
+        };
+        let r_e = 0.5 / (a_curv * b_curv).sqrt();
+        let e_star = YOUNG_PA / (2.0 * (1.0 - POISSON * POISSON));
+        let c_h = 4.0 / 3.0 * e_star * r_e.sqrt();
+        let (c11, c22) = if b_coef <= a_coef {
+            interp(&KALKER_B_OVER_A, b_coef / a_coef)
+        } else {
+            interp(&KALKER_A_OVER_B, a_coef / b_coef)
+        };
+        Hertz {
+            c_h,
+            a_coef,
+            b_coef,
+            c11,
+            c22,
+        }
+    }
+
+    /// Normal force (N) for penetration δ (m); zero without contact.
+    #[inline]
+    pub fn normal_force(&self, delta: f64) -> f64 {
+        if delta > 0.0 {
+            self.c_h * delta * delta.sqrt()
+        } else {
+            0.0
+        }
+    }
+
+    /// Penetration (m) carrying N.
+    pub fn penetration(&self, n: f64) -> f64 {
+        (n.max(0.0) / self.c_h).powf(2.0 / 3.0)
+    }
+
+    /// Linearised contact stiffness dN/dδ = 1.5 N/δ (N/m).
+    pub fn stiffness(&self, n: f64) -> f64 {
+        1.5 * self.c_h.powf(2.0 / 3.0) * n.max(0.0).cbrt()
+    }
+
+    /// Semi-axes (a rolling, b lateral) at N.
+    pub fn semi_axes(&self, n: f64) -> (f64, f64) {
+        let c = n.max(0.0).cbrt();
+        (self.a_coef * c, self.b_coef * c)
+    }
+}
+
+/// Friction law: falling friction between peak μ0 and high-creep μ∞.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Friction {
+    pub peak: f64,
+    pub high_creep: f64,
+    /// B (s/m).
+    pub decay: f64,
+}
+
+impl Friction {
+    /// μ at slip velocity w (m/s).
+    #[inline]
+    pub fn mu(&self, w: f64) -> f64 {
+        let a = self.high_creep / self.peak;
+        self.peak * ((1.0 - a) * (-self.decay * w).exp() + a)
+    }
+}
+
+/// Tangential forces on the wheel (opposing the creepage) and frictional power.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CreepForces {
+    pub fx: f64,
+    pub fy: f64,
+    /// Frictional power of the longitudinal and lateral parts (W, ≥ 0).
+    pub power_long: f64,
+    pub power_lat: f64,
+    /// Contact semi-axes (m).
+    pub a: f64,
+    pub b: f64,
+}
+
+/// Polach creep forces for creepages (νx, νy) at normal force N and speed V.
+#[inline]
+pub fn creep_forces(h: &Hertz, fr: &Friction, n: f64, nu_x: f64, nu_y: f64, v: f64) -> CreepForces {
+    if n <= 0.0 {
+        return CreepForces::default();
+    }
+    let (a, b) = h.semi_axes(n);
+    let s = (nu_x * nu_x + nu_y * nu_y).sqrt();
+    if s < 1e-14 {
+        return CreepForces {
+            a,
+            b,
+            ..Default::default()
+        };
+    }
+    let mu = fr.mu(s * v);
+    let c_dir = ((h.c11 * nu_x / s).powi(2) + (h.c22 * nu_y / s).powi(2)).sqrt();
+    let c = 3.0 * SHEAR_PA * c_dir / (8.0 * a);
+    let eps = 2.0 / 3.0 * c * std::f64::consts::PI * a * a * b * s / (n * mu);
+    let ka = POLACH_KA * eps;
+    let f = 2.0 * n * mu / std::f64::consts::PI * (ka / (1.0 + ka * ka) + (POLACH_KS * eps).atan());
+    let fx = -f * nu_x / s;
+    let fy = -f * nu_y / s;
+    CreepForces {
+        fx,
+        fy,
+        power_long: -fx * nu_x * v,
+        power_lat: -fy * nu_y * v,
+        a,
+        b,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hertz() -> Hertz {
+        Hertz::new(ContactGeometry {
+            wheel_radius: 0.421,
+            rail_transverse_radius: 0.3,
+        })
+    }
+
+    #[test]
+    fn circular_contact_is_the_sphere_solution() {
+        // Crossed cylinders of equal radius R: a circle, as a sphere of radius R on a
+        // plane, a = (3NR/(4E*))^{1/3}, δ = a²/R (Johnson 1985, Eq. 4.22-4.23).
+        let h = Hertz::new(ContactGeometry {
+            wheel_radius: 0.5,
+            rail_transverse_radius: 0.5,
+        });
+        let n = 5e4;
+        let e_star = YOUNG_PA / (2.0 * (1.0 - POISSON * POISSON));
+        let r_e = 0.5;
+        let a = (3.0 * n * r_e / (4.0 * e_star)).cbrt();
+        let (aa, bb) = h.semi_axes(n);
+        assert!((aa / a - 1.0).abs() < 1e-9 && (bb / a - 1.0).abs() < 1e-9);
+        // δ = a²/R_e.
+        assert!((h.penetration(n) / (a * a / r_e) - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn small_creep_slope_and_saturation() {
+        let h = hertz();
+        let fr = Friction {
+            peak: 0.6,
+            high_creep: 0.3,
+            decay: 0.6,
+        };
+        let n = 6e4;
+        let (a, b) = h.semi_axes(n);
+        // Polach's initial slope = (k_A + k_S)/2 · Kalker's G a b c22 (from the series
+        // of the formula at ε → 0).
+        let nu = 1e-7;
+        let f = creep_forces(&h, &fr, n, 0.0, nu, 15.0);
+        let kalker = SHEAR_PA * a * b * h.c22 * nu;
+        let expect = 0.5 * (POLACH_KA + POLACH_KS) * kalker;
+        assert!((-f.fy / expect - 1.0).abs() < 1e-4, "{} {}", f.fy, expect);
+        // Full sliding: |F| → μ(w) N as ε → ∞ (arctan → π/2); the adhesion term and
+        // arctan's remainder 1/(k_S ε) make it at most 2 % lower at ν = 0.5.
+        let f = creep_forces(&h, &fr, n, 0.0, 0.5, 15.0);
+        let mu_n = fr.mu(0.5 * 15.0) * n;
+        assert!(-f.fy <= mu_n && -f.fy > 0.98 * mu_n, "{} {}", f.fy, mu_n);
+        assert!(fr.mu(0.0) == 0.6 && (fr.mu(1e3) - 0.3).abs() < 1e-12);
+        // Power = −F·ν V ≥ 0.
+        assert!(f.power_lat > 0.0 && f.power_long == 0.0);
+    }
+}

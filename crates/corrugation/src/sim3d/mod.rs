@@ -1,0 +1,13 @@
+//! 3D time-domain validation model (Sections 2.2, 4.2, 5 and Appendix B): a bogie with
+//! two wheelsets in steady curving over a modal track, 3D contact and frictional wear,
+//! evolved pass by pass with an accelerated wear factor, in several independent seeded
+//! sets (Monte Carlo) whose mean growth rate carries a 95 % confidence interval.
+
+pub mod contact_law;
+pub mod curving;
+pub mod integrate;
+pub mod params;
+pub mod track;
+pub mod vehicle;
+
+pub use params::Sim3dParams;

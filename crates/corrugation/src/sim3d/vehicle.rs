@@ -1,0 +1,430 @@
+//! Bogie with two wheelsets in a curve over a modal track: degrees of freedom, loads
+//! and the equations of motion (Section 2.2, Appendix B).
+//!
+//! Frame: track-following, x forward, y toward the LOW (inner) rail, z down; the curve
+//! turns toward +y. Small rotations: roll φ about x, pitch θ about y, yaw ψ about z.
+//!
+//! Wheelset (each): lateral y, vertical z, roll φ, yaw ψ, longitudinal x, and the
+//! rotation perturbations β of its two wheels (β̇ > 0: faster rolling). The common part
+//! of β is the spin, the difference the axle torsion (two inertias on the shaft GJ/L:
+//! this *is* the first torsional mode, ω = √(GJ/L·(1/I_l + 1/I_h)) ≈ 81 Hz).
+//! Flexible modes (default: the first symmetric bending mode, `params::derived_bending_mode`,
+//! ≈ 120 Hz; or user-supplied modal data) move the contact points laterally/vertically.
+//! Wheelset roll/yaw inertia: 2(I_d + m_w b²) + m_axle ℓ²/12 with the axle mass from
+//! its diameter and length (steel 7850 kg/m³), the wheels at the contact half-spacing b.
+//!
+//! Bogie frame: y, z, roll, pitch, yaw (it runs at the imposed speed, no x). Primary
+//! suspension: at each axlebox (±a along, ±(L/2 + bearing) across) springs kx, ky, kz and
+//! dampers; in the curve the wheelsets' track frames are yawed by ±a/R and shifted by
+//! a²/2R relative to the bogie's, which is what makes the leading wheelset run with an
+//! angle of attack. Secondary: lateral and yaw dampers to the carbody, which follows
+//! the curve steadily; the carbody load (no secondary stiffness given) is a constant
+//! force with its centrifugal and cant load transfer as a roll moment at its centre of
+//! mass height. Bogie centre of mass 0.18 m above the axles (assumed).
+//!
+//! Contact: tread contact on each wheel (Hertz, creep forces with falling friction,
+//! conicity λ: rolling radius r0 ± λy, contact angle λ), and a flange contact on the
+//! HIGH rail when the wheelset has moved more than the flange clearance toward it
+//! (radius and angle from Appendix B; rail gauge-corner radius 13 mm, assumed;
+//! its tangential force is the longitudinal and the lateral in-plane part, the latter
+//! projected on the track plane).
+
+use super::contact_law::{creep_forces, ContactGeometry, CreepForces, Friction, Hertz};
+use super::params::{axle_torsional_stiffness, Sim3dParams, WHEELSET_MODE_DAMPING};
+use super::track::{self, ModalTrack};
+
+pub const GRAVITY: f64 = 9.81;
+/// Bogie centre of mass above the axle centres (m), assumed.
+pub const BOGIE_CG_ABOVE_AXLE_M: f64 = 0.18;
+/// Gauge-corner radius of the rail for the flange contact (m), assumed.
+pub const GAUGE_CORNER_RADIUS_M: f64 = 0.013;
+
+/// Sides: 0 low (inner, +y), 1 high (outer, −y).
+pub const LOW: usize = 0;
+pub const HIGH: usize = 1;
+/// Sign of the lateral position of side s.
+#[inline]
+pub fn side_sign(s: usize) -> f64 {
+    if s == LOW {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
+/// Offsets in the state vector.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Layout {
+    pub n_flex: usize,
+    pub n_vert: usize,
+    pub n_lat: usize,
+}
+
+impl Layout {
+    pub const WS_RIGID: usize = 7; // y z φ ψ x β_low β_high
+    pub fn per_wheelset(&self) -> usize {
+        Self::WS_RIGID + self.n_flex
+    }
+    pub fn wheelset(&self, w: usize) -> usize {
+        w * self.per_wheelset()
+    }
+    pub fn bogie(&self) -> usize {
+        2 * self.per_wheelset()
+    }
+    /// Rail modes of contact c = 2·wheelset + side: vertical then lateral.
+    pub fn rail(&self, c: usize) -> usize {
+        self.bogie() + 5 + c * (self.n_vert + self.n_lat)
+    }
+    /// Number of degrees of freedom (the state has 2·dofs entries).
+    pub fn dofs(&self) -> usize {
+        self.rail(4)
+    }
+}
+
+/// Per-contact results of one evaluation (what wear and the figures need).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ContactOut {
+    /// Tread normal force (N).
+    pub normal: f64,
+    pub tread: CreepForces,
+    pub flange_normal: f64,
+    pub flange_power: f64,
+    /// Total lateral and vertical (down = +) force of the rail on the wheel (N).
+    pub force_y: f64,
+    pub force_z: f64,
+    pub creep_x: f64,
+    pub creep_y: f64,
+}
+
+/// Heights (m) under each contact c = 2w + s at the current instant, with the bay
+/// weight of each contact.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Excitation {
+    pub height: [f64; 4],
+    pub height_rate: [f64; 4],
+    pub bay_weight: [f64; 4],
+}
+
+/// The assembled model: parameters and derived constants.
+#[derive(Debug, Clone)]
+pub struct Vehicle {
+    pub p: Sim3dParams,
+    pub layout: Layout,
+    pub vertical: ModalTrack,
+    pub lateral: ModalTrack,
+    pub tread: Hertz,
+    pub flange: Hertz,
+    pub friction: Friction,
+    pub speed: f64,
+    /// Wheelset roll and yaw inertia (kg m²).
+    pub ws_rot_inertia: f64,
+    /// Wheel spin inertias [wheelset][side].
+    pub spin_inertia: [[f64; 2]; 2],
+    pub torsion_k: f64,
+    pub torsion_c: f64,
+    /// Half distance of the axleboxes (m).
+    pub axlebox_half: f64,
+    /// Multiplies every suspension and wheelset-mode damper (1 in a pass; > 1 to settle).
+    pub damping_boost: f64,
+}
+
+impl Vehicle {
+    pub fn new(p: &Sim3dParams, speed: f64) -> Self {
+        let w = &p.wheelset;
+        let layout = Layout {
+            n_flex: w.modes.len(),
+            n_vert: p.rail.vertical_midspan.len(),
+            n_lat: p.rail.lateral_midspan.len(),
+        };
+        let b = p.curve.contact_half_spacing;
+        let axle_len = w.axle_length + 2.0 * w.wheel_to_bearing;
+        let m_axle = 7850.0 * std::f64::consts::PI * w.axle_diameter.powi(2) / 4.0 * axle_len;
+        let m_wheel = ((w.mass - m_axle) / 2.0).max(0.25 * w.mass);
+        let ws_rot_inertia =
+            2.0 * (w.wheel_diameter_inertia + m_wheel * b * b) + m_axle * axle_len.powi(2) / 12.0;
+        let torsion_k = axle_torsional_stiffness(w);
+        let i_w = w.wheel_spin_inertia;
+        let spin_inertia = [[i_w, i_w], [i_w + w.gear_inertia / 2.0, i_w + w.gear_inertia / 2.0]];
+        // Torsional damping at ratio WHEELSET_MODE_DAMPING of the two-inertia mode.
+        let i_red = i_w / 2.0;
+        let torsion_c = 2.0 * WHEELSET_MODE_DAMPING * (torsion_k * i_red).sqrt();
+        Vehicle {
+            p: p.clone(),
+            layout,
+            vertical: ModalTrack::new(
+                p.rail.vertical_midspan.clone(),
+                p.rail.vertical_sleeper.clone(),
+                p.curve.sleeper_spacing,
+            ),
+            lateral: ModalTrack::new(
+                p.rail.lateral_midspan.clone(),
+                p.rail.lateral_sleeper.clone(),
+                p.curve.sleeper_spacing,
+            ),
+            tread: Hertz::new(ContactGeometry {
+                wheel_radius: w.rolling_radius,
+                rail_transverse_radius: p.curve.rail_crown_radius,
+            }),
+            flange: Hertz::new(ContactGeometry {
+                wheel_radius: w.flange_radius,
+                rail_transverse_radius: GAUGE_CORNER_RADIUS_M,
+            }),
+            friction: Friction {
+                peak: p.model.peak_friction,
+                high_creep: p.model.high_creep_friction,
+                decay: p.model.friction_decay,
+            },
+            speed,
+            ws_rot_inertia,
+            spin_inertia,
+            torsion_k,
+            torsion_c,
+            axlebox_half: w.axle_length / 2.0 + w.wheel_to_bearing,
+            damping_boost: 1.0,
+        }
+    }
+
+    /// Number of state entries (positions then velocities).
+    pub fn state_len(&self) -> usize {
+        2 * self.layout.dofs()
+    }
+
+    /// Unbalanced lateral acceleration toward the high rail and the normal
+    /// acceleration into the track plane (m/s²).
+    pub fn curve_accelerations(&self) -> (f64, f64) {
+        let th = self.p.curve.cant_angle();
+        let c = self.speed * self.speed / self.p.curve.radius;
+        (c * th.cos() - GRAVITY * th.sin(), GRAVITY * th.cos() + c * th.sin())
+    }
+
+    /// Longitudinal position of wheelset w relative to the bogie centre (m).
+    pub fn wheelset_x(&self, w: usize) -> f64 {
+        if w == 0 {
+            self.p.suspension.wheelbase / 2.0
+        } else {
+            -self.p.suspension.wheelbase / 2.0
+        }
+    }
+
+    /// Time derivative of the state `y` (positions then velocities) into `dy`;
+    /// contact results into `out` (index c = 2w + s).
+    pub fn derivatives(&self, y: &[f64], ex: &Excitation, dy: &mut [f64], out: &mut [ContactOut; 4]) {
+        let n = self.layout.dofs();
+        let (q, v) = y.split_at(n);
+        let (dq, acc) = dy.split_at_mut(n);
+        dq.copy_from_slice(v);
+        acc.iter_mut().for_each(|a| *a = 0.0);
+        // Generalised forces accumulated in `acc`, divided by the masses at the end.
+        self.contact_forces(q, v, ex, acc, out);
+        self.suspension_forces(q, v, acc);
+        self.body_loads(v, acc);
+        self.divide_by_masses(q, v, ex, acc);
+    }
+
+    fn contact_forces(&self, q: &[f64], v: &[f64], ex: &Excitation, f: &mut [f64], out: &mut [ContactOut; 4]) {
+        let l = self.layout;
+        let w_ = &self.p.wheelset;
+        let b = self.p.curve.contact_half_spacing;
+        let r0 = w_.rolling_radius;
+        let lam = w_.conicity;
+        let vel = self.speed;
+        let inv_r = 1.0 / self.p.curve.radius;
+        for w in 0..2 {
+            let o = l.wheelset(w);
+            let (y, z, phi, psi) = (q[o], q[o + 1], q[o + 2], q[o + 3]);
+            let (yd, zd, phid, psid, xd) = (v[o], v[o + 1], v[o + 2], v[o + 3], v[o + 4]);
+            for s in 0..2 {
+                let c = 2 * w + s;
+                let sg = side_sign(s);
+                let r = l.rail(c);
+                let uv: f64 = q[r..r + l.n_vert].iter().sum();
+                let uvd: f64 = v[r..r + l.n_vert].iter().sum();
+                let ul: f64 = q[r + l.n_vert..r + l.n_vert + l.n_lat].iter().sum();
+                let uld: f64 = v[r + l.n_vert..r + l.n_vert + l.n_lat].iter().sum();
+                // Flexible-mode contributions at this contact.
+                let (mut fl, mut fld, mut fv, mut fvd) = (0.0, 0.0, 0.0, 0.0);
+                for (k, m) in w_.modes.iter().enumerate() {
+                    let i = o + Layout::WS_RIGID + k;
+                    fl += m.participation[2 * s] * q[i];
+                    fld += m.participation[2 * s] * v[i];
+                    fv += m.participation[2 * s + 1] * q[i];
+                    fvd += m.participation[2 * s + 1] * v[i];
+                }
+                let y_rel = y + fl - ul;
+                let dr = sg * lam * y_rel;
+                let delta = z + sg * b * phi + fv + dr - uv + ex.height[c];
+                let normal = self.tread.normal_force(delta);
+                let beta_d = v[o + 5 + s];
+                // Slip velocities (Section "Contact" of the module docs).
+                let vx = vel - sg * b * (vel * inv_r + psid) + xd - (vel / r0 + beta_d) * (r0 + dr);
+                let vy = yd + fld - r0 * phid - uld - vel * psi;
+                let nu_x = vx / vel;
+                let nu_y = vy / vel;
+                let tread = creep_forces(&self.tread, &self.friction, normal, nu_x, nu_y, vel);
+                let mut fx = tread.fx;
+                let mut fy = tread.fy - sg * lam * normal;
+                let mut fz = -normal;
+                let mut torque = -(r0 + dr) * tread.fx;
+                let (mut nf, mut pf) = (0.0, 0.0);
+                if s == HIGH {
+                    let gap = -y_rel - w_.flange_clearance;
+                    if gap > 0.0 {
+                        let gf = w_.flange_angle;
+                        nf = self.flange.normal_force(gap * gf.sin());
+                        let vxf = vel - sg * b * (vel * inv_r + psid) + xd - (vel / r0 + beta_d) * w_.flange_radius;
+                        let cf = creep_forces(&self.flange, &self.friction, nf, vxf / vel, vy * gf.cos() / vel, vel);
+                        fx += cf.fx;
+                        fy += nf * gf.sin() + cf.fy * gf.cos();
+                        fz -= nf * gf.cos();
+                        torque -= w_.flange_radius * cf.fx;
+                        pf = cf.power_long + cf.power_lat;
+                    }
+                }
+                let _ = (zd, uvd, ex.height_rate[c]);
+                // Wheelset generalised forces.
+                f[o] += fy;
+                f[o + 1] += fz;
+                f[o + 2] += sg * b * fz - r0 * fy;
+                f[o + 3] += -sg * b * fx;
+                f[o + 4] += fx;
+                f[o + 5 + s] += torque;
+                for (k, m) in w_.modes.iter().enumerate() {
+                    f[o + Layout::WS_RIGID + k] += m.participation[2 * s] * fy + m.participation[2 * s + 1] * fz;
+                }
+                // Rail: reaction of the wheel forces, on every mode of the set.
+                let rail_v = -fz;
+                let rail_l = -fy;
+                for i in 0..l.n_vert {
+                    f[r + i] += rail_v;
+                }
+                for i in 0..l.n_lat {
+                    f[r + l.n_vert + i] += rail_l;
+                }
+                out[c] = ContactOut {
+                    normal,
+                    tread,
+                    flange_normal: nf,
+                    flange_power: pf,
+                    force_y: fy,
+                    force_z: fz,
+                    creep_x: nu_x,
+                    creep_y: nu_y,
+                };
+            }
+        }
+    }
+
+    fn suspension_forces(&self, q: &[f64], v: &[f64], f: &mut [f64]) {
+        let l = self.layout;
+        let s = &self.p.suspension;
+        let boost = self.damping_boost;
+        let ob = l.bogie();
+        let (yb, zb, phb, thb, psb) = (q[ob], q[ob + 1], q[ob + 2], q[ob + 3], q[ob + 4]);
+        let (ybd, zbd, phbd, thbd, psbd) = (v[ob], v[ob + 1], v[ob + 2], v[ob + 3], v[ob + 4]);
+        let hb = BOGIE_CG_ABOVE_AXLE_M;
+        let radius = self.p.curve.radius;
+        for w in 0..2 {
+            let o = l.wheelset(w);
+            let xw = self.wheelset_x(w);
+            // Curve offsets of the wheelset's track frame relative to the bogie's.
+            let y_off = xw * xw / (2.0 * radius);
+            let psi_off = xw / radius;
+            let (x, y, z, phi, psi) = (q[o + 4], q[o] + y_off, q[o + 1], q[o + 2], q[o + 3] + psi_off);
+            let (xd, yd, zd, phid, psid) = (v[o + 4], v[o], v[o + 1], v[o + 2], v[o + 3]);
+            for side in [-1.0, 1.0] {
+                let py = side * self.axlebox_half;
+                // Axlebox point (0, py, 0) of the wheelset.
+                let (ax, ay, az) = (x - psi * py, y, z + phi * py);
+                let (axd, ayd, azd) = (xd - psid * py, yd, zd + phid * py);
+                // Bogie point (xw, py, hb).
+                let (bx, by, bz) = (thb * hb - psb * py, yb + psb * xw - phb * hb, zb + phb * py - thb * xw);
+                let (bxd, byd, bzd) = (thbd * hb - psbd * py, ybd + psbd * xw - phbd * hb, zbd + phbd * py - thbd * xw);
+                let fx = s.kx * (bx - ax) + boost * s.cx * (bxd - axd);
+                let fy = s.ky * (by - ay) + boost * s.cy * (byd - ayd);
+                let fz = s.kz * (bz - az) + boost * s.cz * (bzd - azd);
+                // On the wheelset.
+                f[o + 4] += fx;
+                f[o] += fy;
+                f[o + 1] += fz;
+                f[o + 2] += py * fz;
+                f[o + 3] += -py * fx;
+                // Reaction on the bogie at (xw, py, hb).
+                f[ob] -= fy;
+                f[ob + 1] -= fz;
+                f[ob + 2] -= py * fz - hb * fy;
+                f[ob + 3] -= hb * fx - xw * fz;
+                f[ob + 4] -= xw * fy - py * fx;
+            }
+            // Axle torsion between the wheels.
+            let (bl, bh) = (q[o + 5], q[o + 6]);
+            let (bld, bhd) = (v[o + 5], v[o + 6]);
+            let t = self.torsion_k * (bl - bh) + boost * self.torsion_c * (bld - bhd);
+            f[o + 5] -= t;
+            f[o + 6] += t;
+        }
+        // Secondary dampers to the carbody.
+        f[ob] -= boost * s.secondary_lateral_damping * ybd;
+        f[ob + 4] -= boost * s.secondary_yaw_damping * psbd;
+    }
+
+    /// Gravity, centrifugal force and the carbody load (with its load transfer).
+    fn body_loads(&self, _v: &[f64], f: &mut [f64]) {
+        let l = self.layout;
+        let (a_u, a_n) = self.curve_accelerations();
+        let s = &self.p.suspension;
+        let m_w = self.p.wheelset.mass;
+        for w in 0..2 {
+            let o = l.wheelset(w);
+            f[o] -= m_w * a_u;
+            f[o + 1] += m_w * a_n;
+        }
+        let ob = l.bogie();
+        let m = s.bogie_mass + s.wagon_mass;
+        f[ob] -= m * a_u;
+        f[ob + 1] += m * a_n;
+        // Carbody lateral force acts at its centre of mass, h above the bogie's.
+        let h = s.wagon_cg_height - self.p.wheelset.rolling_radius - BOGIE_CG_ABOVE_AXLE_M;
+        f[ob + 2] += -h * s.wagon_mass * a_u;
+    }
+
+    fn divide_by_masses(&self, q: &[f64], v: &[f64], ex: &Excitation, f: &mut [f64]) {
+        let l = self.layout;
+        let m_w = self.p.wheelset.mass;
+        for w in 0..2 {
+            let o = l.wheelset(w);
+            f[o] /= m_w;
+            f[o + 1] /= m_w;
+            f[o + 2] /= self.ws_rot_inertia;
+            f[o + 3] /= self.ws_rot_inertia;
+            f[o + 4] /= m_w;
+            f[o + 5] /= self.spin_inertia[w][LOW];
+            f[o + 6] /= self.spin_inertia[w][HIGH];
+            for (k, m) in self.p.wheelset.modes.iter().enumerate() {
+                let i = o + Layout::WS_RIGID + k;
+                let zeta = m.zeta * self.damping_boost;
+                f[i] = f[i] / m.modal_mass - 2.0 * zeta * m.omega * v[i] - m.omega * m.omega * q[i];
+            }
+        }
+        let ob = l.bogie();
+        let s = &self.p.suspension;
+        f[ob] /= s.bogie_mass;
+        f[ob + 1] /= s.bogie_mass;
+        f[ob + 2] /= s.bogie_inertia[0];
+        f[ob + 3] /= s.bogie_inertia[1];
+        f[ob + 4] /= s.bogie_inertia[2];
+        let mut acc = [0.0; 16];
+        for c in 0..4 {
+            let r = l.rail(c);
+            let wv = ex.bay_weight[c];
+            let nv = l.n_vert;
+            let force_v = f[r];
+            track::accelerations(&self.vertical, wv, &q[r..r + nv], &v[r..r + nv], force_v, &mut acc);
+            f[r..r + nv].copy_from_slice(&acc[..nv]);
+            let rl = r + nv;
+            let nl = l.n_lat;
+            let force_l = f[rl];
+            track::accelerations(&self.lateral, wv, &q[rl..rl + nl], &v[rl..rl + nl], force_l, &mut acc);
+            f[rl..rl + nl].copy_from_slice(&acc[..nl]);
+        }
+    }
+}
