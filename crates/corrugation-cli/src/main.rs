@@ -26,6 +26,9 @@ enum Command {
     Compliance(cmd::compliance::Args),
     /// Traction side effect before the site (Eq. 4, 5).
     Traction(cmd::traction::Args),
+    /// 3D bogie-curving model: growth rate, dominant wavelength, frictional power.
+    #[command(name = "simulate-3d")]
+    Simulate3d(cmd::simulate_3d::Args),
 }
 
 fn main() {
@@ -36,6 +39,7 @@ fn main() {
         Command::Control(a) => cmd::control::run(a),
         Command::Compliance(a) => cmd::compliance::run(a),
         Command::Traction(a) => cmd::traction::run(a),
+        Command::Simulate3d(a) => cmd::simulate_3d::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

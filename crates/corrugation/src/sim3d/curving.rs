@@ -7,7 +7,7 @@
 //! velocities have died away. The same model then runs the dynamic pass about it.
 
 use super::integrate::integrate;
-use super::vehicle::{ContactOut, Layout, Vehicle, HIGH, LOW};
+use super::vehicle::{ContactOut, Vehicle, HIGH, LOW};
 use crate::error::{Error, Result};
 
 /// Damper boost while settling.
@@ -160,6 +160,5 @@ mod tests {
         // The leading wheelset runs with a positive angle of attack (nose toward the
         // inside of the curve is negative here: flange forward on the high rail).
         assert!(st.attack_angle[0].abs() > st.attack_angle[1].abs());
-        let _ = Layout { n_flex: 0, n_vert: 0, n_lat: 0 };
     }
 }

@@ -6,8 +6,11 @@
 pub mod contact_law;
 pub mod curving;
 pub mod integrate;
+pub mod montecarlo;
 pub mod params;
 pub mod track;
+pub mod test_profile;
 pub mod vehicle;
+pub mod wear;
 
 pub use params::Sim3dParams;

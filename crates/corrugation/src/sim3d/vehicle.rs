@@ -101,7 +101,6 @@ pub struct ContactOut {
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Excitation {
     pub height: [f64; 4],
-    pub height_rate: [f64; 4],
     pub bay_weight: [f64; 4],
 }
 
@@ -232,23 +231,21 @@ impl Vehicle {
         for w in 0..2 {
             let o = l.wheelset(w);
             let (y, z, phi, psi) = (q[o], q[o + 1], q[o + 2], q[o + 3]);
-            let (yd, zd, phid, psid, xd) = (v[o], v[o + 1], v[o + 2], v[o + 3], v[o + 4]);
+            let (yd, phid, psid, xd) = (v[o], v[o + 2], v[o + 3], v[o + 4]);
             for s in 0..2 {
                 let c = 2 * w + s;
                 let sg = side_sign(s);
                 let r = l.rail(c);
                 let uv: f64 = q[r..r + l.n_vert].iter().sum();
-                let uvd: f64 = v[r..r + l.n_vert].iter().sum();
                 let ul: f64 = q[r + l.n_vert..r + l.n_vert + l.n_lat].iter().sum();
                 let uld: f64 = v[r + l.n_vert..r + l.n_vert + l.n_lat].iter().sum();
                 // Flexible-mode contributions at this contact.
-                let (mut fl, mut fld, mut fv, mut fvd) = (0.0, 0.0, 0.0, 0.0);
+                let (mut fl, mut fld, mut fv) = (0.0, 0.0, 0.0);
                 for (k, m) in w_.modes.iter().enumerate() {
                     let i = o + Layout::WS_RIGID + k;
                     fl += m.participation[2 * s] * q[i];
                     fld += m.participation[2 * s] * v[i];
                     fv += m.participation[2 * s + 1] * q[i];
-                    fvd += m.participation[2 * s + 1] * v[i];
                 }
                 let y_rel = y + fl - ul;
                 let dr = sg * lam * y_rel;
@@ -280,7 +277,6 @@ impl Vehicle {
                         pf = cf.power_long + cf.power_lat;
                     }
                 }
-                let _ = (zd, uvd, ex.height_rate[c]);
                 // Wheelset generalised forces.
                 f[o] += fy;
                 f[o + 1] += fz;
