@@ -50,6 +50,9 @@ pub struct Args {
     /// `model_3d.profile_length_m` are used. Default: a seeded test profile.
     #[arg(long, value_name = "FILE")]
     pub profile: Option<PathBuf>,
+    /// Multiplies the wear coefficient (tuning; the case study derives it, see there).
+    #[arg(long, default_value_t = 1.0)]
+    pub wear_calibration: f64,
     /// Output directory: figures, final profiles, per-set results, checkpoint.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -75,28 +78,44 @@ pub struct Setup {
 pub fn initial_rails(profile: Option<&Path>, length: f64) -> Result<(RailProfiles, String)> {
     let (spacing, low, source) = match profile {
         Some(p) => {
-            let prof = read_profile(p).with_context(|| format!("cannot read profile {}", p.display()))?;
+            let prof =
+                read_profile(p).with_context(|| format!("cannot read profile {}", p.display()))?;
             let n = ((length / prof.spacing_m).round() as usize).min(prof.heights_m.len());
             if (n as f64) * prof.spacing_m < 1.0 {
                 bail!("{}: profile shorter than 1 m", p.display());
             }
-            (prof.spacing_m, prof.heights_m[..n].to_vec(), p.display().to_string())
+            (
+                prof.spacing_m,
+                prof.heights_m[..n].to_vec(),
+                p.display().to_string(),
+            )
         }
         None => {
             let n = (length / 1e-3).round() as usize;
             let prof = seeded_profile(n, 1e-3, TEST_PROFILE_RMS_M, TEST_PROFILE_SEED);
-            (1e-3, prof.heights_m, format!("seeded test profile (seed {TEST_PROFILE_SEED}, rms 2 um)"))
+            (
+                1e-3,
+                prof.heights_m,
+                format!("seeded test profile (seed {TEST_PROFILE_SEED}, rms 2 um)"),
+            )
         }
     };
     let mut high = low.clone();
     high.rotate_left(low.len() / 2);
-    Ok((RailProfiles { spacing, heights: [low, high] }, source))
+    Ok((
+        RailProfiles {
+            spacing,
+            heights: [low, high],
+        },
+        source,
+    ))
 }
 
 impl Setup {
     pub fn from_args(a: &Args) -> Result<Self> {
         let site = a.site.load()?;
-        let params = Sim3dParams::from_raw(&site.raw).with_context(|| format!("{}: 3D model sections", site.source))?;
+        let params = Sim3dParams::from_raw(&site.raw)
+            .with_context(|| format!("{}: 3D model sections", site.source))?;
         let m = &params.model;
         let mut mc = MonteCarlo {
             sets: a.sets.unwrap_or(m.sets),
@@ -105,6 +124,7 @@ impl Setup {
             seed: a.seed,
             dt: a.dt_s.unwrap_or(m.time_step),
             run_in: m.run_in,
+            wear_calibration: a.wear_calibration,
         };
         if mc.sets == 0 || mc.passes < 2 {
             bail!("--sets must be ≥ 1 and --passes ≥ 2");
@@ -112,16 +132,31 @@ impl Setup {
         if !(mc.accel > 0.0) || !(mc.dt > 0.0 && mc.dt <= 1e-4) {
             bail!("--accel must be > 0 and --dt-s in (0, 1e-4]");
         }
+        if !(a.wear_calibration > 0.0) {
+            bail!("--wear-calibration must be > 0");
+        }
         if !(a.sd_scale >= 0.0) {
             bail!("--sd-scale must be ≥ 0");
         }
         mc.dt = mc.dt.min(1e-4);
         let (initial, profile_source) = initial_rails(a.profile.as_deref(), m.profile_length)?;
-        Ok(Setup { site, params, initial, mc, sd_scale: a.sd_scale, profile_source })
+        Ok(Setup {
+            site,
+            params,
+            initial,
+            mc,
+            sd_scale: a.sd_scale,
+            profile_source,
+        })
     }
 
     /// Runs (or resumes) the Monte Carlo; checkpoint in `out` if given.
-    pub fn run(&self, out: Option<&Path>, resume: bool, quiet: bool) -> Result<(Vec<SetResult>, MonteCarloResult)> {
+    pub fn run(
+        &self,
+        out: Option<&Path>,
+        resume: bool,
+        quiet: bool,
+    ) -> Result<(Vec<SetResult>, MonteCarloResult)> {
         let dist = spread_scaled(self.site.speed()?, self.sd_scale)?;
         let fingerprint = self.fingerprint();
         let checkpoint = out.map(|d| d.join("checkpoint_3d.json"));
@@ -129,12 +164,15 @@ impl Setup {
         if resume {
             let path = checkpoint.as_ref().context("--resume needs --out DIR")?;
             if path.exists() {
-                let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-                let v: serde_json::Value = serde_json::from_str(&text).with_context(|| format!("{}: invalid checkpoint", path.display()))?;
+                let text = std::fs::read_to_string(path)
+                    .with_context(|| format!("cannot read {}", path.display()))?;
+                let v: serde_json::Value = serde_json::from_str(&text)
+                    .with_context(|| format!("{}: invalid checkpoint", path.display()))?;
                 if v["fingerprint"] != json!(fingerprint) {
                     bail!("{}: checkpoint is of a different run (other options); remove it or drop --resume", path.display());
                 }
-                done = serde_json::from_value(v["sets"].clone()).with_context(|| format!("{}: invalid checkpoint sets", path.display()))?;
+                done = serde_json::from_value(v["sets"].clone())
+                    .with_context(|| format!("{}: invalid checkpoint sets", path.display()))?;
             }
         }
         let total = (self.mc.sets * self.mc.passes) as u64;
@@ -149,16 +187,25 @@ impl Setup {
                     std::thread::sleep(std::time::Duration::from_millis(200));
                 }
             });
-            let res = run_monte_carlo(&self.params, &dist, &self.initial, &self.mc, done, &counter, |r| {
-                if let Some(path) = &checkpoint {
-                    let mut s = saved.lock().unwrap_or_else(|e| e.into_inner());
-                    s.push(r.clone());
-                    let text = serde_json::to_string(&json!({"fingerprint": fingerprint, "sets": *s}));
-                    if let Ok(t) = text {
-                        let _ = corrugation::io::atomic_write(path, t.as_bytes());
+            let res = run_monte_carlo(
+                &self.params,
+                &dist,
+                &self.initial,
+                &self.mc,
+                done,
+                &counter,
+                |r| {
+                    if let Some(path) = &checkpoint {
+                        let mut s = saved.lock().unwrap_or_else(|e| e.into_inner());
+                        s.push(r.clone());
+                        let text =
+                            serde_json::to_string(&json!({"fingerprint": fingerprint, "sets": *s}));
+                        if let Ok(t) = text {
+                            let _ = corrugation::io::atomic_write(path, t.as_bytes());
+                        }
                     }
-                }
-            });
+                },
+            );
             stop.store(true, Ordering::Relaxed);
             let _ = ticker.join();
             Ok(res?)
@@ -169,11 +216,24 @@ impl Setup {
     }
 
     fn fingerprint(&self) -> String {
-        let h: f64 = self.initial.heights[0].iter().enumerate().map(|(i, v)| v * (1.0 + (i % 97) as f64)).sum();
+        let h: f64 = self.initial.heights[0]
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v * (1.0 + (i % 97) as f64))
+            .sum();
         format!(
-            "sets={} passes={} accel={} seed={} dt={} sd_scale={} n={} dx={} h={:e} site={}",
-            self.mc.sets, self.mc.passes, self.mc.accel, self.mc.seed, self.mc.dt, self.sd_scale,
-            self.initial.len(), self.initial.spacing, h, self.site.source
+            "sets={} passes={} accel={} seed={} dt={} cal={} sd_scale={} n={} dx={} h={:e} site={}",
+            self.mc.sets,
+            self.mc.passes,
+            self.mc.accel,
+            self.mc.seed,
+            self.mc.dt,
+            self.mc.wear_calibration,
+            self.sd_scale,
+            self.initial.len(),
+            self.initial.spacing,
+            h,
+            self.site.source
         )
     }
 }
@@ -208,6 +268,7 @@ pub fn run(a: Args) -> Result<()> {
             "wheelset_passes_represented": wheelset_passes,
             "sd_scale": setup.sd_scale,
             "time_step_s": setup.mc.dt,
+            "wear_calibration": setup.mc.wear_calibration,
             "profile": setup.profile_source,
             "analytic_growth_rate": analytic,
             "run_time_s": seconds,
@@ -217,12 +278,27 @@ pub fn run(a: Args) -> Result<()> {
     print_table(
         &["quantity", "value"],
         &[
-            vec!["growth rate Gr (per wheelset pass)".into(), sci(agg.growth_rate)],
-            vec!["95 % CI of the mean".into(), agg.growth_rate_ci95.map(sci).unwrap_or("-".into())],
-            vec!["dominant wavelength (mm)".into(), sci(agg.dominant_wavelength_m * 1e3)],
-            vec!["lateral share of frictional power".into(), sci(agg.lateral_frictional_power_fraction)],
+            vec![
+                "growth rate Gr (per wheelset pass)".into(),
+                sci(agg.growth_rate),
+            ],
+            vec![
+                "95 % CI of the mean".into(),
+                agg.growth_rate_ci95.map(sci).unwrap_or("-".into()),
+            ],
+            vec![
+                "dominant wavelength (mm)".into(),
+                sci(agg.dominant_wavelength_m * 1e3),
+            ],
+            vec![
+                "lateral share of frictional power".into(),
+                sci(agg.lateral_frictional_power_fraction),
+            ],
             vec!["wheelset passes represented".into(), sci(wheelset_passes)],
-            vec!["analytic Gr, same distribution".into(), analytic.map(sci).unwrap_or("-".into())],
+            vec![
+                "analytic Gr, same distribution".into(),
+                analytic.map(sci).unwrap_or("-".into()),
+            ],
             vec!["run time (s)".into(), sci(seconds)],
         ],
     );
@@ -233,19 +309,33 @@ pub fn run(a: Args) -> Result<()> {
 pub fn analytic_rate(site: &Site, sd_scale: f64) -> Option<f64> {
     let model = site.model().ok()?;
     let dist = spread_scaled(site.speed().ok()?, sd_scale).ok()?;
-    model.growth_rate(&dist, WavelengthRange::default()).ok().map(|g| g.growth_rate)
+    model
+        .growth_rate(&dist, WavelengthRange::default())
+        .ok()
+        .map(|g| g.growth_rate)
 }
 
 /// Mean and CI half-width over sets of ln|Z| at the dominant bin, per bogie pass.
 pub fn growth_curve(sets: &[SetResult], bin: usize) -> Vec<(f64, f64)> {
     let n = sets.len() as f64;
     let passes = sets[0].log_amplitude.len();
-    let t = if sets.len() > 1 { corrugation::sim3d::montecarlo::t975(sets.len() - 1) } else { 0.0 };
+    let t = if sets.len() > 1 {
+        corrugation::sim3d::montecarlo::t975(sets.len() - 1)
+    } else {
+        0.0
+    };
     (0..passes)
         .map(|k| {
-            let v: Vec<f64> = sets.iter().map(|s| (s.log_amplitude[k][bin] - s.log_amplitude[0][bin]).exp()).collect();
+            let v: Vec<f64> = sets
+                .iter()
+                .map(|s| (s.log_amplitude[k][bin] - s.log_amplitude[0][bin]).exp())
+                .collect();
             let m = v.iter().sum::<f64>() / n;
-            let sd = if sets.len() > 1 { (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt() } else { 0.0 };
+            let sd = if sets.len() > 1 {
+                (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+            } else {
+                0.0
+            };
             (m, t * sd / n.sqrt())
         })
         .collect()
@@ -253,26 +343,51 @@ pub fn growth_curve(sets: &[SetResult], bin: usize) -> Vec<(f64, f64)> {
 
 /// Fig. 11: growth of the dominant FFT peak (relative to its start) with CI, beside
 /// the analytic model and the field fit.
-pub fn growth_chart(title: &str, curves: &[(String, &[SetResult], &MonteCarloResult, Option<f64>)], field: Option<f64>) -> Chart {
+pub fn growth_chart(
+    title: &str,
+    curves: &[(String, &[SetResult], &MonteCarloResult, Option<f64>)],
+    field: Option<f64>,
+) -> Chart {
     let mut series = Vec::new();
     let mut n_max: f64 = 0.0;
     for (label, sets, agg, analytic) in curves {
         let per = agg.wheelset_passes_per_bogie_pass;
         let c = growth_curve(sets, agg.dominant_bin);
-        let pts = |f: f64| -> Vec<(f64, f64)> { c.iter().enumerate().map(|(k, (m, ci))| (k as f64 * per, m + f * ci)).collect() };
+        let pts = |f: f64| -> Vec<(f64, f64)> {
+            c.iter()
+                .enumerate()
+                .map(|(k, (m, ci))| (k as f64 * per, m + f * ci))
+                .collect()
+        };
         n_max = n_max.max((c.len() - 1) as f64 * per);
-        series.push(Series::line(format!("3D {label}, mean of {} sets", sets.len()), pts(0.0)));
+        series.push(Series::line(
+            format!("3D {label}, mean of {} sets", sets.len()),
+            pts(0.0),
+        ));
         if sets.len() > 1 {
             series.push(Series::dashed(format!("3D {label}, 95 % CI"), pts(1.0)));
             series.push(Series::dashed(format!("3D {label}, 95 % CI "), pts(-1.0)));
         }
         if let Some(g) = analytic {
-            let pts: Vec<(f64, f64)> = (0..=50).map(|i| { let n = n_max * i as f64 / 50.0; (n, (1.0 + g).powf(n)) }).collect();
-            series.push(Series::dashed(format!("analytic (Eq. 23) {label}, Gr = {g:.2e}"), pts));
+            let pts: Vec<(f64, f64)> = (0..=50)
+                .map(|i| {
+                    let n = n_max * i as f64 / 50.0;
+                    (n, (1.0 + g).powf(n))
+                })
+                .collect();
+            series.push(Series::dashed(
+                format!("analytic (Eq. 23) {label}, Gr = {g:.2e}"),
+                pts,
+            ));
         }
     }
     if let Some(g) = field {
-        let pts: Vec<(f64, f64)> = (0..=50).map(|i| { let n = n_max * i as f64 / 50.0; (n, (1.0 + g).powf(n)) }).collect();
+        let pts: Vec<(f64, f64)> = (0..=50)
+            .map(|i| {
+                let n = n_max * i as f64 / 50.0;
+                (n, (1.0 + g).powf(n))
+            })
+            .collect();
         series.push(Series::points(format!("field fit, Gr = {g:.2e}"), pts));
     }
     Chart {
@@ -285,17 +400,38 @@ pub fn growth_chart(title: &str, curves: &[(String, &[SetResult], &MonteCarloRes
     }
 }
 
-fn write_outputs(dir: &Path, setup: &Setup, sets: &[SetResult], agg: &MonteCarloResult, analytic: Option<f64>) -> Result<()> {
+fn write_outputs(
+    dir: &Path,
+    setup: &Setup,
+    sets: &[SetResult],
+    agg: &MonteCarloResult,
+    analytic: Option<f64>,
+) -> Result<()> {
     let dx = setup.initial.spacing;
     let mut csv = String::from("distance_m,low_height_um,high_height_um\n");
     for i in 0..sets[0].final_low.len() {
-        csv.push_str(&format!("{:.6},{:.6},{:.6}\n", i as f64 * dx, sets[0].final_low[i] * 1e6, sets[0].final_high[i] * 1e6));
+        csv.push_str(&format!(
+            "{:.6},{:.6},{:.6}\n",
+            i as f64 * dx,
+            sets[0].final_low[i] * 1e6,
+            sets[0].final_high[i] * 1e6
+        ));
     }
     write_text(&dir.join("profile_final_set0.csv"), &csv)?;
-    write_text(&dir.join("sets_3d.json"), &serde_json::to_string(&json!({"sets": sets.iter().map(|s| json!({"set": s.set, "speeds_kmh": s.speeds_kmh, "growth_rate": agg.set_growth_rates[s.set.min(agg.set_growth_rates.len()-1)], "steady_wear_low_m": s.steady_wear_low_m})).collect::<Vec<_>>()}))?)?;
+    write_text(
+        &dir.join("sets_3d.json"),
+        &serde_json::to_string(
+            &json!({"sets": sets.iter().map(|s| json!({"set": s.set, "speeds_kmh": s.speeds_kmh, "growth_rate": agg.set_growth_rates[s.set.min(agg.set_growth_rates.len()-1)], "steady_wear_low_m": s.steady_wear_low_m})).collect::<Vec<_>>()}),
+        )?,
+    )?;
     spectrum_chart(&setup.initial, sets).write(&dir.join("fig10_spectrum_3d"))?;
     let field = corrugation::reference::paper_value("field.growth_rate_fft");
-    growth_chart("Growth of the dominant wavelength (Fig. 11)", &[("measured sd".into(), sets, agg, analytic)], field).write(&dir.join("fig11_growth_3d"))?;
+    growth_chart(
+        "Growth of the dominant wavelength (Fig. 11)",
+        &[("measured sd".into(), sets, agg, analytic)],
+        field,
+    )
+    .write(&dir.join("fig11_growth_3d"))?;
     power_chart(sets, dx).write(&dir.join("fig12_frictional_power"))?;
     Ok(())
 }
@@ -312,13 +448,19 @@ pub fn spectrum_chart(initial: &RailProfiles, sets: &[SetResult]) -> Chart {
         }
     }
     let pts = |s: &[f64]| -> Vec<(f64, f64)> {
-        (1..n / 2).map(|k| (length / k as f64 * 1e3, s[k] * 1e6)).filter(|p| p.0 >= 30.0 && p.0 <= 300.0).collect()
+        (1..n / 2)
+            .map(|k| (length / k as f64 * 1e3, s[k] * 1e6))
+            .filter(|p| p.0 >= 30.0 && p.0 <= 300.0)
+            .collect()
     };
     Chart {
         title: "Spectrum of the simulated low-rail profile (Fig. 10)".into(),
         x_label: "wavelength (mm)".into(),
         y_label: "windowed FFT amplitude (µm)".into(),
-        series: vec![Series::line("after the simulated passes (mean of sets)", pts(&mean)), Series::dashed("initial", pts(&s0))],
+        series: vec![
+            Series::line("after the simulated passes (mean of sets)", pts(&mean)),
+            Series::dashed("initial", pts(&s0)),
+        ],
         x_log: true,
         y_log: false,
     }
@@ -328,12 +470,21 @@ pub fn spectrum_chart(initial: &RailProfiles, sets: &[SetResult]) -> Chart {
 pub fn power_chart(sets: &[SetResult], dx: f64) -> Chart {
     let s = &sets[0];
     let dec = 10;
-    let pts = |p: &[f64]| -> Vec<(f64, f64)> { p.iter().enumerate().step_by(dec).map(|(i, v)| (i as f64 * dx, v / 1e3)).collect() };
+    let pts = |p: &[f64]| -> Vec<(f64, f64)> {
+        p.iter()
+            .enumerate()
+            .step_by(dec)
+            .map(|(i, v)| (i as f64 * dx, v / 1e3))
+            .collect()
+    };
     Chart {
         title: "Frictional power along the track, leading low wheel (Fig. 12)".into(),
         x_label: "track position (m)".into(),
         y_label: "frictional power (kW)".into(),
-        series: vec![Series::line("lateral", pts(&s.power_lat_trace)), Series::line("longitudinal", pts(&s.power_long_trace))],
+        series: vec![
+            Series::line("lateral", pts(&s.power_lat_trace)),
+            Series::line("longitudinal", pts(&s.power_long_trace)),
+        ],
         x_log: false,
         y_log: false,
     }

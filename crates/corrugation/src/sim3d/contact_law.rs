@@ -67,7 +67,10 @@ fn interp(table: &[(f64, f64, f64)], x: f64) -> (f64, f64) {
     for w in table.windows(2) {
         if x <= w[1].0 {
             let t = (x - w[0].0) / (w[1].0 - w[0].0);
-            return (w[0].1 + t * (w[1].1 - w[0].1), w[0].2 + t * (w[1].2 - w[0].2));
+            return (
+                w[0].1 + t * (w[1].1 - w[0].1),
+                w[0].2 + t * (w[1].2 - w[0].2),
+            );
         }
     }
     let l = table[table.len() - 1];

@@ -75,12 +75,21 @@ pub fn initial_guess(veh: &Vehicle) -> Vec<f64> {
 
 /// Settles to the steady curving state at the vehicle's speed.
 pub fn steady_curving(veh: &Vehicle, dt: f64) -> Result<SteadyCurving> {
+    steady_curving_from(veh, dt, None)
+}
+
+/// As `steady_curving`, starting from `start` (e.g. the steady state at a nearby
+/// speed: the Monte Carlo warm-starts each pass from the previous one).
+pub fn steady_curving_from(veh: &Vehicle, dt: f64, start: Option<&[f64]>) -> Result<SteadyCurving> {
     let mut v = veh.clone();
     v.damping_boost = SETTLE_DAMPING_BOOST;
     v.vertical.fixed_weight = Some(SETTLE_BAY_WEIGHT);
     v.lateral.fixed_weight = Some(SETTLE_BAY_WEIGHT);
-    let mut y = initial_guess(&v);
-    let chunk = (0.05 / dt).ceil() as usize;
+    let mut y = match start {
+        Some(s) if s.len() == v.state_len() => s.to_vec(),
+        _ => initial_guess(&v),
+    };
+    let chunk = (0.02 / dt).ceil() as usize;
     let mut last = [ContactOut::default(); 4];
     let n = v.layout.dofs();
     let residual = |y: &[f64]| -> f64 {
@@ -102,9 +111,11 @@ pub fn steady_curving(veh: &Vehicle, dt: f64) -> Result<SteadyCurving> {
             })
             .fold(0.0, f64::max)
     };
-    for _ in 0..60 {
+    // Converged when residual velocities are below 1 µm/s (µrad/s): residual
+    // inertial forces are then < 1e-4 of the wheel loads.
+    for _ in 0..150 {
         integrate(&v, &mut y, dt, chunk, 0.0, None, |_, _, out| last = *out)?;
-        if residual(&y) < 1e-7 && torsion_rate(&y) < 1e-6 {
+        if residual(&y) < 1e-6 && torsion_rate(&y) < 1e-5 {
             break;
         }
     }
@@ -153,10 +164,19 @@ mod tests {
         // Static equilibrium of the whole bogie: the wheel loads carry the weight and
         // the normal acceleration (tolerance: residual velocities < 1e-5 mean residual
         // inertial forces far below 1e-4 of the weight).
-        assert!((st.wheel_load_sum() / (m * a_n) - 1.0).abs() < 1e-4, "{}", st.wheel_load_sum());
+        assert!(
+            (st.wheel_load_sum() / (m * a_n) - 1.0).abs() < 1e-4,
+            "{}",
+            st.wheel_load_sum()
+        );
         // Lateral: the contact forces balance the unbalanced lateral acceleration
         // (toward the high rail, so the rails push toward the low rail, +y).
-        assert!((st.lateral_force_sum() / (m * a_u) - 1.0).abs() < 1e-3, "{} vs {}", st.lateral_force_sum(), m * a_u);
+        assert!(
+            (st.lateral_force_sum() / (m * a_u) - 1.0).abs() < 1e-3,
+            "{} vs {}",
+            st.lateral_force_sum(),
+            m * a_u
+        );
         // The leading wheelset runs with a positive angle of attack (nose toward the
         // inside of the curve is negative here: flange forward on the high rail).
         assert!(st.attack_angle[0].abs() > st.attack_angle[1].abs());

@@ -108,11 +108,20 @@ impl Rk4 {
 }
 
 /// Excitation of the four contacts with the bogie centre at X.
-pub fn excitation(veh: &Vehicle, rails: Option<&RailProfiles>, x_bogie: f64, length: f64) -> Excitation {
+pub fn excitation(
+    veh: &Vehicle,
+    rails: Option<&RailProfiles>,
+    x_bogie: f64,
+    length: f64,
+) -> Excitation {
     let mut ex = Excitation::default();
     for w in 0..2 {
         let x = x_bogie + veh.wheelset_x(w);
-        let xp = if length > 0.0 { x.rem_euclid(length) } else { x };
+        let xp = if length > 0.0 {
+            x.rem_euclid(length)
+        } else {
+            x
+        };
         for s in 0..2 {
             let c = 2 * w + s;
             ex.height[c] = rails.map(|r| r.height(s, xp)).unwrap_or(0.0);
@@ -161,7 +170,13 @@ pub fn integrate<F: FnMut(usize, f64, &[ContactOut; 4])>(
 /// One bogie pass over the loop of rail profiles, from the steady-curving state `y0`.
 /// The bogie runs `run_in + L`; wear is recorded for X ∈ [run_in, run_in + L), so each
 /// wheel passes every profile sample exactly once.
-pub fn run_pass(veh: &Vehicle, y0: &[f64], rails: &RailProfiles, dt: f64, run_in: f64) -> Result<PassResult> {
+pub fn run_pass(
+    veh: &Vehicle,
+    y0: &[f64],
+    rails: &RailProfiles,
+    dt: f64,
+    run_in: f64,
+) -> Result<PassResult> {
     let n = rails.len();
     let length = rails.length();
     let v = veh.speed;

@@ -8,8 +8,8 @@ pub mod curving;
 pub mod integrate;
 pub mod montecarlo;
 pub mod params;
-pub mod track;
 pub mod test_profile;
+pub mod track;
 pub mod vehicle;
 pub mod wear;
 

@@ -13,11 +13,11 @@
 //! neighbouring bins; Gr = e^slope − 1 at the dominant bin (the maximum of the mean
 //! over sets in 50–300 mm). The 95 % CI is t(0.975, n−1)·s/√n over sets.
 
+use super::curving::steady_curving_from;
 use super::integrate::{run_pass, RailProfiles};
 use super::params::Sim3dParams;
 use super::vehicle::Vehicle;
 use super::wear::{apply_wear, worn_depth};
-use super::curving::steady_curving;
 use crate::error::{Error, Result};
 use crate::speed::SpeedDistribution;
 use rand::SeedableRng;
@@ -38,6 +38,9 @@ pub struct MonteCarlo {
     pub seed: u64,
     pub dt: f64,
     pub run_in: f64,
+    /// Multiplies the wear coefficient (1 = the site's value). The documented tuning
+    /// of the case study (see `cmd/case_study/sim3d.rs`).
+    pub wear_calibration: f64,
 }
 
 /// Result of one set.
@@ -106,7 +109,8 @@ pub fn windowed_spectrum(x: &[f64]) -> Vec<f64> {
     let mut planner = RealFftPlanner::<f64>::new();
     let fft = planner.plan_fft_forward(n);
     let mut out = fft.make_output_vec();
-    fft.process(&mut buf, &mut out).expect("lengths from the planner");
+    fft.process(&mut buf, &mut out)
+        .expect("lengths from the planner");
     out.iter().map(|c| c.norm() * 4.0 / n as f64).collect()
 }
 
@@ -119,8 +123,11 @@ pub fn run_set(
     set: usize,
     progress: &AtomicUsize,
 ) -> Result<SetResult> {
-    let mut rng = Pcg64Mcg::seed_from_u64(mc.seed ^ (0x9E37_79B9_7F4A_7C15u64.wrapping_mul(set as u64 + 1)));
-    let speeds: Vec<f64> = (0..mc.passes).map(|_| dist.sample(&mut rng).max(1.0)).collect();
+    let mut rng =
+        Pcg64Mcg::seed_from_u64(mc.seed ^ (0x9E37_79B9_7F4A_7C15u64.wrapping_mul(set as u64 + 1)));
+    let speeds: Vec<f64> = (0..mc.passes)
+        .map(|_| dist.sample(&mut rng).max(1.0))
+        .collect();
     let bins = band_bins(initial.len(), initial.spacing, DOMINANT_BAND_M);
     let log_amp = |h: &[f64]| -> Vec<f64> {
         let s = windowed_spectrum(h);
@@ -130,16 +137,20 @@ pub fn run_set(
     let mut history = vec![log_amp(&rails.heights[0])];
     let (mut e_lat, mut e_long, mut wear_low, mut steps) = (0.0, 0.0, 0.0, 0);
     let mut last = None;
+    let mut warm: Option<Vec<f64>> = None;
     for &v in &speeds {
-        let veh = Vehicle::new(params, v);
-        let steady = steady_curving(&veh, mc.dt)?;
+        let mut p = params.clone();
+        p.model.wear_coefficient *= mc.wear_calibration;
+        let veh = Vehicle::new(&p, v);
+        let steady = steady_curving_from(&veh, mc.dt, warm.as_deref())?;
+        warm = Some(steady.state.clone());
         let pass = run_pass(&veh, &steady.state, &rails, mc.dt, mc.run_in)?;
         for s in 0..2 {
             let d = worn_depth(
                 &pass.energy[s],
                 rails.spacing,
                 pass.semi_axes[s],
-                params.model.wear_coefficient,
+                p.model.wear_coefficient,
                 params.model.rail_density,
                 mc.accel,
             );
@@ -150,7 +161,12 @@ pub fn run_set(
             e_lat += pass.energy_lat[s];
             e_long += pass.energy_long[s];
         }
-        if rails.heights.iter().flatten().any(|h| !h.is_finite() || h.abs() > 0.05) {
+        if rails
+            .heights
+            .iter()
+            .flatten()
+            .any(|h| !h.is_finite() || h.abs() > 0.05)
+        {
             return Err(Error::Numerical(format!(
                 "set {set}: the profile left the physical range (|h| > 50 mm); reduce --accel"
             )));
@@ -192,7 +208,9 @@ pub fn slope(x: &[f64], y: &[f64]) -> f64 {
 /// Per-bin growth per wheelset pass of a set (3-bin average of the log slopes).
 pub fn set_growth_spectrum(r: &SetResult, wheelset_passes_per_pass: f64) -> Vec<f64> {
     let nb = r.log_amplitude[0].len();
-    let x: Vec<f64> = (0..r.log_amplitude.len()).map(|k| k as f64 * wheelset_passes_per_pass).collect();
+    let x: Vec<f64> = (0..r.log_amplitude.len())
+        .map(|k| k as f64 * wheelset_passes_per_pass)
+        .collect();
     let raw: Vec<f64> = (0..nb)
         .map(|b| {
             let y: Vec<f64> = r.log_amplitude.iter().map(|h| h[b]).collect();
@@ -217,7 +235,11 @@ pub fn t975(dof: usize) -> f64 {
 }
 
 /// Aggregates sets (in set order).
-pub fn aggregate(sets: &[SetResult], initial: &RailProfiles, accel: f64) -> Result<MonteCarloResult> {
+pub fn aggregate(
+    sets: &[SetResult],
+    initial: &RailProfiles,
+    accel: f64,
+) -> Result<MonteCarloResult> {
     if sets.is_empty() {
         return Err(Error::Numerical("no Monte Carlo sets".into()));
     }
@@ -248,9 +270,15 @@ pub fn aggregate(sets: &[SetResult], initial: &RailProfiles, accel: f64) -> Resu
             amp[j] += sp[k] / n;
         }
     }
-    let peak = (0..nb).max_by(|&a, &b| amp[a].total_cmp(&amp[b])).unwrap_or(0);
-    let (pl, pg): (f64, f64) = sets.iter().fold((0.0, 0.0), |a, s| (a.0 + s.rms_power_lat, a.1 + s.rms_power_long));
-    let (el, eg): (f64, f64) = sets.iter().fold((0.0, 0.0), |a, s| (a.0 + s.energy_lat, a.1 + s.energy_long));
+    let peak = (0..nb)
+        .max_by(|&a, &b| amp[a].total_cmp(&amp[b]))
+        .unwrap_or(0);
+    let (pl, pg): (f64, f64) = sets.iter().fold((0.0, 0.0), |a, s| {
+        (a.0 + s.rms_power_lat, a.1 + s.rms_power_long)
+    });
+    let (el, eg): (f64, f64) = sets
+        .iter()
+        .fold((0.0, 0.0), |a, s| (a.0 + s.energy_lat, a.1 + s.energy_long));
     Ok(MonteCarloResult {
         growth_rate: m,
         growth_rate_ci95: ci,
@@ -278,7 +306,9 @@ pub fn run_monte_carlo<F: Fn(&SetResult) + Sync>(
     on_set: F,
 ) -> Result<Vec<SetResult>> {
     use rayon::prelude::*;
-    let todo: Vec<usize> = (0..mc.sets).filter(|s| !done.iter().any(|d| d.set == *s)).collect();
+    let todo: Vec<usize> = (0..mc.sets)
+        .filter(|s| !done.iter().any(|d| d.set == *s))
+        .collect();
     let new: Vec<SetResult> = todo
         .par_iter()
         .map(|&s| {

@@ -275,9 +275,15 @@ impl Sim3dParams {
             curve: curve_from_raw(raw.curve.as_ref().ok_or_else(|| need("[curve]"))?)?,
             wheelset: wheelset_from_raw(raw.wheelset.as_ref().ok_or_else(|| need("[wheelset]"))?)?,
             suspension: suspension_from_raw(
-                raw.suspension.as_ref().ok_or_else(|| need("[suspension]"))?,
+                raw.suspension
+                    .as_ref()
+                    .ok_or_else(|| need("[suspension]"))?,
             )?,
-            rail: rail_from_raw(raw.rail_modes.as_ref().ok_or_else(|| need("[rail_modes]"))?)?,
+            rail: rail_from_raw(
+                raw.rail_modes
+                    .as_ref()
+                    .ok_or_else(|| need("[rail_modes]"))?,
+            )?,
             model: model_from_raw(raw.model_3d.as_ref().ok_or_else(|| need("[model_3d]"))?)?,
         })
     }
@@ -308,7 +314,10 @@ fn curve_from_raw(c: &RawCurve) -> Result<Curve> {
         gauge,
         sleeper_spacing: pos("curve.sleeper_spacing_m", c.sleeper_spacing_m)?,
         contact_half_spacing: spacing / 2.0,
-        rail_crown_radius: pos("curve.rail_crown_radius_m", c.rail_crown_radius_m.unwrap_or(0.3))?,
+        rail_crown_radius: pos(
+            "curve.rail_crown_radius_m",
+            c.rail_crown_radius_m.unwrap_or(0.3),
+        )?,
     })
 }
 
@@ -351,7 +360,10 @@ fn wheelset_from_raw(w: &RawWheelset) -> Result<Wheelset> {
             w.wheel_inertia_about_diameter_kg_m2,
         )?,
         axle_diameter: mm("axle_diameter_mm", w.axle_diameter_mm)?,
-        axle_length: mm("axle_length_between_wheels_mm", w.axle_length_between_wheels_mm)?,
+        axle_length: mm(
+            "axle_length_between_wheels_mm",
+            w.axle_length_between_wheels_mm,
+        )?,
         wheel_to_bearing: mm("wheel_to_bearing_mm", w.wheel_to_bearing_mm)?,
         rolling_radius: mm("nominal_rolling_radius_mm", w.nominal_rolling_radius_mm)?,
         flange_radius: mm("flange_contact_radius_mm", w.flange_contact_radius_mm)?,
@@ -366,10 +378,7 @@ fn wheelset_from_raw(w: &RawWheelset) -> Result<Wheelset> {
             None => 0.0,
         },
         conicity: require_in_range("wheelset.conicity", w.conicity.unwrap_or(0.05), 0.0, 0.5)?,
-        flange_clearance: mm(
-            "flange_clearance_mm",
-            w.flange_clearance_mm.unwrap_or(8.0),
-        )?,
+        flange_clearance: mm("flange_clearance_mm", w.flange_clearance_mm.unwrap_or(8.0))?,
         modes: Vec::new(),
     };
     ws.modes = match &w.modes {
@@ -379,10 +388,20 @@ fn wheelset_from_raw(w: &RawWheelset) -> Result<Wheelset> {
             .enumerate()
             .map(|(i, m)| {
                 let k = |n: &str| format!("wheelset.modes[{i}].{n}");
-                let part = [m.low_lateral, m.low_vertical, m.high_lateral, m.high_vertical];
-                for (n, v) in ["low_lateral", "low_vertical", "high_lateral", "high_vertical"]
-                    .iter()
-                    .zip(part)
+                let part = [
+                    m.low_lateral,
+                    m.low_vertical,
+                    m.high_lateral,
+                    m.high_vertical,
+                ];
+                for (n, v) in [
+                    "low_lateral",
+                    "low_vertical",
+                    "high_lateral",
+                    "high_vertical",
+                ]
+                .iter()
+                .zip(part)
                 {
                     crate::error::require_finite(&k(n), v)?;
                 }
@@ -426,22 +445,46 @@ fn suspension_from_raw(s: &RawSuspension) -> Result<Suspension> {
         }
     };
     Ok(Suspension {
-        kx: k("primary_longitudinal_stiffness_n_m", s.primary_longitudinal_stiffness_n_m)?,
-        ky: k("primary_lateral_stiffness_n_m", s.primary_lateral_stiffness_n_m)?,
-        kz: k("primary_vertical_stiffness_n_m", s.primary_vertical_stiffness_n_m)?,
-        cx: k("primary_longitudinal_damping_ns_m", s.primary_longitudinal_damping_ns_m)?,
-        cy: k("primary_lateral_damping_ns_m", s.primary_lateral_damping_ns_m)?,
-        cz: k("primary_vertical_damping_ns_m", s.primary_vertical_damping_ns_m)?,
+        kx: k(
+            "primary_longitudinal_stiffness_n_m",
+            s.primary_longitudinal_stiffness_n_m,
+        )?,
+        ky: k(
+            "primary_lateral_stiffness_n_m",
+            s.primary_lateral_stiffness_n_m,
+        )?,
+        kz: k(
+            "primary_vertical_stiffness_n_m",
+            s.primary_vertical_stiffness_n_m,
+        )?,
+        cx: k(
+            "primary_longitudinal_damping_ns_m",
+            s.primary_longitudinal_damping_ns_m,
+        )?,
+        cy: k(
+            "primary_lateral_damping_ns_m",
+            s.primary_lateral_damping_ns_m,
+        )?,
+        cz: k(
+            "primary_vertical_damping_ns_m",
+            s.primary_vertical_damping_ns_m,
+        )?,
         wheelbase: k("wheelbase_m", s.wheelbase_m)?,
         bogie_mass: m_b,
         bogie_inertia: inertia,
-        secondary_yaw_damping: k("secondary_yaw_damping_nms_rad", s.secondary_yaw_damping_nms_rad)?,
+        secondary_yaw_damping: k(
+            "secondary_yaw_damping_nms_rad",
+            s.secondary_yaw_damping_nms_rad,
+        )?,
         secondary_lateral_damping: k(
             "secondary_lateral_damping_ns_m",
             s.secondary_lateral_damping_ns_m,
         )?,
         wagon_mass: k("wagon_mass_per_bogie_kg", s.wagon_mass_per_bogie_kg)?,
-        wagon_cg_height: k("wagon_centre_of_mass_height_m", s.wagon_centre_of_mass_height_m)?,
+        wagon_cg_height: k(
+            "wagon_centre_of_mass_height_m",
+            s.wagon_centre_of_mass_height_m,
+        )?,
     })
 }
 
@@ -496,12 +539,18 @@ fn model_from_raw(m: &RawModel3d) -> Result<Model3d> {
     Ok(Model3d {
         peak_friction: mu0,
         high_creep_friction: mu_inf,
-        wear_coefficient: pos(&k("wear_coefficient_kg_per_nm"), m.wear_coefficient_kg_per_nm)?,
+        wear_coefficient: pos(
+            &k("wear_coefficient_kg_per_nm"),
+            m.wear_coefficient_kg_per_nm,
+        )?,
         bogie_passes_per_set: m.bogie_passes_per_set as usize,
         accelerated_wear_factor: pos(&k("accelerated_wear_factor"), m.accelerated_wear_factor)?,
         sets: m.sets as usize,
         profile_length: pos(&k("profile_length_m"), m.profile_length_m)?,
-        rail_density: pos(&k("rail_density_kg_m3"), m.rail_density_kg_m3.unwrap_or(7800.0))?,
+        rail_density: pos(
+            &k("rail_density_kg_m3"),
+            m.rail_density_kg_m3.unwrap_or(7800.0),
+        )?,
         friction_decay: require_in_range(
             &k("friction_decay_s_per_m"),
             m.friction_decay_s_per_m.unwrap_or(0.6),

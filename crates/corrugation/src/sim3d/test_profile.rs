@@ -15,7 +15,11 @@ pub fn seeded_profile(n: usize, dx: f64, rms_m: f64, seed: u64) -> Profile {
     let ifft = planner.plan_fft_inverse(n);
     let mut spec = ifft.make_input_vec();
     for (k, c) in spec.iter_mut().enumerate() {
-        let l = if k == 0 { f64::INFINITY } else { length / k as f64 };
+        let l = if k == 0 {
+            f64::INFINITY
+        } else {
+            length / k as f64
+        };
         let phase: f64 = rng.random::<f64>() * std::f64::consts::TAU;
         if (0.02..=0.5).contains(&l) && k < n / 2 {
             *c = num_complex::Complex64::from_polar(l, phase);

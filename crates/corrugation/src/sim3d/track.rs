@@ -69,7 +69,9 @@ impl ModalTrack {
 
     /// Static compliance Σ 1/k (m/N) at weight w.
     pub fn static_compliance(&self, w: f64) -> f64 {
-        (0..self.len()).map(|i| 1.0 / self.term(i, w).stiffness).sum()
+        (0..self.len())
+            .map(|i| 1.0 / self.term(i, w).stiffness)
+            .sum()
     }
 }
 

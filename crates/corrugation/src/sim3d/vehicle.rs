@@ -143,7 +143,10 @@ impl Vehicle {
             2.0 * (w.wheel_diameter_inertia + m_wheel * b * b) + m_axle * axle_len.powi(2) / 12.0;
         let torsion_k = axle_torsional_stiffness(w);
         let i_w = w.wheel_spin_inertia;
-        let spin_inertia = [[i_w, i_w], [i_w + w.gear_inertia / 2.0, i_w + w.gear_inertia / 2.0]];
+        let spin_inertia = [
+            [i_w, i_w],
+            [i_w + w.gear_inertia / 2.0, i_w + w.gear_inertia / 2.0],
+        ];
         // Torsional damping at ratio WHEELSET_MODE_DAMPING of the two-inertia mode.
         let i_red = i_w / 2.0;
         let torsion_c = 2.0 * WHEELSET_MODE_DAMPING * (torsion_k * i_red).sqrt();
@@ -193,7 +196,10 @@ impl Vehicle {
     pub fn curve_accelerations(&self) -> (f64, f64) {
         let th = self.p.curve.cant_angle();
         let c = self.speed * self.speed / self.p.curve.radius;
-        (c * th.cos() - GRAVITY * th.sin(), GRAVITY * th.cos() + c * th.sin())
+        (
+            c * th.cos() - GRAVITY * th.sin(),
+            GRAVITY * th.cos() + c * th.sin(),
+        )
     }
 
     /// Longitudinal position of wheelset w relative to the bogie centre (m).
@@ -207,7 +213,13 @@ impl Vehicle {
 
     /// Time derivative of the state `y` (positions then velocities) into `dy`;
     /// contact results into `out` (index c = 2w + s).
-    pub fn derivatives(&self, y: &[f64], ex: &Excitation, dy: &mut [f64], out: &mut [ContactOut; 4]) {
+    pub fn derivatives(
+        &self,
+        y: &[f64],
+        ex: &Excitation,
+        dy: &mut [f64],
+        out: &mut [ContactOut; 4],
+    ) {
         let n = self.layout.dofs();
         let (q, v) = y.split_at(n);
         let (dq, acc) = dy.split_at_mut(n);
@@ -220,7 +232,14 @@ impl Vehicle {
         self.divide_by_masses(q, v, ex, acc);
     }
 
-    fn contact_forces(&self, q: &[f64], v: &[f64], ex: &Excitation, f: &mut [f64], out: &mut [ContactOut; 4]) {
+    fn contact_forces(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        ex: &Excitation,
+        f: &mut [f64],
+        out: &mut [ContactOut; 4],
+    ) {
         let l = self.layout;
         let w_ = &self.p.wheelset;
         let b = self.p.curve.contact_half_spacing;
@@ -268,8 +287,16 @@ impl Vehicle {
                     if gap > 0.0 {
                         let gf = w_.flange_angle;
                         nf = self.flange.normal_force(gap * gf.sin());
-                        let vxf = vel - sg * b * (vel * inv_r + psid) + xd - (vel / r0 + beta_d) * w_.flange_radius;
-                        let cf = creep_forces(&self.flange, &self.friction, nf, vxf / vel, vy * gf.cos() / vel, vel);
+                        let vxf = vel - sg * b * (vel * inv_r + psid) + xd
+                            - (vel / r0 + beta_d) * w_.flange_radius;
+                        let cf = creep_forces(
+                            &self.flange,
+                            &self.friction,
+                            nf,
+                            vxf / vel,
+                            vy * gf.cos() / vel,
+                            vel,
+                        );
                         fx += cf.fx;
                         fy += nf * gf.sin() + cf.fy * gf.cos();
                         fz -= nf * gf.cos();
@@ -285,7 +312,8 @@ impl Vehicle {
                 f[o + 4] += fx;
                 f[o + 5 + s] += torque;
                 for (k, m) in w_.modes.iter().enumerate() {
-                    f[o + Layout::WS_RIGID + k] += m.participation[2 * s] * fy + m.participation[2 * s + 1] * fz;
+                    f[o + Layout::WS_RIGID + k] +=
+                        m.participation[2 * s] * fy + m.participation[2 * s + 1] * fz;
                 }
                 // Rail: reaction of the wheel forces, on every mode of the set.
                 let rail_v = -fz;
@@ -325,7 +353,13 @@ impl Vehicle {
             // Curve offsets of the wheelset's track frame relative to the bogie's.
             let y_off = xw * xw / (2.0 * radius);
             let psi_off = xw / radius;
-            let (x, y, z, phi, psi) = (q[o + 4], q[o] + y_off, q[o + 1], q[o + 2], q[o + 3] + psi_off);
+            let (x, y, z, phi, psi) = (
+                q[o + 4],
+                q[o] + y_off,
+                q[o + 1],
+                q[o + 2],
+                q[o + 3] + psi_off,
+            );
             let (xd, yd, zd, phid, psid) = (v[o + 4], v[o], v[o + 1], v[o + 2], v[o + 3]);
             for side in [-1.0, 1.0] {
                 let py = side * self.axlebox_half;
@@ -333,8 +367,16 @@ impl Vehicle {
                 let (ax, ay, az) = (x - psi * py, y, z + phi * py);
                 let (axd, ayd, azd) = (xd - psid * py, yd, zd + phid * py);
                 // Bogie point (xw, py, hb).
-                let (bx, by, bz) = (thb * hb - psb * py, yb + psb * xw - phb * hb, zb + phb * py - thb * xw);
-                let (bxd, byd, bzd) = (thbd * hb - psbd * py, ybd + psbd * xw - phbd * hb, zbd + phbd * py - thbd * xw);
+                let (bx, by, bz) = (
+                    thb * hb - psb * py,
+                    yb + psb * xw - phb * hb,
+                    zb + phb * py - thb * xw,
+                );
+                let (bxd, byd, bzd) = (
+                    thbd * hb - psbd * py,
+                    ybd + psbd * xw - phbd * hb,
+                    zbd + phbd * py - thbd * xw,
+                );
                 let fx = s.kx * (bx - ax) + boost * s.cx * (bxd - axd);
                 let fy = s.ky * (by - ay) + boost * s.cy * (byd - ayd);
                 let fz = s.kz * (bz - az) + boost * s.cz * (bzd - azd);
@@ -414,12 +456,26 @@ impl Vehicle {
             let wv = ex.bay_weight[c];
             let nv = l.n_vert;
             let force_v = f[r];
-            track::accelerations(&self.vertical, wv, &q[r..r + nv], &v[r..r + nv], force_v, &mut acc);
+            track::accelerations(
+                &self.vertical,
+                wv,
+                &q[r..r + nv],
+                &v[r..r + nv],
+                force_v,
+                &mut acc,
+            );
             f[r..r + nv].copy_from_slice(&acc[..nv]);
             let rl = r + nv;
             let nl = l.n_lat;
             let force_l = f[rl];
-            track::accelerations(&self.lateral, wv, &q[rl..rl + nl], &v[rl..rl + nl], force_l, &mut acc);
+            track::accelerations(
+                &self.lateral,
+                wv,
+                &q[rl..rl + nl],
+                &v[rl..rl + nl],
+                force_l,
+                &mut acc,
+            );
             f[rl..rl + nl].copy_from_slice(&acc[..nl]);
         }
     }

@@ -85,7 +85,9 @@ mod tests {
     #[test]
     fn moving_average_keeps_the_sum_and_filters_its_own_period() {
         let n = 60;
-        let x: Vec<f64> = (0..n).map(|i| (2.0 * std::f64::consts::PI * i as f64 / 5.0).sin() + 1.0).collect();
+        let x: Vec<f64> = (0..n)
+            .map(|i| (2.0 * std::f64::consts::PI * i as f64 / 5.0).sin() + 1.0)
+            .collect();
         let y = moving_average_periodic(&x, 5);
         let (sx, sy): (f64, f64) = (x.iter().sum(), y.iter().sum());
         assert!((sx - sy).abs() < 1e-9);

@@ -3,6 +3,7 @@
 //! module of its own.
 
 mod analytic;
+mod sim3d;
 
 use crate::common::{print_json, print_table, sci, write_text, OutputArg};
 use anyhow::Result;
@@ -69,6 +70,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     let mut rows = Vec::new();
     rows.extend(analytic::rows(&ctx)?);
+    rows.extend(sim3d::rows(&ctx)?);
     if let Some(dir) = &args.out {
         write_text(&dir.join("case_study.csv"), &csv(&rows))?;
         write_text(

@@ -1,0 +1,118 @@
+//! Case-study rows of the 3D model (Sections 4.2, 5; Figs. 10-12, 14 top).
+//!
+//! Tuning (documented; the paper tuned its 3D model to the field data too): with the
+//! literature wear coefficient 4e-9 kg/Nm this model grows about 45× faster than the
+//! field. The wear coefficient is therefore multiplied by a calibration factor
+//! c = Gr_field / Gr_untuned(σ), measured here from a short untuned run (Gr ≪ 1 is
+//! linear in the wear coefficient). Gr(σ) after tuning is then a check of that
+//! linearity, not a prediction; Gr(2σ) and Gr(σ)/Gr(2σ) are predictions.
+//!
+//! Runtime: fewer sets and passes than the paper's 6 × 48 (2 sets × 12 bogie passes
+//! per distribution, the wear factor raised so that the same 110,400 wheelset passes
+//! are represented); `simulate-3d` with no arguments runs the paper's full case.
+
+use super::{Context, Row};
+use crate::cmd::simulate_3d::{
+    analytic_rate, growth_chart, initial_rails, power_chart, spectrum_chart,
+};
+use anyhow::Result;
+use corrugation::control::spread_scaled;
+use corrugation::reference::paper_value;
+use corrugation::sim3d::montecarlo::{aggregate, run_monte_carlo, MonteCarlo};
+use corrugation::sim3d::Sim3dParams;
+use std::sync::atomic::AtomicUsize;
+
+/// Wheelset passes represented by the paper's run in this tool's convention (2·A per bogie pass).
+const REPRESENTED_WHEELSET_PASSES: f64 = 2.0 * 48.0 * 1150.0;
+const SETS: usize = 2;
+const PASSES: usize = 12;
+
+pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
+    let params = Sim3dParams::from_raw(&ctx.site.raw)?;
+    let (initial, source) = initial_rails(None, params.model.profile_length)?;
+    let base = MonteCarlo {
+        sets: 1,
+        passes: 8,
+        accel: 50.0,
+        seed: 1,
+        dt: params.model.time_step,
+        run_in: params.model.run_in,
+        wear_calibration: 1.0,
+    };
+    let existing = ctx.site.speed()?;
+    let progress = AtomicUsize::new(0);
+    let untuned_sets = run_monte_carlo(
+        &params,
+        existing,
+        &initial,
+        &base,
+        vec![],
+        &progress,
+        |_| {},
+    )?;
+    let untuned = aggregate(&untuned_sets, &initial, base.accel)?;
+    let field = paper_value("field.growth_rate_fft").unwrap_or(8.77e-6);
+    let calibration = field / untuned.growth_rate;
+    let tuned = MonteCarlo {
+        sets: SETS,
+        passes: PASSES,
+        accel: REPRESENTED_WHEELSET_PASSES / (2.0 * PASSES as f64),
+        wear_calibration: calibration,
+        ..base
+    };
+    let doubled = spread_scaled(existing, 2.0)?;
+    let s1 = run_monte_carlo(
+        &params,
+        existing,
+        &initial,
+        &tuned,
+        vec![],
+        &progress,
+        |_| {},
+    )?;
+    let a1 = aggregate(&s1, &initial, tuned.accel)?;
+    let s2 = run_monte_carlo(
+        &params,
+        &doubled,
+        &initial,
+        &tuned,
+        vec![],
+        &progress,
+        |_| {},
+    )?;
+    let a2 = aggregate(&s2, &initial, tuned.accel)?;
+    if let Some(dir) = &ctx.figures {
+        spectrum_chart(&initial, &s1).write(&dir.join("fig10_spectrum_3d"))?;
+        growth_chart(
+            "Growth of the dominant wavelength, 3D model (Fig. 11)",
+            &[(
+                "measured sd".into(),
+                &s1,
+                &a1,
+                analytic_rate(&ctx.site, 1.0),
+            )],
+            Some(field),
+        )
+        .write(&dir.join("fig11_growth_3d"))?;
+        power_chart(&s1, initial.spacing).write(&dir.join("fig12_frictional_power"))?;
+        growth_chart(
+            "Growth at the measured and at twice the measured sd (Fig. 14 top)",
+            &[
+                ("sd".into(), &s1, &a1, analytic_rate(&ctx.site, 1.0)),
+                ("2 x sd".into(), &s2, &a2, analytic_rate(&ctx.site, 2.0)),
+            ],
+            None,
+        )
+        .write(&dir.join("fig14_growth_sd_2sd"))?;
+    }
+    let note = format!("{SETS} sets x {PASSES} bogie passes at A = {:.0} (= 110,400 wheelset passes, 2 per bogie pass x A), {source}", tuned.accel);
+    Ok(vec![
+        Row::new("3D Gr untuned (k_w = 4e-9 kg/Nm)", untuned.growth_rate, None, "per wheelset pass", "1 set x 8 passes at A = 50; no paper value: the paper reports only its tuned model"),
+        Row::new("3D wear calibration factor", calibration, None, "-", "field Gr (8.77e-6) / untuned 3D Gr; multiplies the wear coefficient (documented tuning)"),
+        Row::new("3D Gr at measured sd (tuned)", a1.growth_rate, paper_value("results.growth_rate_3d_measured_sd"), "per wheelset pass", &format!("tuned to the field rate, so a linearity check; 95 % CI +/- {:.2e}; {note}", a1.growth_rate_ci95.unwrap_or(f64::NAN))),
+        Row::new("3D Gr at 2 x sd (prediction)", a2.growth_rate, paper_value("results.growth_rate_3d_2x_sd"), "per wheelset pass", &format!("95 % CI +/- {:.2e}; same seeds and profile", a2.growth_rate_ci95.unwrap_or(f64::NAN))),
+        Row::new("3D Gr(sd) / Gr(2 sd) (prediction)", a1.growth_rate / a2.growth_rate, Some(8.8 / 5.4), "-", "paper: 8.8e-6 / 5.4e-6 = 1.63"),
+        Row::new("3D dominant wavelength", a1.dominant_wavelength_m, paper_value("results.dominant_wavelength_3d_m"), "m", "largest mean growth in 50-300 mm; paper: about 110 mm, side peaks 100 and 125 mm"),
+        Row::new("3D lateral share of frictional power", a1.lateral_frictional_power_fraction, paper_value("results.lateral_frictional_power_fraction_3d"), "-", &format!("rms lateral / (rms lateral + rms longitudinal), leading low wheel; energy share {:.2}", a1.lateral_frictional_energy_fraction)),
+    ])
+}
