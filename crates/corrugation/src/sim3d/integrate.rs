@@ -242,3 +242,64 @@ pub fn run_pass(
     }
     Ok(res)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim3d::curving::steady_curving;
+    use crate::sim3d::params::Sim3dParams;
+
+    fn setup() -> (Vehicle, Vec<f64>, f64) {
+        let p = Sim3dParams::case_study();
+        let veh = Vehicle::new(&p, 54.7 / 3.6);
+        let st = steady_curving(&veh, p.model.time_step).unwrap();
+        (veh, st.state, p.model.time_step)
+    }
+
+    #[test]
+    fn smooth_rail_without_sleeper_passing_has_no_dynamic_force() {
+        // From the steady state on a smooth rail with the bay-average track (no
+        // parametric excitation), the contact forces must stay at their steady
+        // values: any change would be a spurious dynamic force of the model.
+        let (mut veh, y0, dt) = setup();
+        veh.vertical.fixed_weight = Some(crate::sim3d::curving::SETTLE_BAY_WEIGHT);
+        veh.lateral.fixed_weight = Some(crate::sim3d::curving::SETTLE_BAY_WEIGHT);
+        let mut y = y0.clone();
+        let mut first: Option<[f64; 4]> = None;
+        let mut max_dev: f64 = 0.0;
+        integrate(&veh, &mut y, dt, 5000, 0.0, None, |_, _, out| {
+            let n = [out[0].normal, out[1].normal, out[2].normal, out[3].normal];
+            let f = *first.get_or_insert(n);
+            for c in 0..4 {
+                max_dev = max_dev.max((n[c] - f[c]).abs() / f[c]);
+            }
+        })
+        .unwrap();
+        // Settled to residual velocities < 1e-6: force drift below 1e-4 of the load.
+        assert!(max_dev < 1e-4, "relative normal-force change {max_dev:e}");
+    }
+
+    #[test]
+    fn sleeper_passing_excites_at_the_sleeper_frequency() {
+        // With sleepers, the leading low wheel's normal force varies with the bay
+        // position: it must be periodic with the bay (compare one bay apart) and
+        // clearly non-zero (static deflection differs by ~0.15 mm sleeper/mid-span).
+        let (veh, y0, dt) = setup();
+        let n = 4000;
+        let rails = RailProfiles {
+            spacing: 1e-3,
+            heights: [vec![0.0; n], vec![0.0; n]],
+        };
+        let r = run_pass(&veh, &y0, &rails, dt, 1.5).unwrap();
+        let f = &r.normal_lead_low;
+        let (lo, hi) = f
+            .iter()
+            .fold((f64::MAX, f64::MIN), |a, &v| (a.0.min(v), a.1.max(v)));
+        assert!(hi - lo > 1e3, "sleeper-passing force range {} N", hi - lo);
+        let bay = 685;
+        let d: f64 = (1000..2000)
+            .map(|i| (f[i] - f[i + bay]).abs())
+            .fold(0.0, f64::max);
+        assert!(d < 0.05 * (hi - lo), "not periodic with the bay: {d}");
+    }
+}

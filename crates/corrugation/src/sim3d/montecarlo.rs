@@ -322,3 +322,46 @@ pub fn run_monte_carlo<F: Fn(&SetResult) + Sync>(
     all.sort_by_key(|r| r.set);
     Ok(all)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn growth_slope_recovers_a_known_rate() {
+        // Synthetic history: ln|Z| rising by ln(1+g) per wheelset pass.
+        let g: f64 = 8.8e-6;
+        let per = 2300.0;
+        let r = SetResult {
+            set: 0,
+            speeds_kmh: vec![],
+            log_amplitude: (0..10)
+                .map(|k| vec![(k as f64 * per) * g.ln_1p(); 3])
+                .collect(),
+            final_low: vec![],
+            final_high: vec![],
+            energy_lat: 0.0,
+            energy_long: 0.0,
+            rms_power_lat: 0.0,
+            rms_power_long: 0.0,
+            power_lat_trace: vec![],
+            power_long_trace: vec![],
+            steady_wear_low_m: 0.0,
+            steps: 0,
+        };
+        let s = set_growth_spectrum(&r, per);
+        assert!((s[1].exp_m1() / g - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn windowed_spectrum_reads_the_amplitude_of_a_bin_sinusoid() {
+        let n = 4096;
+        let x: Vec<f64> = (0..n)
+            .map(|i| 3e-6 * (std::f64::consts::TAU * 40.0 * i as f64 / n as f64).sin())
+            .collect();
+        let s = windowed_spectrum(&x);
+        assert!((s[40] / 3e-6 - 1.0).abs() < 1e-9, "{}", s[40]);
+        // t quantile for 5 dof (tables: 2.571).
+        assert!((t975(5) - 2.5706).abs() < 1e-3);
+    }
+}
