@@ -129,13 +129,14 @@ impl Setup {
         if mc.sets == 0 || mc.passes < 2 {
             bail!("--sets must be ≥ 1 and --passes ≥ 2");
         }
-        if !(mc.accel > 0.0) || !(mc.dt > 0.0 && mc.dt <= 1e-4) {
+        let ok = |v: f64, lo: f64, hi: f64| v.is_finite() && v > lo && v <= hi;
+        if !ok(mc.accel, 0.0, f64::MAX) || !ok(mc.dt, 0.0, 1e-4) {
             bail!("--accel must be > 0 and --dt-s in (0, 1e-4]");
         }
-        if !(a.wear_calibration > 0.0) {
+        if !ok(a.wear_calibration, 0.0, f64::MAX) {
             bail!("--wear-calibration must be > 0");
         }
-        if !(a.sd_scale >= 0.0) {
+        if !(a.sd_scale.is_finite() && a.sd_scale >= 0.0) {
             bail!("--sd-scale must be ≥ 0");
         }
         mc.dt = mc.dt.min(1e-4);

@@ -49,6 +49,7 @@ const KALKER_B_OVER_A: [(f64, f64, f64); 10] = [
     (1.0, 4.12, 3.67),
 ];
 /// Kalker (c11, c22) at ν = 0.25 versus a/b for a ≤ b.
+#[allow(clippy::approx_constant)] // 3.14 is Kalker's tabulated c22, not π
 const KALKER_A_OVER_B: [(f64, f64, f64); 10] = [
     (0.1, 3.31, 2.52),
     (0.2, 3.37, 2.63),

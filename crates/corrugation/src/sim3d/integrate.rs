@@ -227,17 +227,17 @@ pub fn run_pass(
         res.normal_lead_low[i] += o.normal;
         hits[i] += 1;
     })?;
-    for i in 0..n {
-        if hits[i] > 0 {
-            let h = hits[i] as f64;
+    for (i, &hit) in hits.iter().enumerate() {
+        if hit > 0 {
+            let h = hit as f64;
             res.power_lat_lead_low[i] /= h;
             res.power_long_lead_low[i] /= h;
             res.normal_lead_low[i] /= h;
         }
     }
-    for s in 0..2 {
-        if ab_sum[s].2 > 0.0 {
-            res.semi_axes[s] = (ab_sum[s].0 / ab_sum[s].2, ab_sum[s].1 / ab_sum[s].2);
+    for (axes, sum) in res.semi_axes.iter_mut().zip(ab_sum) {
+        if sum.2 > 0.0 {
+            *axes = (sum.0 / sum.2, sum.1 / sum.2);
         }
     }
     Ok(res)

@@ -16,8 +16,8 @@ pub fn moving_average_periodic(x: &[f64], width: usize) -> Vec<f64> {
     let at = |i: isize| x[i.rem_euclid(n as isize) as usize];
     let mut acc: f64 = (-half..=half).map(at).sum();
     let mut out = vec![0.0; n];
-    for i in 0..n {
-        out[i] = acc / w;
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = acc / w;
         let ii = i as isize;
         acc += at(ii + half + 1) - at(ii - half);
     }
@@ -27,7 +27,7 @@ pub fn moving_average_periodic(x: &[f64], width: usize) -> Vec<f64> {
 /// Number of samples covering the contact length 2a (odd).
 pub fn patch_samples(semi_axis_a: f64, spacing: f64) -> usize {
     let k = (2.0 * semi_axis_a / spacing).round().max(1.0) as usize;
-    if k % 2 == 0 {
+    if k.is_multiple_of(2) {
         k + 1
     } else {
         k
