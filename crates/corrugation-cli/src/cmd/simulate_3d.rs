@@ -51,8 +51,9 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     pub profile: Option<PathBuf>,
     /// Multiplies the wear coefficient (tuning; the case study derives it, see there).
-    #[arg(long, default_value_t = 1.0)]
-    pub wear_calibration: f64,
+    /// Default: the site's `model_3d.wear_calibration_factor` (1 if absent).
+    #[arg(long)]
+    pub wear_calibration: Option<f64>,
     /// Output directory: figures, final profiles, per-set results, checkpoint.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -124,7 +125,7 @@ impl Setup {
             seed: a.seed,
             dt: a.dt_s.unwrap_or(m.time_step),
             run_in: m.run_in,
-            wear_calibration: a.wear_calibration,
+            wear_calibration: a.wear_calibration.unwrap_or(m.wear_calibration),
         };
         if mc.sets == 0 || mc.passes < 2 {
             bail!("--sets must be ≥ 1 and --passes ≥ 2");
@@ -133,7 +134,7 @@ impl Setup {
         if !ok(mc.accel, 0.0, f64::MAX) || !ok(mc.dt, 0.0, 1e-4) {
             bail!("--accel must be > 0 and --dt-s in (0, 1e-4]");
         }
-        if !ok(a.wear_calibration, 0.0, f64::MAX) {
+        if !ok(mc.wear_calibration, 0.0, f64::MAX) {
             bail!("--wear-calibration must be > 0");
         }
         if !(a.sd_scale.is_finite() && a.sd_scale >= 0.0) {

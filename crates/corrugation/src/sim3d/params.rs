@@ -127,6 +127,11 @@ pub struct RawModel3d {
     /// Distance run before wear is recorded (m); default 2 m.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub run_in_m: Option<f64>,
+    /// Tuning factor on the wear coefficient (default 1). The embedded site sets the
+    /// value the case study measures (field Gr / untuned 3D Gr), see
+    /// `cmd/case_study/sim3d.rs`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wear_calibration_factor: Option<f64>,
 }
 
 /// The curve in SI.
@@ -228,6 +233,7 @@ pub struct Model3d {
     pub friction_decay: f64,
     pub time_step: f64,
     pub run_in: f64,
+    pub wear_calibration: f64,
 }
 
 /// Everything the 3D model needs.
@@ -559,6 +565,10 @@ fn model_from_raw(m: &RawModel3d) -> Result<Model3d> {
         )?,
         time_step: require_in_range(&k("time_step_s"), m.time_step_s.unwrap_or(2e-5), 1e-7, 1e-4)?,
         run_in: require_in_range(&k("run_in_m"), m.run_in_m.unwrap_or(2.0), 0.0, 100.0)?,
+        wear_calibration: pos(
+            &k("wear_calibration_factor"),
+            m.wear_calibration_factor.unwrap_or(1.0),
+        )?,
     })
 }
 
