@@ -29,6 +29,12 @@ enum Command {
     /// 3D bogie-curving model: growth rate, dominant wavelength, frictional power.
     #[command(name = "simulate-3d")]
     Simulate3d(cmd::simulate_3d::Args),
+    /// Field campaign: spectra, dominant wavelength, field growth rate (Eq. 1).
+    Field(cmd::field::Args),
+    /// Speed-log statistics, KDE and normal fit.
+    Speeds(cmd::speeds::Args),
+    /// Write the synthetic example data of the case-study site (seeded generator).
+    GenerateExamples(cmd::generate_examples::Args),
 }
 
 fn main() {
@@ -40,6 +46,9 @@ fn main() {
         Command::Compliance(a) => cmd::compliance::run(a),
         Command::Traction(a) => cmd::traction::run(a),
         Command::Simulate3d(a) => cmd::simulate_3d::run(a),
+        Command::Field(a) => cmd::field::run(a),
+        Command::Speeds(a) => cmd::speeds::run(a),
+        Command::GenerateExamples(a) => cmd::generate_examples::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -12,7 +12,7 @@ use corrugation::sim3d::integrate::RailProfiles;
 use corrugation::sim3d::montecarlo::{
     aggregate, run_monte_carlo, windowed_spectrum, MonteCarlo, MonteCarloResult, SetResult,
 };
-use corrugation::sim3d::test_profile::seeded_profile;
+use corrugation::sim3d::test_profile::{prepare_section, seeded_profile};
 use corrugation::sim3d::Sim3dParams;
 use corrugation::site::Site;
 use serde_json::json;
@@ -23,6 +23,10 @@ use std::sync::Mutex;
 /// Seed and rms of the seeded test profile used when no `--profile` is given.
 pub const TEST_PROFILE_SEED: u64 = 3;
 pub const TEST_PROFILE_RMS_M: f64 = 2e-6;
+/// Band kept of a measured profile (m), see `prepare_section`.
+pub const PROFILE_BAND_M: (f64, f64) = (0.02, 0.5);
+/// The example 3-month profile (synthetic, examples/README.md), relative to the workspace.
+pub const EXAMPLE_PROFILE: &str = "examples/profile_03_months.csv";
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -47,7 +51,8 @@ pub struct Args {
     #[arg(long)]
     pub dt_s: Option<f64>,
     /// Initial low-rail profile (CSV distance_m,height_um); the first
-    /// `model_3d.profile_length_m` are used. Default: a seeded test profile.
+    /// `model_3d.profile_length_m` are used. Default: examples/profile_03_months.csv
+    /// (synthetic 3-month profile), or a seeded test profile if it is not found.
     #[arg(long, value_name = "FILE")]
     pub profile: Option<PathBuf>,
     /// Multiplies the wear coefficient (tuning; the case study derives it, see there).
@@ -77,6 +82,8 @@ pub struct Setup {
 /// The initial rails: the profile's first `length` metres on the low rail and the same
 /// section shifted by half its length on the high rail (no high-rail measurement).
 pub fn initial_rails(profile: Option<&Path>, length: f64) -> Result<(RailProfiles, String)> {
+    let default = default_profile();
+    let profile = profile.or(default.as_deref());
     let (spacing, low, source) = match profile {
         Some(p) => {
             let prof =
@@ -85,10 +92,15 @@ pub fn initial_rails(profile: Option<&Path>, length: f64) -> Result<(RailProfile
             if (n as f64) * prof.spacing_m < 1.0 {
                 bail!("{}: profile shorter than 1 m", p.display());
             }
+            let section = prepare_section(&prof.heights_m[..n], prof.spacing_m, PROFILE_BAND_M);
             (
                 prof.spacing_m,
-                prof.heights_m[..n].to_vec(),
-                p.display().to_string(),
+                section,
+                format!(
+                    "{} (first {:.1} m, detrended, 20-500 mm)",
+                    p.display(),
+                    n as f64 * prof.spacing_m
+                ),
             )
         }
         None => {
@@ -110,6 +122,16 @@ pub fn initial_rails(profile: Option<&Path>, length: f64) -> Result<(RailProfile
         },
         source,
     ))
+}
+
+/// The example 3-month profile, looked up in ./examples then in the source tree's;
+/// `None` (→ seeded test profile) when neither exists.
+pub fn default_profile() -> Option<PathBuf> {
+    let here = PathBuf::from(EXAMPLE_PROFILE);
+    let tree = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(EXAMPLE_PROFILE);
+    [here, tree].into_iter().find(|p| p.is_file())
 }
 
 impl Setup {
@@ -261,7 +283,8 @@ pub fn run(a: Args) -> Result<()> {
             "growth_rate_ci95": agg.growth_rate_ci95,
             "set_growth_rates": agg.set_growth_rates,
             "dominant_wavelength_m": agg.dominant_wavelength_m,
-            "final_spectrum_peak_wavelength_m": agg.final_spectrum_peak_wavelength_m,
+            "fastest_growth_wavelength_m": agg.fastest_growth_wavelength_m,
+            "fastest_growth_rate": agg.fastest_growth_rate,
             "lateral_frictional_power_fraction": agg.lateral_frictional_power_fraction,
             "lateral_frictional_energy_fraction": agg.lateral_frictional_energy_fraction,
             "sets": setup.mc.sets,

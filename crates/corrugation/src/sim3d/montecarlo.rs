@@ -10,8 +10,9 @@
 //!
 //! Growth rate of a set: at every wavelength bin of the windowed FFT of the low-rail
 //! profile, the least-squares slope of ln|Z| against wheelset passes, averaged over 3
-//! neighbouring bins; Gr = e^slope − 1 at the dominant bin (the maximum of the mean
-//! over sets in 50–300 mm). The 95 % CI is t(0.975, n−1)·s/√n over sets.
+//! neighbouring bins; Gr = e^slope − 1 at the dominant bin (the peak of the mean
+//! final spectrum in 50–300 mm, the paper's FFT-peak method). The 95 % CI is
+//! t(0.975, n−1)·s/√n over sets.
 
 use super::curving::steady_curving_from;
 use super::integrate::{run_pass, RailProfiles};
@@ -74,7 +75,8 @@ pub struct MonteCarloResult {
     pub growth_rate_ci95: Option<f64>,
     pub set_growth_rates: Vec<f64>,
     pub dominant_wavelength_m: f64,
-    pub final_spectrum_peak_wavelength_m: f64,
+    pub fastest_growth_wavelength_m: f64,
+    pub fastest_growth_rate: f64,
     pub lateral_frictional_power_fraction: f64,
     pub lateral_frictional_energy_fraction: f64,
     pub wheelset_passes_per_bogie_pass: f64,
@@ -250,19 +252,12 @@ pub fn aggregate(
     let mean: Vec<f64> = (0..nb)
         .map(|b| spectra.iter().map(|s| s[b]).sum::<f64>() / sets.len() as f64)
         .collect();
-    let dominant = (0..nb)
-        .max_by(|&a, &b| mean[a].total_cmp(&mean[b]))
-        .ok_or_else(|| Error::Numerical("profile too short for the 50-300 mm band".into()))?;
-    let rates: Vec<f64> = spectra.iter().map(|s| s[dominant].exp_m1()).collect();
-    let n = rates.len() as f64;
-    let m = rates.iter().sum::<f64>() / n;
-    let ci = if rates.len() > 1 {
-        let var = rates.iter().map(|r| (r - m).powi(2)).sum::<f64>() / (n - 1.0);
-        Some(t975(rates.len() - 1) * (var / n).sqrt())
-    } else {
-        None
-    };
-    // Final-profile spectrum peak (mean amplitude over sets) in the band.
+    // Final-profile spectrum (mean amplitude over sets) in the band: its peak is the
+    // dominant wavelength, whose growth is the growth rate (the paper's FFT-peak
+    // method, Figs. 5 and 11). The fastest-growing bin is reported beside it: it can
+    // be a bin of small initial amplitude where forced wear (e.g. sleeper-passing
+    // harmonics, 685 mm / k) looks like fast growth.
+    let n = sets.len() as f64;
     let mut amp = vec![0.0; nb];
     for s in sets {
         let sp = windowed_spectrum(&s.final_low);
@@ -270,9 +265,20 @@ pub fn aggregate(
             amp[j] += sp[k] / n;
         }
     }
-    let peak = (0..nb)
+    let dominant = (0..nb)
         .max_by(|&a, &b| amp[a].total_cmp(&amp[b]))
-        .unwrap_or(0);
+        .ok_or_else(|| Error::Numerical("profile too short for the 50-300 mm band".into()))?;
+    let fastest = (0..nb)
+        .max_by(|&a, &b| mean[a].total_cmp(&mean[b]))
+        .unwrap_or(dominant);
+    let rates: Vec<f64> = spectra.iter().map(|s| s[dominant].exp_m1()).collect();
+    let m = rates.iter().sum::<f64>() / n;
+    let ci = if rates.len() > 1 {
+        let var = rates.iter().map(|r| (r - m).powi(2)).sum::<f64>() / (n - 1.0);
+        Some(t975(rates.len() - 1) * (var / n).sqrt())
+    } else {
+        None
+    };
     let (pl, pg): (f64, f64) = sets.iter().fold((0.0, 0.0), |a, s| {
         (a.0 + s.rms_power_lat, a.1 + s.rms_power_long)
     });
@@ -284,7 +290,8 @@ pub fn aggregate(
         growth_rate_ci95: ci,
         set_growth_rates: rates,
         dominant_wavelength_m: bins[dominant].1,
-        final_spectrum_peak_wavelength_m: bins[peak].1,
+        fastest_growth_wavelength_m: bins[fastest].1,
+        fastest_growth_rate: mean[fastest].exp_m1(),
         lateral_frictional_power_fraction: pl / (pl + pg),
         lateral_frictional_energy_fraction: el / (el + eg),
         wheelset_passes_per_bogie_pass: per,

@@ -3,6 +3,7 @@
 //! module of its own.
 
 mod analytic;
+mod field;
 mod sim3d;
 
 use crate::common::{print_json, print_table, sci, write_text, OutputArg};
@@ -69,6 +70,7 @@ pub fn run(args: Args) -> Result<()> {
         corrugation::io::create_dir(dir)?;
     }
     let mut rows = Vec::new();
+    rows.extend(field::rows(&ctx)?);
     rows.extend(analytic::rows(&ctx)?);
     rows.extend(sim3d::rows(&ctx)?);
     if let Some(dir) = &args.out {
