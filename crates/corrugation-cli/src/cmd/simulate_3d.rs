@@ -10,7 +10,8 @@ use corrugation::io::read_profile;
 use corrugation::plot::{Chart, Series};
 use corrugation::sim3d::integrate::RailProfiles;
 use corrugation::sim3d::montecarlo::{
-    aggregate, run_monte_carlo, windowed_spectrum, MonteCarlo, MonteCarloResult, SetResult,
+    aggregate_with, run_monte_carlo, windowed_spectrum, Estimator, MonteCarlo, MonteCarloResult,
+    SetResult,
 };
 use corrugation::sim3d::test_profile::{prepare_section, seeded_profile};
 use corrugation::sim3d::Sim3dParams;
@@ -62,6 +63,10 @@ pub struct Args {
     /// Output directory: figures, final profiles, per-set results, checkpoint.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Growth-rate bin: `peak` (final-spectrum peak, the paper's FFT-peak method) or
+    /// `fastest` (fastest-growing bin).
+    #[arg(long, default_value = "peak", value_parser = ["peak", "fastest"])]
+    pub estimator: String,
     /// Continue from DIR/checkpoint_3d.json (finished sets are not rerun).
     #[arg(long)]
     pub resume: bool,
@@ -77,6 +82,7 @@ pub struct Setup {
     pub mc: MonteCarlo,
     pub sd_scale: f64,
     pub profile_source: String,
+    pub estimator: Estimator,
 }
 
 /// The initial rails: the profile's first `length` metres on the low rail and the same
@@ -164,7 +170,13 @@ impl Setup {
         }
         mc.dt = mc.dt.min(1e-4);
         let (initial, profile_source) = initial_rails(a.profile.as_deref(), m.profile_length)?;
+        let estimator = if a.estimator == "fastest" {
+            Estimator::FastestGrowth
+        } else {
+            Estimator::SpectralPeak
+        };
         Ok(Setup {
+            estimator,
             site,
             params,
             initial,
@@ -235,7 +247,7 @@ impl Setup {
             Ok(res?)
         })?;
         bar.finish_and_clear();
-        let agg = aggregate(&sets, &self.initial, self.mc.accel)?;
+        let agg = aggregate_with(&sets, &self.initial, self.mc.accel, self.estimator)?;
         Ok((sets, agg))
     }
 

@@ -236,11 +236,31 @@ pub fn t975(dof: usize) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-/// Aggregates sets (in set order).
+/// Which bin's growth is the growth rate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Estimator {
+    /// The peak of the final spectrum (the paper's FFT-peak method; for a profile
+    /// with an established corrugation).
+    SpectralPeak,
+    /// The fastest-growing bin (the model's own selection; for a featureless start).
+    FastestGrowth,
+}
+
+/// Aggregates sets (in set order) with the spectral-peak estimator.
 pub fn aggregate(
     sets: &[SetResult],
     initial: &RailProfiles,
     accel: f64,
+) -> Result<MonteCarloResult> {
+    aggregate_with(sets, initial, accel, Estimator::SpectralPeak)
+}
+
+/// Aggregates sets (in set order) with a chosen estimator.
+pub fn aggregate_with(
+    sets: &[SetResult],
+    initial: &RailProfiles,
+    accel: f64,
+    estimator: Estimator,
 ) -> Result<MonteCarloResult> {
     if sets.is_empty() {
         return Err(Error::Numerical("no Monte Carlo sets".into()));
@@ -271,6 +291,10 @@ pub fn aggregate(
     let fastest = (0..nb)
         .max_by(|&a, &b| mean[a].total_cmp(&mean[b]))
         .unwrap_or(dominant);
+    let dominant = match estimator {
+        Estimator::SpectralPeak => dominant,
+        Estimator::FastestGrowth => fastest,
+    };
     let rates: Vec<f64> = spectra.iter().map(|s| s[dominant].exp_m1()).collect();
     let m = rates.iter().sum::<f64>() / n;
     let ci = if rates.len() > 1 {

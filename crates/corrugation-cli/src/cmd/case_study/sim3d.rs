@@ -12,13 +12,14 @@
 //! are represented); `simulate-3d` with no arguments runs the paper's full case.
 
 use super::{Context, Row};
-use crate::cmd::simulate_3d::{
-    analytic_rate, growth_chart, initial_rails, power_chart, spectrum_chart,
-};
+use crate::cmd::simulate_3d::{analytic_rate, growth_chart, power_chart, spectrum_chart};
+use crate::cmd::simulate_3d::{TEST_PROFILE_RMS_M, TEST_PROFILE_SEED};
 use anyhow::Result;
 use corrugation::control::spread_scaled;
 use corrugation::reference::paper_value;
-use corrugation::sim3d::montecarlo::{aggregate, run_monte_carlo, MonteCarlo};
+use corrugation::sim3d::integrate::RailProfiles;
+use corrugation::sim3d::montecarlo::{aggregate_with, run_monte_carlo, Estimator, MonteCarlo};
+use corrugation::sim3d::test_profile::seeded_profile;
 use corrugation::sim3d::Sim3dParams;
 use std::sync::atomic::AtomicUsize;
 
@@ -29,7 +30,22 @@ const PASSES: usize = 12;
 
 pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
     let params = Sim3dParams::from_raw(&ctx.site.raw)?;
-    let (initial, source) = initial_rails(None, params.model.profile_length)?;
+    // Seeded featureless start and the fastest-growth estimator: the model selects
+    // its own wavelength (with the synthetic 3-month example profile its 101 mm
+    // corrugation does not grow in this model, see the report of issue 6).
+    let n = (params.model.profile_length / 1e-3).round() as usize;
+    let low = seeded_profile(n, 1e-3, TEST_PROFILE_RMS_M, TEST_PROFILE_SEED).heights_m;
+    let mut high = low.clone();
+    high.rotate_left(n / 2);
+    let initial = RailProfiles {
+        spacing: 1e-3,
+        heights: [low, high],
+    };
+    let source =
+        format!("seeded test profile (seed {TEST_PROFILE_SEED}, rms 2 um), fastest-growth bin");
+    let aggregate = |s: &[corrugation::sim3d::montecarlo::SetResult], a: f64| {
+        aggregate_with(s, &initial, a, Estimator::FastestGrowth)
+    };
     let base = MonteCarlo {
         sets: 1,
         passes: 8,
@@ -50,8 +66,14 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
         &progress,
         |_| {},
     )?;
-    let untuned = aggregate(&untuned_sets, &initial, base.accel)?;
+    let untuned = aggregate(&untuned_sets, base.accel)?;
     let field = paper_value("field.growth_rate_fft").unwrap_or(8.77e-6);
+    if !(untuned.growth_rate > 0.0) {
+        anyhow::bail!(
+            "3D model: untuned growth rate {} is not positive, cannot calibrate",
+            untuned.growth_rate
+        );
+    }
     let calibration = field / untuned.growth_rate;
     let tuned = MonteCarlo {
         sets: SETS,
@@ -70,7 +92,7 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
         &progress,
         |_| {},
     )?;
-    let a1 = aggregate(&s1, &initial, tuned.accel)?;
+    let a1 = aggregate(&s1, tuned.accel)?;
     let s2 = run_monte_carlo(
         &params,
         &doubled,
@@ -80,7 +102,7 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
         &progress,
         |_| {},
     )?;
-    let a2 = aggregate(&s2, &initial, tuned.accel)?;
+    let a2 = aggregate(&s2, tuned.accel)?;
     if let Some(dir) = &ctx.figures {
         spectrum_chart(&initial, &s1).write(&dir.join("fig10_spectrum_3d"))?;
         growth_chart(
