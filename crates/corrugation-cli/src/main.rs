@@ -35,6 +35,8 @@ enum Command {
     Speeds(cmd::speeds::Args),
     /// Write the synthetic example data of the case-study site (seeded generator).
     GenerateExamples(cmd::generate_examples::Args),
+    /// Contact forces of one wheel–rail contact (linear Kalker, SHE, Polach, FASTSIM).
+    Creep(cmd::creep::Args),
 }
 
 fn main() {
@@ -49,6 +51,7 @@ fn main() {
         Command::Field(a) => cmd::field::run(a),
         Command::Speeds(a) => cmd::speeds::run(a),
         Command::GenerateExamples(a) => cmd::generate_examples::run(a),
+        Command::Creep(a) => cmd::creep::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

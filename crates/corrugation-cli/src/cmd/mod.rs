@@ -1,6 +1,7 @@
 pub mod case_study;
 pub mod compliance;
 pub mod control;
+pub mod creep;
 pub mod field;
 pub mod generate_examples;
 pub mod growth;
