@@ -4,10 +4,11 @@
 //! The project's contact module (`crate::contact`, branch `contact`) was not available
 //! when this was written; this adapter implements what the 3D model needs with the
 //! same published ingredients, and is the single place to switch over:
-//! - Hertz: semi-axes from the classical m, n table (shared/reference/data/hertz_m_n.csv),
-//!   normal force N = C_H δ^{3/2} with the equivalent-sphere coefficient
-//!   C_H = (4/3) E* √R_e, R_e = 1/(2√(AB)) (within 2 % of the exact elliptic solution for
-//!   the near-circular wheel–rail ellipse, b/a ≈ 0.8).
+//! - Hertz: constants from `crate::contact::hertz` (exact elliptic integrals; merged
+//!   from branch `contact`), scaled with the load exactly (a, b ∝ N^{1/3}, δ ∝ N^{2/3});
+//!   fallback: semi-axes from the classical m, n table (hertz_m_n.csv) and the
+//!   equivalent-sphere C_H = (4/3) E* √R_e, R_e = 1/(2√(AB)) (2 % off for the tread,
+//!   16 % off in approach for the slender flange ellipse — hence the exact route).
 //! - Kalker c11, c22 (ν = 0.25, Kalker 1990 Table E.3, shared/reference/data).
 //! - Polach (2005): F = (2 N μ/π)(k_A ε/(1+(k_A ε)²) + arctan(k_S ε)),
 //!   ε = (2/3) C π a² b s /(N μ), C = 3 G c/(8 a), falling friction
@@ -78,6 +79,20 @@ fn interp(table: &[(f64, f64, f64)], x: f64) -> (f64, f64) {
     (l.1, l.2)
 }
 
+/// Load of the reference Hertz solution (N); any positive value gives the same constants.
+pub const HERTZ_REFERENCE_LOAD_N: f64 = 6e4;
+
+fn exact_hertz(g: ContactGeometry, n: f64) -> crate::Result<crate::contact::hertz::HertzContact> {
+    use crate::contact::hertz::{hertz, Curvatures};
+    let curv = Curvatures::from_radii(
+        g.wheel_radius,
+        f64::INFINITY,
+        f64::INFINITY,
+        g.rail_transverse_radius,
+    )?;
+    hertz(curv, n, &crate::contact::Material::new(SHEAR_PA, POISSON)?)
+}
+
 /// Geometry of one contact: principal radii (m).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactGeometry {
@@ -116,7 +131,17 @@ impl Hertz {
         };
         let r_e = 0.5 / (a_curv * b_curv).sqrt();
         let e_star = YOUNG_PA / (2.0 * (1.0 - POISSON * POISSON));
-        let c_h = 4.0 / 3.0 * e_star * r_e.sqrt();
+        let mut c_h = 4.0 / 3.0 * e_star * r_e.sqrt();
+        let (mut a_coef, mut b_coef) = (a_coef, b_coef);
+        // Exact constants from the project's contact module (elliptic integrals):
+        // Hertz scales exactly as a, b ∝ N^{1/3}, δ ∝ N^{2/3}, so one solution at a
+        // reference load fixes them for every load. Table + sphere if it fails.
+        if let Ok(exact) = exact_hertz(g, HERTZ_REFERENCE_LOAD_N) {
+            let c = HERTZ_REFERENCE_LOAD_N.cbrt();
+            a_coef = exact.a_m / c;
+            b_coef = exact.b_m / c;
+            c_h = HERTZ_REFERENCE_LOAD_N / exact.approach_m.powf(1.5);
+        }
         let (c11, c22) = if b_coef <= a_coef {
             interp(&KALKER_B_OVER_A, b_coef / a_coef)
         } else {
@@ -250,6 +275,39 @@ mod tests {
         // δ = a²/R_e.
         assert!((h.penetration(n) / (a * a / r_e) - 1.0).abs() < 1e-9);
     }
+
+    #[test]
+    fn adapter_hertz_agrees_with_the_contact_module() {
+        // crate::contact::hertz at other loads: the adapter scales one reference
+        // solution with N^{1/3}, N^{2/3}; Hertz theory makes that exact, so agreement
+        // to rounding (1e-9) at 3 loads checks the scaling and the wiring.
+        use crate::contact::hertz::{hertz, Curvatures};
+        use crate::contact::Material;
+        let mat = Material::new(SHEAR_PA, POISSON).unwrap();
+        for (rw, rr) in [(0.421, 0.3), (0.428, GAUGE_CORNER_TEST_M), (0.5, 0.5)] {
+            let ours = Hertz::new(ContactGeometry {
+                wheel_radius: rw,
+                rail_transverse_radius: rr,
+            });
+            let curv = Curvatures::from_radii(rw, f64::INFINITY, f64::INFINITY, rr).unwrap();
+            for n in [1e4, 4.5e4, 9e4] {
+                let exact = hertz(curv, n, &mat).unwrap();
+                let (a, b) = ours.semi_axes(n);
+                assert!((a / exact.a_m - 1.0).abs() < 1e-9, "a {a} vs {}", exact.a_m);
+                assert!((b / exact.b_m - 1.0).abs() < 1e-9, "b {b} vs {}", exact.b_m);
+                let d = ours.penetration(n);
+                assert!(
+                    (d / exact.approach_m - 1.0).abs() < 1e-9,
+                    "δ {d} vs {}",
+                    exact.approach_m
+                );
+            }
+        }
+    }
+
+    /// Gauge-corner radius of the flange contact in the vehicle model (slender ellipse:
+    /// the equivalent sphere is within 5 % there).
+    const GAUGE_CORNER_TEST_M: f64 = 0.013;
 
     #[test]
     fn small_creep_slope_and_saturation() {

@@ -96,18 +96,16 @@ mod tests {
             })
             .collect();
         let p = prepare_section(&h, dx, (0.02, 0.5));
-        let expect = |i: usize| 5e-6 * (std::f64::consts::TAU * i as f64 * dx / 0.1).sin();
-        // Away from the ends the 100 mm wave is kept within 2 % of its amplitude
-        // (leakage of the detrended remainder of the 4 m wave into the band).
-        let err = (1000..7000)
-            .map(|i| (p[i] - expect(i)).abs())
-            .fold(0.0, f64::max);
-        assert!(err < 0.02 * 5e-6 * 10.0, "{err:e}");
-        let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+        // The 100 mm wave keeps its amplitude on its FFT bin (80 periods in 8 m);
+        // 5 %: leakage of the detrended remainder (a sawtooth in the loop) into the bin.
+        let s = crate::sim3d::montecarlo::windowed_spectrum(&p);
+        assert!((s[80] / 5e-6 - 1.0).abs() < 0.05, "{:e}", s[80]);
+        // Offset, slope and the 4 m wave are gone: mean ≈ 0, 4 m bin ≈ 0.
+        let mean = p.iter().sum::<f64>() / n as f64;
         assert!(
-            (rms(&p) / (5e-6 / 2f64.sqrt()) - 1.0).abs() < 0.2,
-            "{}",
-            rms(&p)
+            mean.abs() < 1e-12 && s[2] < 1e-3 * 1e-4,
+            "{mean:e} {:e}",
+            s[2]
         );
     }
 }
