@@ -68,7 +68,7 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
     )?;
     let untuned = aggregate(&untuned_sets, base.accel)?;
     let field = paper_value("field.growth_rate_fft").unwrap_or(8.77e-6);
-    if !(untuned.growth_rate > 0.0) {
+    if untuned.growth_rate.is_nan() || untuned.growth_rate <= 0.0 {
         anyhow::bail!(
             "3D model: untuned growth rate {} is not positive, cannot calibrate",
             untuned.growth_rate
