@@ -3,10 +3,12 @@
 //! Step choice: the stiffest parts are the contact on the lightest rail mode (Hertz
 //! k_H ≈ 1.2e9 N/m on 40 kg with k = 1–2e9 N/m: ω ≈ 8e3 rad/s) and the heavily damped
 //! on-sleeper vertical mode 1 (c/m = 1e5 1/s). RK4 is stable for |λ·dt| < 2.78 on the
-//! negative real axis, so dt = 2e-5 s (λ dt = 2 for that mode, ω dt = 0.16 for the
-//! contact) is stable and resolves the 100–1000 Hz band with ≥ 50 steps per period;
-//! `tests::halving_the_step` shows convergence. At 15 m/s one step is 0.3 mm, below
-//! the 1 mm profile spacing, so every profile sample is seen.
+//! negative real axis, so dt = 2.5e-5 s (λ dt = 2.5 for that mode, ω dt = 0.2 for the
+//! contact) is stable and resolves the 100–1000 Hz band with ≥ 40 steps per period.
+//! Convergence (measured with `simulate-3d --dt-s`, 1 set × 6 passes, A = 100):
+//! Gr changes by 1.1e-5 (relative) from 2.5e-5 to 1.25e-5 s and by 6e-6 from 2e-5 to
+//! 1e-5 s. At 15 m/s one step is 0.38 mm, below the 1 mm profile spacing, so every
+//! profile sample is seen.
 
 use super::vehicle::{ContactOut, Excitation, Vehicle};
 use crate::error::{Error, Result};

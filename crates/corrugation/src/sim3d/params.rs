@@ -121,7 +121,7 @@ pub struct RawModel3d {
     /// Polach's friction decay B (s/m); default 0.6 (Polach 2005, dry).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub friction_decay_s_per_m: Option<f64>,
-    /// Integration step (s); default 2e-5 (see `integrate`).
+    /// Integration step (s); default 2.5e-5 (see `integrate`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub time_step_s: Option<f64>,
     /// Distance run before wear is recorded (m); default 2 m.
@@ -563,7 +563,12 @@ fn model_from_raw(m: &RawModel3d) -> Result<Model3d> {
             0.0,
             100.0,
         )?,
-        time_step: require_in_range(&k("time_step_s"), m.time_step_s.unwrap_or(2e-5), 1e-7, 1e-4)?,
+        time_step: require_in_range(
+            &k("time_step_s"),
+            m.time_step_s.unwrap_or(2.5e-5),
+            1e-7,
+            1e-4,
+        )?,
         run_in: require_in_range(&k("run_in_m"), m.run_in_m.unwrap_or(2.0), 0.0, 100.0)?,
         wear_calibration: pos(
             &k("wear_calibration_factor"),
