@@ -31,6 +31,9 @@ enum Command {
     /// 2D time-domain model: the profile evolved pass by pass (Eq. 6, 19, 20).
     #[command(name = "simulate-2d")]
     Simulate2d(cmd::simulate_2d::Args),
+    /// 3D bogie-curving model: growth rate, dominant wavelength, frictional power.
+    #[command(name = "simulate-3d")]
+    Simulate3d(cmd::simulate_3d::Args),
     /// Field campaign: spectra, dominant wavelength, field growth rate (Eq. 1).
     Field(cmd::field::Args),
     /// Speed-log statistics, KDE and normal fit.
@@ -57,6 +60,7 @@ fn main() {
         Command::Traction(a) => cmd::traction::run(a),
         Command::Creep(a) => cmd::creep::run(a),
         Command::Simulate2d(a) => cmd::simulate_2d::run(a),
+        Command::Simulate3d(a) => cmd::simulate_3d::run(a),
         Command::Field(a) => cmd::field::run(a),
         Command::Speeds(a) => cmd::speeds::run(a),
         Command::GenerateExamples(a) => cmd::generate_examples::run(a),

@@ -19,6 +19,7 @@ pub mod plot;
 pub mod reference;
 pub mod roots;
 pub mod sim2d;
+pub mod sim3d;
 pub mod site;
 pub mod speed;
 pub mod units;

@@ -8,6 +8,7 @@ pub mod generate_examples;
 pub mod generate_receptances;
 pub mod growth;
 pub mod simulate_2d;
+pub mod simulate_3d;
 pub mod speeds;
 pub mod traction;
 pub mod tune;

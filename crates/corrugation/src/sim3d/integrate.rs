@@ -1,0 +1,307 @@
+//! Fixed-step integration of one bogie pass (classical Runge–Kutta, 4th order).
+//!
+//! Step choice: the stiffest parts are the contact on the lightest rail mode (Hertz
+//! k_H ≈ 1.2e9 N/m on 40 kg with k = 1–2e9 N/m: ω ≈ 8e3 rad/s) and the heavily damped
+//! on-sleeper vertical mode 1 (c/m = 1e5 1/s). RK4 is stable for |λ·dt| < 2.78 on the
+//! negative real axis, so dt = 2.5e-5 s (λ dt = 2.5 for that mode, ω dt = 0.2 for the
+//! contact) is stable and resolves the 100–1000 Hz band with ≥ 40 steps per period.
+//! Convergence (measured with `simulate-3d --dt-s`, 1 set × 6 passes, A = 100):
+//! Gr changes by 1.1e-5 (relative) from 2.5e-5 to 1.25e-5 s and by 6e-6 from 2e-5 to
+//! 1e-5 s. At 15 m/s one step is 0.38 mm, below the 1 mm profile spacing, so every
+//! profile sample is seen.
+
+use super::vehicle::{ContactOut, Excitation, Vehicle};
+use crate::error::{Error, Result};
+
+/// The rails' profiles for a pass: heights (m, up = +) at uniform spacing, periodic
+/// with the record length (the section is run as a loop, see `run_pass`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RailProfiles {
+    pub spacing: f64,
+    /// [low, high].
+    pub heights: [Vec<f64>; 2],
+}
+
+impl RailProfiles {
+    pub fn len(&self) -> usize {
+        self.heights[0].len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.heights[0].is_empty()
+    }
+    pub fn length(&self) -> f64 {
+        self.len() as f64 * self.spacing
+    }
+    /// Linear interpolation of rail s at x (periodic).
+    #[inline]
+    pub fn height(&self, s: usize, x: f64) -> f64 {
+        let h = &self.heights[s];
+        let n = h.len();
+        let u = (x / self.spacing).rem_euclid(n as f64);
+        let i = (u.floor() as usize).min(n - 1);
+        let t = u - i as f64;
+        let j = if i + 1 == n { 0 } else { i + 1 };
+        h[i] + t * (h[j] - h[i])
+    }
+}
+
+/// What a pass produces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PassResult {
+    /// Tread frictional energy deposited per profile sample (J), [low, high] rail.
+    pub energy: [Vec<f64>; 2],
+    /// Longitudinal and lateral parts, summed over samples and wheels, per rail (J).
+    pub energy_long: [f64; 2],
+    pub energy_lat: [f64; 2],
+    /// Energy-weighted mean contact semi-axes (a, b) per rail (m).
+    pub semi_axes: [(f64, f64); 2],
+    /// Leading low wheel, per profile sample: lateral and longitudinal frictional power (W).
+    pub power_lat_lead_low: Vec<f64>,
+    pub power_long_lead_low: Vec<f64>,
+    /// Normal force of the leading low wheel per sample (N).
+    pub normal_lead_low: Vec<f64>,
+    /// Flange frictional energy (J, not applied to the running band).
+    pub flange_energy: f64,
+    pub steps: usize,
+}
+
+/// Workspace of the RK4 scheme.
+struct Rk4 {
+    k: [Vec<f64>; 4],
+    tmp: Vec<f64>,
+}
+
+impl Rk4 {
+    fn new(n: usize) -> Self {
+        Rk4 {
+            k: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            tmp: vec![0.0; n],
+        }
+    }
+
+    /// One step; the contact results are those of the first stage (time t).
+    fn step(
+        &mut self,
+        veh: &Vehicle,
+        y: &mut [f64],
+        dt: f64,
+        ex: [&Excitation; 3],
+        out: &mut [ContactOut; 4],
+    ) {
+        let mut scratch = [ContactOut::default(); 4];
+        let [k1, k2, k3, k4] = &mut self.k;
+        veh.derivatives(y, ex[0], k1, out);
+        for i in 0..y.len() {
+            self.tmp[i] = y[i] + 0.5 * dt * k1[i];
+        }
+        veh.derivatives(&self.tmp, ex[1], k2, &mut scratch);
+        for i in 0..y.len() {
+            self.tmp[i] = y[i] + 0.5 * dt * k2[i];
+        }
+        veh.derivatives(&self.tmp, ex[1], k3, &mut scratch);
+        for i in 0..y.len() {
+            self.tmp[i] = y[i] + dt * k3[i];
+        }
+        veh.derivatives(&self.tmp, ex[2], k4, &mut scratch);
+        for i in 0..y.len() {
+            y[i] += dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        }
+    }
+}
+
+/// Excitation of the four contacts with the bogie centre at X.
+pub fn excitation(
+    veh: &Vehicle,
+    rails: Option<&RailProfiles>,
+    x_bogie: f64,
+    length: f64,
+) -> Excitation {
+    let mut ex = Excitation::default();
+    for w in 0..2 {
+        let x = x_bogie + veh.wheelset_x(w);
+        let xp = if length > 0.0 {
+            x.rem_euclid(length)
+        } else {
+            x
+        };
+        for s in 0..2 {
+            let c = 2 * w + s;
+            ex.height[c] = rails.map(|r| r.height(s, xp)).unwrap_or(0.0);
+            ex.bay_weight[c] = veh.vertical.weight(xp);
+        }
+    }
+    ex
+}
+
+/// Integrates for `duration` from state `y` with the excitation as a function of the
+/// bogie position; `each(step, x_bogie, out)` sees every step's contact results.
+pub fn integrate<F: FnMut(usize, f64, &[ContactOut; 4])>(
+    veh: &Vehicle,
+    y: &mut [f64],
+    dt: f64,
+    steps: usize,
+    x_start: f64,
+    rails: Option<&RailProfiles>,
+    mut each: F,
+) -> Result<()> {
+    let mut rk = Rk4::new(y.len());
+    let length = rails.map(|r| r.length()).unwrap_or(0.0);
+    let mut out = [ContactOut::default(); 4];
+    let v = veh.speed;
+    let mut ex0 = excitation(veh, rails, x_start, length);
+    for k in 0..steps {
+        let x = x_start + v * dt * k as f64;
+        let exh = excitation(veh, rails, x + 0.5 * v * dt, length);
+        let ex1 = excitation(veh, rails, x + v * dt, length);
+        rk.step(veh, y, dt, [&ex0, &exh, &ex1], &mut out);
+        each(k, x, &out);
+        ex0 = ex1;
+        if k % 4096 == 0 && y.iter().any(|a| !a.is_finite()) {
+            return Err(Error::Numerical(format!(
+                "3D integration diverged at t = {:.4} s (dt = {dt:e} s too large?)",
+                k as f64 * dt
+            )));
+        }
+    }
+    if y.iter().any(|a| !a.is_finite()) {
+        return Err(Error::Numerical("3D integration diverged".into()));
+    }
+    Ok(())
+}
+
+/// One bogie pass over the loop of rail profiles, from the steady-curving state `y0`.
+/// The bogie runs `run_in + L`; wear is recorded for X ∈ [run_in, run_in + L), so each
+/// wheel passes every profile sample exactly once.
+pub fn run_pass(
+    veh: &Vehicle,
+    y0: &[f64],
+    rails: &RailProfiles,
+    dt: f64,
+    run_in: f64,
+) -> Result<PassResult> {
+    let n = rails.len();
+    let length = rails.length();
+    let v = veh.speed;
+    let steps = ((run_in + length) / (v * dt)).ceil() as usize;
+    let mut y = y0.to_vec();
+    let mut res = PassResult {
+        energy: [vec![0.0; n], vec![0.0; n]],
+        energy_long: [0.0; 2],
+        energy_lat: [0.0; 2],
+        semi_axes: [(0.0, 0.0); 2],
+        power_lat_lead_low: vec![0.0; n],
+        power_long_lead_low: vec![0.0; n],
+        normal_lead_low: vec![0.0; n],
+        flange_energy: 0.0,
+        steps,
+    };
+    let mut hits = vec![0u32; n];
+    let mut ab_sum = [(0.0, 0.0, 0.0); 2];
+    let lead_x = veh.wheelset_x(0);
+    integrate(veh, &mut y, dt, steps, 0.0, Some(rails), |_, x, out| {
+        if x < run_in || x >= run_in + length {
+            return;
+        }
+        for w in 0..2 {
+            let xp = (x + veh.wheelset_x(w)).rem_euclid(length);
+            let u = xp / rails.spacing;
+            let i = (u.floor() as usize).min(n - 1);
+            let t = u - i as f64;
+            let j = if i + 1 == n { 0 } else { i + 1 };
+            for s in 0..2 {
+                let o = &out[2 * w + s];
+                let e = (o.tread.power_long + o.tread.power_lat) * dt;
+                res.energy[s][i] += (1.0 - t) * e;
+                res.energy[s][j] += t * e;
+                res.energy_long[s] += o.tread.power_long * dt;
+                res.energy_lat[s] += o.tread.power_lat * dt;
+                res.flange_energy += o.flange_power * dt;
+                ab_sum[s].0 += e * o.tread.a;
+                ab_sum[s].1 += e * o.tread.b;
+                ab_sum[s].2 += e;
+            }
+        }
+        let xp = (x + lead_x).rem_euclid(length);
+        let i = ((xp / rails.spacing) as usize).min(n - 1);
+        let o = &out[0];
+        res.power_lat_lead_low[i] += o.tread.power_lat;
+        res.power_long_lead_low[i] += o.tread.power_long;
+        res.normal_lead_low[i] += o.normal;
+        hits[i] += 1;
+    })?;
+    for (i, &hit) in hits.iter().enumerate() {
+        if hit > 0 {
+            let h = hit as f64;
+            res.power_lat_lead_low[i] /= h;
+            res.power_long_lead_low[i] /= h;
+            res.normal_lead_low[i] /= h;
+        }
+    }
+    for (axes, sum) in res.semi_axes.iter_mut().zip(ab_sum) {
+        if sum.2 > 0.0 {
+            *axes = (sum.0 / sum.2, sum.1 / sum.2);
+        }
+    }
+    Ok(res)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim3d::curving::steady_curving;
+    use crate::sim3d::params::Sim3dParams;
+
+    fn setup() -> (Vehicle, Vec<f64>, f64) {
+        let p = Sim3dParams::case_study();
+        let veh = Vehicle::new(&p, 54.7 / 3.6);
+        let st = steady_curving(&veh, p.model.time_step).unwrap();
+        (veh, st.state, p.model.time_step)
+    }
+
+    #[test]
+    fn smooth_rail_without_sleeper_passing_has_no_dynamic_force() {
+        // From the steady state on a smooth rail with the bay-average track (no
+        // parametric excitation), the contact forces must stay at their steady
+        // values: any change would be a spurious dynamic force of the model.
+        let (mut veh, y0, dt) = setup();
+        veh.vertical.fixed_weight = Some(crate::sim3d::curving::SETTLE_BAY_WEIGHT);
+        veh.lateral.fixed_weight = Some(crate::sim3d::curving::SETTLE_BAY_WEIGHT);
+        let mut y = y0.clone();
+        let mut first: Option<[f64; 4]> = None;
+        let mut max_dev: f64 = 0.0;
+        integrate(&veh, &mut y, dt, 5000, 0.0, None, |_, _, out| {
+            let n = [out[0].normal, out[1].normal, out[2].normal, out[3].normal];
+            let f = *first.get_or_insert(n);
+            for c in 0..4 {
+                max_dev = max_dev.max((n[c] - f[c]).abs() / f[c]);
+            }
+        })
+        .unwrap();
+        // Settled to residual velocities < 1e-6: force drift below 1e-4 of the load.
+        assert!(max_dev < 1e-4, "relative normal-force change {max_dev:e}");
+    }
+
+    #[test]
+    fn sleeper_passing_excites_at_the_sleeper_frequency() {
+        // With sleepers, the leading low wheel's normal force varies with the bay
+        // position: it must be periodic with the bay (compare one bay apart) and
+        // clearly non-zero (static deflection differs by ~0.15 mm sleeper/mid-span).
+        let (veh, y0, dt) = setup();
+        let n = 4000;
+        let rails = RailProfiles {
+            spacing: 1e-3,
+            heights: [vec![0.0; n], vec![0.0; n]],
+        };
+        let r = run_pass(&veh, &y0, &rails, dt, 1.5).unwrap();
+        let f = &r.normal_lead_low;
+        let (lo, hi) = f
+            .iter()
+            .fold((f64::MAX, f64::MIN), |a, &v| (a.0.min(v), a.1.max(v)));
+        assert!(hi - lo > 1e3, "sleeper-passing force range {} N", hi - lo);
+        let bay = 685;
+        let d: f64 = (1000..2000)
+            .map(|i| (f[i] - f[i + bay]).abs())
+            .fold(0.0, f64::max);
+        assert!(d < 0.05 * (hi - lo), "not periodic with the bay: {d}");
+    }
+}
