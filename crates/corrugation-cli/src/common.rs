@@ -97,7 +97,6 @@ pub fn write_text(path: &Path, text: &str) -> Result<()> {
 }
 
 /// A progress bar on stderr when it is a terminal and not `quiet`; hidden otherwise.
-#[allow(dead_code)] // for the simulation commands
 pub fn progress(len: u64, quiet: bool, what: &str) -> indicatif::ProgressBar {
     use std::io::IsTerminal;
     if quiet || !std::io::stderr().is_terminal() {

@@ -58,15 +58,12 @@ pub struct Context {
     pub site: Site,
     /// Directory for figures, if any.
     pub figures: Option<PathBuf>,
-    #[allow(dead_code)] // for the simulation sections
-    pub quiet: bool,
 }
 
 pub fn run(args: Args) -> Result<()> {
     let ctx = Context {
         site: Site::case_study(),
         figures: args.out.clone(),
-        quiet: args.output.quiet || args.output.json,
     };
     if let Some(dir) = &args.out {
         corrugation::io::create_dir(dir)?;
