@@ -124,6 +124,16 @@ pub fn parse_field(record: &csv::StringRecord, col: usize, name: &str, path: &Pa
     Ok(v)
 }
 
+/// Writes `text` to a per-process temporary directory for reader tests.
+#[cfg(test)]
+pub(crate) fn test_file(tag: &str, name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("corr-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temporary directory");
+    let p = dir.join(name);
+    std::fs::write(&p, text).expect("temporary file");
+    p
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

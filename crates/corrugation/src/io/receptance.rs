@@ -86,11 +86,7 @@ mod tests {
     use super::*;
 
     fn with_file(name: &str, text: &str) -> std::path::PathBuf {
-        let dir = std::env::temp_dir().join(format!("corr-recept-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let p = dir.join(name);
-        std::fs::write(&p, text).unwrap();
-        p
+        crate::io::test_file("recept", name, text)
     }
 
     #[test]
