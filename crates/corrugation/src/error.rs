@@ -9,13 +9,10 @@ pub type Result<T> = std::result::Result<T, Error>;
 /// Errors of the corrugation library.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// A file could not be read or written.
-    #[error("{path}: {source}")]
-    Io {
-        path: String,
-        #[source]
-        source: std::io::Error,
-    },
+    /// A file could not be read or written. The OS error is part of the message
+    /// (not a `source`, so that error chains do not print it twice).
+    #[error("{path}: {cause}")]
+    Io { path: String, cause: std::io::Error },
     /// A file could not be parsed (syntax, unknown or missing keys).
     #[error("{file}: {message}")]
     Parse { file: String, message: String },
@@ -39,7 +36,7 @@ impl Error {
     pub fn io(path: &Path, source: std::io::Error) -> Self {
         Error::Io {
             path: path.display().to_string(),
-            source,
+            cause: source,
         }
     }
 
