@@ -229,7 +229,8 @@ impl Empirical {
     }
 
     /// The table mapped by v ↦ c + s·(v − c).
-    pub(crate) fn scaled_about(&self, centre: f64, scale: f64) -> Self {
+    /// An error if no mass is left at V > 0.
+    pub(crate) fn scaled_about(&self, centre: f64, scale: f64) -> Result<Self> {
         let lo = centre + scale * (self.lo - centre);
         Self::from_table(
             lo,
@@ -237,7 +238,6 @@ impl Empirical {
             self.density.clone(),
             self.bandwidth * scale,
         )
-        .unwrap_or_else(|_| self.clone())
     }
 
     /// Inverse-cdf sampling on the table (linear interpolation of the cdf).
@@ -277,6 +277,18 @@ mod tests {
             "{} vs {var}",
             ed.sd().powi(2)
         );
+    }
+
+    #[test]
+    fn scaling_a_kde_about_its_mean_scales_its_sd() {
+        let d = SpeedDistribution::normal(15.2, 1.28).unwrap();
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(3);
+        let xs: Vec<f64> = (0..5_000).map(|_| d.sample(&mut rng)).collect();
+        let e = SpeedDistribution::Empirical(Empirical::from_speeds(&xs).unwrap());
+        let s = e.scaled_about(e.mean(), 2.0).unwrap();
+        // An affine map of the table: mean kept, sd doubled (to quadrature accuracy).
+        assert!((s.mean() - e.mean()).abs() < 1e-9 * e.mean());
+        assert!((s.sd() / e.sd() - 2.0).abs() < 1e-9);
     }
 
     #[test]

@@ -190,7 +190,7 @@ impl SpeedDistribution {
                     .collect::<Result<_>>()?,
             ),
             SpeedDistribution::Empirical(e) => {
-                SpeedDistribution::Empirical(e.scaled_about(centre, scale))
+                SpeedDistribution::Empirical(e.scaled_about(centre, scale)?)
             }
         })
     }
