@@ -105,6 +105,19 @@ pub fn column_index<R: std::io::Read>(
     })
 }
 
+/// Reads the next record into `record`; `false` at the end of the file; a malformed
+/// row is an error naming file and line.
+pub fn next_record<R: std::io::Read>(
+    rdr: &mut csv::Reader<R>,
+    record: &mut csv::StringRecord,
+    path: &Path,
+) -> Result<bool> {
+    rdr.read_record(record).map_err(|e| {
+        let line = e.position().map(|p| p.line()).unwrap_or(0);
+        Error::data(path, line, e.to_string())
+    })
+}
+
 /// Parses a finite number in column `col` of a record, naming file and line on error.
 pub fn parse_field(record: &csv::StringRecord, col: usize, name: &str, path: &Path) -> Result<f64> {
     let line = record.position().map(|p| p.line()).unwrap_or(0);

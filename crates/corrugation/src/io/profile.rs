@@ -79,13 +79,8 @@ fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<P
     let (mut first, mut prev) = (f64::NAN, f64::NAN);
     let mut first_step = f64::NAN;
     loop {
-        match rdr.read_record(&mut record) {
-            Ok(false) => break,
-            Ok(true) => {}
-            Err(e) => {
-                let line = e.position().map(|p| p.line()).unwrap_or(0);
-                return Err(Error::data(path, line, e.to_string()));
-            }
+        if !super::next_record(&mut rdr, &mut record, path)? {
+            break;
         }
         let line = record.position().map(|p| p.line()).unwrap_or(0);
         let d = parse_field(&record, dcol, "distance_m", path)?;

@@ -27,13 +27,8 @@ fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<M
     let (mut freq, mut values) = (Vec::new(), Vec::new());
     let mut record = csv::StringRecord::new();
     loop {
-        match rdr.read_record(&mut record) {
-            Ok(false) => break,
-            Ok(true) => {}
-            Err(e) => {
-                let line = e.position().map(|p| p.line()).unwrap_or(0);
-                return Err(Error::data(path, line, e.to_string()));
-            }
+        if !super::next_record(&mut rdr, &mut record, path)? {
+            break;
         }
         let line = record.position().map(|p| p.line()).unwrap_or(0);
         let f = parse_field(&record, cf, "frequency_hz", path)?;
