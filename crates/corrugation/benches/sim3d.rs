@@ -24,14 +24,14 @@ fn rails(length_m: f64) -> RailProfiles {
 #[divan::bench(sample_count = 3)]
 fn steady_state() -> usize {
     let p = Sim3dParams::case_study();
-    let veh = Vehicle::new(&p, 54.7 / 3.6);
+    let veh = Vehicle::new(&p, 54.7 / 3.6).unwrap();
     steady_curving(&veh, p.model.time_step).unwrap().state.len()
 }
 
 #[divan::bench(args = [6.0, 12.0, 24.0], sample_count = 3)]
 fn bogie_pass(length_m: f64) -> usize {
     let p = Sim3dParams::case_study();
-    let veh = Vehicle::new(&p, 54.7 / 3.6);
+    let veh = Vehicle::new(&p, 54.7 / 3.6).unwrap();
     let st = steady_curving(&veh, p.model.time_step).unwrap();
     let r = rails(length_m);
     run_pass(&veh, &st.state, &r, p.model.time_step, p.model.run_in)

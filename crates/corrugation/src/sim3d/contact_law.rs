@@ -5,11 +5,8 @@
 //! when this was written; this adapter implements what the 3D model needs with the
 //! same published ingredients, and is the single place to switch over:
 //! - Hertz: constants from `crate::contact::hertz` (exact elliptic integrals; merged
-//!   from branch `contact`), scaled with the load exactly (a, b ∝ N^{1/3}, δ ∝ N^{2/3});
-//!   fallback: semi-axes from the classical m, n table (hertz_m_n.csv) and the
-//!   equivalent-sphere C_H = (4/3) E* √R_e, R_e = 1/(2√(AB)) (2 % off for the tread,
-//!   16 % off in approach for the slender flange ellipse — hence the exact route).
-//! - Kalker c11, c22 (ν = 0.25, Kalker 1990 Table E.3, shared/reference/data).
+//!   from branch `contact`), scaled with the load exactly (a, b ∝ N^{1/3}, δ ∝ N^{2/3}).
+//! - Kalker c11, c22 from `crate::contact::kalker` (ν = 0.25, Kalker 1990 Table E.3).
 //! - Polach (2005): F = (2 N μ/π)(k_A ε/(1+(k_A ε)²) + arctan(k_S ε)),
 //!   ε = (2/3) C π a² b s /(N μ), C = 3 G c/(8 a), falling friction
 //!   μ = μ0 ((1−A) e^{−B w} + A), w the slip velocity, A = μ∞/μ0.
@@ -23,61 +20,9 @@ pub const SHEAR_PA: f64 = YOUNG_PA / (2.0 * (1.0 + POISSON));
 pub const POLACH_KA: f64 = 1.0;
 pub const POLACH_KS: f64 = 0.4;
 
-/// Hertz m, n versus β (deg), from hertz_m_n.csv.
-const HERTZ_TABLE: [(f64, f64, f64); 9] = [
-    (10.0, 6.612, 0.319),
-    (20.0, 3.778, 0.408),
-    (30.0, 2.731, 0.493),
-    (40.0, 2.130, 0.567),
-    (50.0, 1.754, 0.641),
-    (60.0, 1.486, 0.717),
-    (70.0, 1.284, 0.802),
-    (80.0, 1.128, 0.893),
-    (90.0, 1.000, 1.000),
-];
-
-/// Kalker (c11, c22) at ν = 0.25 versus b/a for b ≤ a (a in the rolling direction).
-const KALKER_B_OVER_A: [(f64, f64, f64); 10] = [
-    (0.1, 11.7, 12.8),
-    (0.2, 7.78, 8.14),
-    (0.3, 6.34, 6.40),
-    (0.4, 5.57, 5.48),
-    (0.5, 5.10, 4.90),
-    (0.6, 4.78, 4.50),
-    (0.7, 4.54, 4.21),
-    (0.8, 4.36, 3.99),
-    (0.9, 4.22, 3.81),
-    (1.0, 4.12, 3.67),
-];
-/// Kalker (c11, c22) at ν = 0.25 versus a/b for a ≤ b.
-#[allow(clippy::approx_constant)] // 3.14 is Kalker's tabulated c22, not π
-const KALKER_A_OVER_B: [(f64, f64, f64); 10] = [
-    (0.1, 3.31, 2.52),
-    (0.2, 3.37, 2.63),
-    (0.3, 3.44, 2.75),
-    (0.4, 3.53, 2.88),
-    (0.5, 3.62, 3.01),
-    (0.6, 3.72, 3.14),
-    (0.7, 3.81, 3.28),
-    (0.8, 3.91, 3.41),
-    (0.9, 4.01, 3.54),
-    (1.0, 4.12, 3.67),
-];
-
-fn interp(table: &[(f64, f64, f64)], x: f64) -> (f64, f64) {
-    let x = x.clamp(table[0].0, table[table.len() - 1].0);
-    for w in table.windows(2) {
-        if x <= w[1].0 {
-            let t = (x - w[0].0) / (w[1].0 - w[0].0);
-            return (
-                w[0].1 + t * (w[1].1 - w[0].1),
-                w[0].2 + t * (w[1].2 - w[0].2),
-            );
-        }
-    }
-    let l = table[table.len() - 1];
-    (l.1, l.2)
-}
+/// Poisson ratio of Kalker's coefficient column used by the 3D model (Kalker 1990,
+/// Table E.3, ν = 0.25; the project's `contact::kalker` table).
+const KALKER_POISSON: f64 = 0.25;
 
 /// Load of the reference Hertz solution (N); any positive value gives the same constants.
 pub const HERTZ_REFERENCE_LOAD_N: f64 = 6e4;
@@ -116,44 +61,21 @@ pub struct Hertz {
 }
 
 impl Hertz {
-    pub fn new(g: ContactGeometry) -> Self {
-        let a_curv = 0.5 / g.wheel_radius; // rolling direction (rail straight)
-        let b_curv = 0.5 / g.rail_transverse_radius; // across (conical tread straight)
-        let sum = a_curv + b_curv;
-        let beta = ((b_curv - a_curv).abs() / sum).acos().to_degrees();
-        let (m, n) = interp(&HERTZ_TABLE, beta);
-        let base = (3.0 * (1.0 - POISSON * POISSON) / (2.0 * YOUNG_PA * sum)).cbrt();
-        // The larger semi-axis (m) lies along the direction of smaller curvature.
-        let (a_coef, b_coef) = if a_curv <= b_curv {
-            (m * base, n * base)
-        } else {
-            (n * base, m * base)
-        };
-        let r_e = 0.5 / (a_curv * b_curv).sqrt();
-        let e_star = YOUNG_PA / (2.0 * (1.0 - POISSON * POISSON));
-        let mut c_h = 4.0 / 3.0 * e_star * r_e.sqrt();
-        let (mut a_coef, mut b_coef) = (a_coef, b_coef);
-        // Exact constants from the project's contact module (elliptic integrals):
-        // Hertz scales exactly as a, b ∝ N^{1/3}, δ ∝ N^{2/3}, so one solution at a
-        // reference load fixes them for every load. Table + sphere if it fails.
-        if let Ok(exact) = exact_hertz(g, HERTZ_REFERENCE_LOAD_N) {
-            let c = HERTZ_REFERENCE_LOAD_N.cbrt();
-            a_coef = exact.a_m / c;
-            b_coef = exact.b_m / c;
-            c_h = HERTZ_REFERENCE_LOAD_N / exact.approach_m.powf(1.5);
-        }
-        let (c11, c22) = if b_coef <= a_coef {
-            interp(&KALKER_B_OVER_A, b_coef / a_coef)
-        } else {
-            interp(&KALKER_A_OVER_B, a_coef / b_coef)
-        };
-        Hertz {
-            c_h,
-            a_coef,
-            b_coef,
-            c11,
-            c22,
-        }
+    /// Exact constants from the project's contact module (elliptic integrals): Hertz
+    /// scales exactly as a, b ∝ N^{1/3}, δ ∝ N^{2/3}, so one solution at a reference
+    /// load fixes them for every load. Kalker's c11, c22 from `contact::kalker`.
+    pub fn new(g: ContactGeometry) -> crate::Result<Self> {
+        let exact = exact_hertz(g, HERTZ_REFERENCE_LOAD_N)?;
+        let c = HERTZ_REFERENCE_LOAD_N.cbrt();
+        let kalker =
+            crate::contact::kalker::kalker_coefficients(exact.a_m, exact.b_m, KALKER_POISSON)?;
+        Ok(Hertz {
+            c_h: HERTZ_REFERENCE_LOAD_N / exact.approach_m.powf(1.5),
+            a_coef: exact.a_m / c,
+            b_coef: exact.b_m / c,
+            c11: kalker.c11,
+            c22: kalker.c22,
+        })
     }
 
     /// Normal force (N) for penetration δ (m); zero without contact.
@@ -256,6 +178,7 @@ mod tests {
             wheel_radius: 0.421,
             rail_transverse_radius: 0.3,
         })
+        .unwrap()
     }
 
     #[test]
@@ -265,7 +188,8 @@ mod tests {
         let h = Hertz::new(ContactGeometry {
             wheel_radius: 0.5,
             rail_transverse_radius: 0.5,
-        });
+        })
+        .unwrap();
         let n = 5e4;
         let e_star = YOUNG_PA / (2.0 * (1.0 - POISSON * POISSON));
         let r_e = 0.5;
@@ -288,7 +212,8 @@ mod tests {
             let ours = Hertz::new(ContactGeometry {
                 wheel_radius: rw,
                 rail_transverse_radius: rr,
-            });
+            })
+            .unwrap();
             let curv = Curvatures::from_radii(rw, f64::INFINITY, f64::INFINITY, rr).unwrap();
             for n in [1e4, 4.5e4, 9e4] {
                 let exact = hertz(curv, n, &mat).unwrap();

@@ -142,7 +142,7 @@ mod tests {
 
     fn steady(speed: f64) -> (Vehicle, SteadyCurving) {
         let p = Sim3dParams::case_study();
-        let veh = Vehicle::new(&p, speed);
+        let veh = Vehicle::new(&p, speed).unwrap();
         let st = steady_curving(&veh, p.model.time_step).unwrap();
         (veh, st)
     }

@@ -253,7 +253,7 @@ mod tests {
 
     fn setup() -> (Vehicle, Vec<f64>, f64) {
         let p = Sim3dParams::case_study();
-        let veh = Vehicle::new(&p, 54.7 / 3.6);
+        let veh = Vehicle::new(&p, 54.7 / 3.6).unwrap();
         let st = steady_curving(&veh, p.model.time_step).unwrap();
         (veh, st.state, p.model.time_step)
     }

@@ -143,7 +143,7 @@ pub fn run_set(
     for &v in &speeds {
         let mut p = params.clone();
         p.model.wear_coefficient *= mc.wear_calibration;
-        let veh = Vehicle::new(&p, v);
+        let veh = Vehicle::new(&p, v)?;
         let steady = steady_curving_from(&veh, mc.dt, warm.as_deref())?;
         warm = Some(steady.state.clone());
         let pass = run_pass(&veh, &steady.state, &rails, mc.dt, mc.run_in)?;

@@ -128,7 +128,7 @@ pub struct Vehicle {
 }
 
 impl Vehicle {
-    pub fn new(p: &Sim3dParams, speed: f64) -> Self {
+    pub fn new(p: &Sim3dParams, speed: f64) -> crate::Result<Self> {
         let w = &p.wheelset;
         let layout = Layout {
             n_flex: w.modes.len(),
@@ -150,7 +150,7 @@ impl Vehicle {
         // Torsional damping at ratio WHEELSET_MODE_DAMPING of the two-inertia mode.
         let i_red = i_w / 2.0;
         let torsion_c = 2.0 * WHEELSET_MODE_DAMPING * (torsion_k * i_red).sqrt();
-        Vehicle {
+        Ok(Vehicle {
             p: p.clone(),
             layout,
             vertical: ModalTrack::new(
@@ -166,11 +166,11 @@ impl Vehicle {
             tread: Hertz::new(ContactGeometry {
                 wheel_radius: w.rolling_radius,
                 rail_transverse_radius: p.curve.rail_crown_radius,
-            }),
+            })?,
             flange: Hertz::new(ContactGeometry {
                 wheel_radius: w.flange_radius,
                 rail_transverse_radius: GAUGE_CORNER_RADIUS_M,
-            }),
+            })?,
             friction: Friction {
                 peak: p.model.peak_friction,
                 high_creep: p.model.high_creep_friction,
@@ -183,7 +183,7 @@ impl Vehicle {
             torsion_c,
             axlebox_half: w.axle_length / 2.0 + w.wheel_to_bearing,
             damping_boost: 1.0,
-        }
+        })
     }
 
     /// Number of state entries (positions then velocities).
