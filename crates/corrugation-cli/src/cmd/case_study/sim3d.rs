@@ -83,26 +83,13 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
         ..base
     };
     let doubled = spread_scaled(existing, 2.0)?;
-    let s1 = run_monte_carlo(
-        &params,
-        existing,
-        &initial,
-        &tuned,
-        vec![],
-        &progress,
-        |_| {},
-    )?;
-    let a1 = aggregate(&s1, tuned.accel)?;
-    let s2 = run_monte_carlo(
-        &params,
-        &doubled,
-        &initial,
-        &tuned,
-        vec![],
-        &progress,
-        |_| {},
-    )?;
-    let a2 = aggregate(&s2, tuned.accel)?;
+    let run = |dist| -> Result<_> {
+        let sets = run_monte_carlo(&params, dist, &initial, &tuned, vec![], &progress, |_| {})?;
+        let agg = aggregate(&sets, tuned.accel)?;
+        Ok((sets, agg))
+    };
+    let (s1, a1) = run(existing)?;
+    let (s2, a2) = run(&doubled)?;
     if let Some(dir) = &ctx.figures {
         spectrum_chart(&initial, &s1).write(&dir.join("fig10_spectrum_3d"))?;
         growth_chart(
