@@ -169,6 +169,31 @@ pub fn integrate<F: FnMut(usize, f64, &[ContactOut; 4])>(
     Ok(())
 }
 
+/// Spreads the energy `e` of one step, during which the contact ran from `x` over
+/// `travel` (m), on the profile samples in proportion to the overlap of that segment
+/// with each sample's cell [(i − ½)Δx, (i + ½)Δx) (periodic). Conservative, and a
+/// uniform power deposits exactly the same energy on every sample: a point or
+/// hat-function deposit would leave a ripple of the step/sample beat (about 10 % at
+/// 0.38 mm steps on 1 mm samples), which the wear would turn into profile noise.
+pub fn deposit(energy: &mut [f64], spacing: f64, x: f64, travel: f64, e: f64) {
+    let n = energy.len();
+    if travel <= 0.0 {
+        let i = ((x / spacing).round() as usize) % n;
+        energy[i] += e;
+        return;
+    }
+    // Cell coordinates: cell i spans [i − ½, i + ½).
+    let mut u = x / spacing + 0.5;
+    let end = u + travel / spacing;
+    let per_cell = e * spacing / travel;
+    while u < end {
+        let cell = u.floor();
+        let next = (cell + 1.0).min(end);
+        energy[(cell as usize) % n] += per_cell * (next - u);
+        u = next;
+    }
+}
+
 /// One bogie pass over the loop of rail profiles, from the steady-curving state `y0`.
 /// The bogie runs `run_in + L`; wear is recorded for X ∈ [run_in, run_in + L), so each
 /// wheel passes every profile sample exactly once.
@@ -199,23 +224,28 @@ pub fn run_pass(
     let mut ab_sum = [(0.0, 0.0, 0.0); 2];
     let lead_x = veh.wheelset_x(0);
     integrate(veh, &mut y, dt, steps, 0.0, Some(rails), |_, x, out| {
-        if x < run_in || x >= run_in + length {
+        // The step's segment [x, x + V dt) clipped to the recorded window, so that
+        // every sample is covered exactly once by each wheel.
+        let (seg_start, seg_end) = (x.max(run_in), (x + v * dt).min(run_in + length));
+        if seg_end <= seg_start {
             return;
         }
+        let share = (seg_end - seg_start) / (v * dt);
         for w in 0..2 {
-            let xp = (x + veh.wheelset_x(w)).rem_euclid(length);
-            let u = xp / rails.spacing;
-            let i = (u.floor() as usize).min(n - 1);
-            let t = u - i as f64;
-            let j = if i + 1 == n { 0 } else { i + 1 };
+            let xp = (seg_start + veh.wheelset_x(w)).rem_euclid(length);
             for s in 0..2 {
                 let o = &out[2 * w + s];
-                let e = (o.tread.power_long + o.tread.power_lat) * dt;
-                res.energy[s][i] += (1.0 - t) * e;
-                res.energy[s][j] += t * e;
-                res.energy_long[s] += o.tread.power_long * dt;
-                res.energy_lat[s] += o.tread.power_lat * dt;
-                res.flange_energy += o.flange_power * dt;
+                let e = (o.tread.power_long + o.tread.power_lat) * dt * share;
+                deposit(
+                    &mut res.energy[s],
+                    rails.spacing,
+                    xp,
+                    seg_end - seg_start,
+                    e,
+                );
+                res.energy_long[s] += o.tread.power_long * dt * share;
+                res.energy_lat[s] += o.tread.power_lat * dt * share;
+                res.flange_energy += o.flange_power * dt * share;
                 ab_sum[s].0 += e * o.tread.a;
                 ab_sum[s].1 += e * o.tread.b;
                 ab_sum[s].2 += e;
@@ -256,6 +286,27 @@ mod tests {
         let veh = Vehicle::new(&p, 54.7 / 3.6).unwrap();
         let st = steady_curving(&veh, p.model.time_step).unwrap();
         (veh, st.state, p.model.time_step)
+    }
+
+    #[test]
+    fn deposit_is_conservative_and_uniform_for_uniform_power() {
+        // Steps of 1/2632 m (0.38 mm, as at 54.7 km/h and dt = 2.5e-5 s) over 1 mm
+        // samples of a 1 m loop, run 3 times round: every sample is covered 3 times,
+        // so it must hold exactly 3 · (1 mm / step) unit step energies (round-off).
+        let (n, laps, per_lap) = (1000, 3, 2632);
+        let step = 1.0 / per_lap as f64;
+        let mut e = vec![0.0; n];
+        for k in 0..laps * per_lap {
+            deposit(&mut e, 1e-3, (k as f64 * step).rem_euclid(1.0), step, 1.0);
+        }
+        let expected = laps as f64 * 1e-3 / step;
+        let worst = e
+            .iter()
+            .map(|v| (v / expected - 1.0).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-9, "ripple {worst:e}");
+        let total: f64 = e.iter().sum();
+        assert!((total / (laps * per_lap) as f64 - 1.0).abs() < 1e-12);
     }
 
     #[test]

@@ -6,6 +6,7 @@
 pub mod contact_law;
 pub mod curving;
 pub mod integrate;
+pub mod linear;
 pub mod montecarlo;
 pub mod params;
 pub mod test_profile;

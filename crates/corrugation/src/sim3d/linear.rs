@@ -1,0 +1,334 @@
+//! Small-amplitude growth of the 3D model against the 2D model built from the same
+//! modal data (Section 4.2, Appendix A): the check that the 2D assumptions hold.
+//!
+//! **3D, time domain.** From the steady-curving state at one speed, one bogie pass
+//! runs over a small band-limited random profile on the low rail (smooth high rail,
+//! bay-average track so that nothing but the profile excites the system). The worn
+//! depth d of the pass, divided bin by bin by the profile H (both FFTs of the same
+//! periodic loop), is the complex wear transfer G₃(k) = D(k)/H(k) per unit
+//! accelerated-wear factor: for small amplitudes a bogie pass multiplies bin k by
+//! 1 − G₃(k), so the growth per wheelset pass is g₃ = −Re G₃ / 2 (two wheelsets).
+//!
+//! **2D, frequency domain (Eqs. 12, 19, 21).** Each wheelset w is a rigid unsprung
+//! mass on the linearised Hertz spring of its low-rail contact on the rail receptance
+//! of the same modal set (Appendix B at the same bay weight): P/z = T_w(ω) from
+//! [`VerticalCoupling`]. Eq. (19), with the lateral dynamics neglected, makes the
+//! wear perturbation Δz₀_w · C_w · ΔP/P₀_w, where Δz₀_w is the steady worn depth of
+//! the pass, P₀_w the static wheel load and C_w = ∂ln Ẇ/∂ln P the sensitivity of
+//! the frictional power to the normal load at the steady creepages (the C_ξP of
+//! Eq. 19 for this creep law). The contact-patch average of the 3D wear (the moving
+//! average over 2a, `wear::worn_depth`) is applied to both, so
+//! G₂(k) = F_patch(k) Σ_w Δz₀_w C_w T_w(ωk)/P₀_w with ω = 2πV/λ.
+//!
+//! What the 3D model adds and the 2D omits: wheelset roll and bending, lateral and
+//! longitudinal vibration, spin and axle torsion, creepage changes with the
+//! dynamics, and the creep law's own dependence on the normal load through the
+//! contact size. Agreement of g₃ and g₂ is the paper's claim that these do not
+//! matter for this site.
+
+use super::curving::{steady_curving, SteadyCurving, SETTLE_BAY_WEIGHT};
+use super::integrate::{run_pass, RailProfiles};
+use super::vehicle::{Vehicle, LOW};
+use super::wear::{patch_samples, worn_depth};
+use crate::dynamics::coupling::VerticalCoupling;
+use crate::dynamics::{ModalReceptance, RailReceptance, SdofTerm};
+use crate::error::{Error, Result};
+use num_complex::Complex64;
+use realfft::RealFftPlanner;
+
+/// Relative step of the normal load for C = ∂ln Ẇ/∂ln P (central difference: error
+/// O(ε²) ≈ 1e-6 of C, far below the comparison's tolerance).
+const LOAD_STEP: f64 = 1e-3;
+
+/// The small-amplitude wear transfer of both models on the bins of the band.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SmallAmplitudeGrowth {
+    pub speed_m_s: f64,
+    pub wavelengths_m: Vec<f64>,
+    /// Growth per wheelset pass at A = 1 (−Re G / 2), 3D time domain.
+    pub growth_3d: Vec<f64>,
+    /// The same from the 2D frequency-domain model.
+    pub growth_2d: Vec<f64>,
+    /// Per wheelset (leading, trailing): Δz₀ (m per pass at A = 1), C and P₀ (N).
+    pub steady_depth_m: [f64; 2],
+    pub load_sensitivity: [f64; 2],
+    pub static_load_n: [f64; 2],
+}
+
+impl SmallAmplitudeGrowth {
+    /// Index of the largest growth of a spectrum.
+    pub fn peak(spectrum: &[f64]) -> usize {
+        (0..spectrum.len())
+            .max_by(|&a, &b| spectrum[a].total_cmp(&spectrum[b]))
+            .unwrap_or(0)
+    }
+}
+
+/// Frictional power of a contact at its steady creepages with the load scaled by s.
+fn tread_power(veh: &Vehicle, st: &SteadyCurving, c: usize, scale: f64) -> f64 {
+    let o = &st.contacts[c];
+    let f = super::contact_law::creep_forces(
+        &veh.tread,
+        &veh.friction,
+        o.normal * scale,
+        o.creep_x,
+        o.creep_y,
+        veh.speed,
+    );
+    f.power_long + f.power_lat
+}
+
+/// C = ∂ln Ẇ/∂ln P at frozen creepages (central difference).
+pub fn load_sensitivity(veh: &Vehicle, st: &SteadyCurving, c: usize) -> f64 {
+    let up = tread_power(veh, st, c, 1.0 + LOAD_STEP);
+    let down = tread_power(veh, st, c, 1.0 - LOAD_STEP);
+    (up / down).ln() / ((1.0 + LOAD_STEP) / (1.0 - LOAD_STEP)).ln()
+}
+
+/// Complex FFT of a real periodic record.
+fn spectrum(x: &[f64]) -> Vec<Complex64> {
+    let mut buf = x.to_vec();
+    let mut planner = RealFftPlanner::<f64>::new();
+    let fft = planner.plan_fft_forward(buf.len());
+    let mut out = fft.make_output_vec();
+    fft.process(&mut buf, &mut out)
+        .expect("lengths from the planner");
+    out
+}
+
+/// Response of the discrete periodic moving average of `width` samples at bin k of n.
+fn moving_average_response(width: usize, k: usize, n: usize) -> f64 {
+    let t = std::f64::consts::PI * k as f64 / n as f64;
+    if t.abs() < 1e-15 {
+        return 1.0;
+    }
+    (width as f64 * t).sin() / (width as f64 * t.sin())
+}
+
+/// The vertical 2D model of one wheelset from the 3D model's data: the rigid
+/// wheelset (mass m, roll inertia I, wheels at ±b) on the linearised Hertz springs of
+/// its two tread contacts, each on its own rail's receptance R. With N the upward
+/// contact forces and h the profile heights, the downward wheel displacement at
+/// contact s is Σ A_ss' N_s', A_ss' = 1/(mω²) + σ_s σ_s' b²/(Iω²) (σ = ±1 the side),
+/// and N_s/k_s = Σ A_ss' N_s' − R N_s + h_s (Eq. 12 for two contacts). For one wheel
+/// (I → ∞, m per wheel) this is [`VerticalCoupling`]'s 1/(R_w + R + 1/k_c).
+/// Omitted: the primary suspension (k_z/(mω²) < 2 % above 50 Hz), the lateral
+/// flexible modes (no vertical participation) and the vertical–lateral coupling.
+#[derive(Debug, Clone)]
+pub struct WheelsetVertical {
+    pub mass_kg: f64,
+    pub roll_inertia_kg_m2: f64,
+    pub half_spacing_m: f64,
+    /// Linearised Hertz stiffness of the [low, high] tread contacts (N/m).
+    pub contact_stiffness_n_per_m: [f64; 2],
+    pub rail: RailReceptance,
+}
+
+impl WheelsetVertical {
+    pub fn new(veh: &Vehicle, st: &SteadyCurving, w: usize, rail: RailReceptance) -> Self {
+        WheelsetVertical {
+            mass_kg: veh.p.wheelset.mass,
+            roll_inertia_kg_m2: veh.ws_rot_inertia,
+            half_spacing_m: veh.p.curve.contact_half_spacing,
+            contact_stiffness_n_per_m: [0, 1]
+                .map(|s| veh.tread.stiffness(st.contacts[2 * w + s].normal)),
+            rail,
+        }
+    }
+
+    /// Low-rail contact force per unit low-rail profile height (N/m) at f (Hz),
+    /// the high rail smooth.
+    pub fn low_force_per_profile(&self, f: f64) -> Complex64 {
+        let w2 = (2.0 * std::f64::consts::PI * f).powi(2);
+        let b2 = self.half_spacing_m.powi(2);
+        let same = 1.0 / (self.mass_kg * w2) + b2 / (self.roll_inertia_kg_m2 * w2);
+        let cross = 1.0 / (self.mass_kg * w2) - b2 / (self.roll_inertia_kg_m2 * w2);
+        let r = self.rail.at_hz(f);
+        let diag = |s: usize| 1.0 / self.contact_stiffness_n_per_m[s] + r - same;
+        // M = [[d0, −cross], [−cross, d1]]; N = M⁻¹ (h, 0): N_low = d1 / det.
+        let (d0, d1) = (diag(0), diag(1));
+        d1 / (d0 * d1 - cross * cross)
+    }
+}
+
+/// The vertical rail receptance of the bay-average track (the weight the 3D model
+/// uses without sleeper passing) as a 2D modal receptance.
+fn bay_average_receptance(veh: &Vehicle) -> Result<RailReceptance> {
+    let terms = (0..veh.vertical.len())
+        .map(|i| {
+            let t = veh.vertical.term(i, SETTLE_BAY_WEIGHT);
+            SdofTerm::new(t.mass, t.stiffness, t.damping)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(RailReceptance::Modal(ModalReceptance::new(terms)))
+}
+
+/// Both models' small-amplitude growth at the vehicle's speed over the low-rail
+/// profile `low` (small amplitude; every bin of the band must carry some of it).
+/// `bins` are (FFT bin, wavelength) pairs of the record, `wear_coefficient` in kg/(N m).
+pub fn small_amplitude_growth(
+    veh: &Vehicle,
+    low: &[f64],
+    spacing: f64,
+    bins: &[(usize, f64)],
+    dt: f64,
+    run_in: f64,
+) -> Result<SmallAmplitudeGrowth> {
+    let mut veh = veh.clone();
+    veh.vertical.fixed_weight = Some(SETTLE_BAY_WEIGHT);
+    veh.lateral.fixed_weight = Some(SETTLE_BAY_WEIGHT);
+    let st = steady_curving(&veh, dt)?;
+    let rails = RailProfiles {
+        spacing,
+        heights: [low.to_vec(), vec![0.0; low.len()]],
+    };
+    let pass = run_pass(&veh, &st.state, &rails, dt, run_in)?;
+    let m = &veh.p.model;
+    let depth = worn_depth(
+        &pass.energy[LOW],
+        spacing,
+        pass.semi_axes[LOW],
+        m.wear_coefficient,
+        m.rail_density,
+        1.0,
+    );
+    let (d_spec, h_spec) = (spectrum(&depth), spectrum(low));
+    let n = low.len();
+    let growth_3d = bins
+        .iter()
+        .map(|&(k, _)| {
+            if h_spec[k].norm() == 0.0 {
+                return Err(Error::Numerical(format!(
+                    "the test profile has no content at bin {k}"
+                )));
+            }
+            Ok(-(d_spec[k] / h_spec[k]).re / 2.0)
+        })
+        .collect::<Result<Vec<_>>>()?;
+
+    // 2D: the same steady state, modal data, wear law and contact width.
+    let (a_mean, b_mean) = pass.semi_axes[LOW];
+    let patch = patch_samples(a_mean, spacing);
+    let rail = bay_average_receptance(&veh)?;
+    let mut steady_depth = [0.0; 2];
+    let mut sens = [0.0; 2];
+    let mut load = [0.0; 2];
+    for w in 0..2 {
+        let c = 2 * w + LOW;
+        let o = &st.contacts[c];
+        let power = o.tread.power_long + o.tread.power_lat;
+        // Energy per metre Ẇ/V over the width 2b̄ (the 3D wear's pass-mean width).
+        steady_depth[w] = m.wear_coefficient * power / veh.speed / (m.rail_density * 2.0 * b_mean);
+        sens[w] = load_sensitivity(&veh, &st, c);
+        load[w] = o.normal;
+    }
+    let wheelsets: Vec<WheelsetVertical> = (0..2)
+        .map(|w| WheelsetVertical::new(&veh, &st, w, rail.clone()))
+        .collect();
+    let growth_2d = bins
+        .iter()
+        .map(|&(k, wavelength)| {
+            let f = veh.speed / wavelength;
+            let g: Complex64 = (0..2)
+                .map(|w| {
+                    wheelsets[w].low_force_per_profile(f) * (steady_depth[w] * sens[w] / load[w])
+                })
+                .sum();
+            -(g * moving_average_response(patch, k, n)).re / 2.0
+        })
+        .collect();
+    Ok(SmallAmplitudeGrowth {
+        speed_m_s: veh.speed,
+        wavelengths_m: bins.iter().map(|b| b.1).collect(),
+        growth_3d,
+        growth_2d,
+        steady_depth_m: steady_depth,
+        load_sensitivity: sens,
+        static_load_n: load,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim3d::montecarlo::band_bins;
+    use crate::sim3d::params::Sim3dParams;
+    use crate::sim3d::test_profile::seeded_profile;
+
+    /// A 6 m loop of 1 µm rms, 20-500 mm roughness: small enough to be linear (the
+    /// Hertz penetration is ≈ 70 µm), large enough that the wear signal per bin is far
+    /// above the round-off of the energy sums.
+    fn run(peak_friction: f64, conicity: f64) -> SmallAmplitudeGrowth {
+        let mut p = Sim3dParams::case_study();
+        p.model.peak_friction = peak_friction;
+        p.model.high_creep_friction = peak_friction / 2.0;
+        p.wheelset.conicity = conicity;
+        let veh = Vehicle::new(&p, 54.7 / 3.6).unwrap();
+        let (n, dx) = (6000, 1e-3);
+        let low = seeded_profile(n, dx, 1e-6, 11).heights_m;
+        let bins = band_bins(n, dx, (0.05, 0.3));
+        small_amplitude_growth(&veh, &low, dx, &bins, p.model.time_step, p.model.run_in).unwrap()
+    }
+
+    #[test]
+    fn two_contact_wheelset_matches_its_closed_forms() {
+        // Infinite roll inertia: both wheels move with z alone, so a unit force on
+        // either moves both contacts by c = 1/(mω²). With d = 1/k + R − c:
+        // a profile on the low rail only gives N_low/h = d/(d² − c²); equal profiles
+        // on both rails give N/h = 1/(d − c), the single-wheel coupling with half the
+        // wheelset's mass (independent code path: `VerticalCoupling`).
+        let rail = RailReceptance::Modal(crate::dynamics::appendix_b(
+            crate::dynamics::RailSet::VerticalMidspan,
+        ));
+        let (m, k) = (800.0, 1.2e9);
+        let ws = WheelsetVertical {
+            mass_kg: m,
+            roll_inertia_kg_m2: 1e30,
+            half_spacing_m: 0.75,
+            contact_stiffness_n_per_m: [k, k],
+            rail: rail.clone(),
+        };
+        let single = VerticalCoupling::new(rail.clone(), m / 2.0, k).unwrap();
+        for f in [60.0, 130.0, 250.0] {
+            let c = 1.0 / (m * (2.0 * std::f64::consts::PI * f).powi(2));
+            let d = 1.0 / k + rail.at_hz(f) - c;
+            let one_rail = d / (d * d - c * c);
+            let got = ws.low_force_per_profile(f);
+            assert!((got - one_rail).norm() < 1e-9 * one_rail.norm(), "{f} Hz");
+            let both = 1.0 / (d - c);
+            let p = single.force_per_profile(f);
+            assert!((both - p).norm() < 1e-9 * p.norm(), "{f} Hz: {both} vs {p}");
+        }
+    }
+
+    #[test]
+    fn without_tangential_coupling_3d_growth_equals_the_2d_model() {
+        // Friction 0.002 and zero conicity remove the paths by which the normal-force
+        // variation drives lateral dynamics (saturated creep force μΔN and the
+        // contact-angle force λΔN): the 3D model's vertical dynamics and wear must
+        // then be the 2D model's. Tolerance: 20 % of the peak growth, against the
+        // residual couplings the 2D model omits (primary suspension, flange contact,
+        // the small remaining creep force), measured at 13 % at the resonance.
+        let r = run(0.002, 0.0);
+        let peak_2d = SmallAmplitudeGrowth::peak(&r.growth_2d);
+        let scale = r.growth_2d[peak_2d];
+        assert!(scale > 0.0);
+        for i in 0..r.wavelengths_m.len() {
+            let d = (r.growth_3d[i] - r.growth_2d[i]).abs();
+            assert!(
+                d < 0.2 * scale,
+                "{:.1} mm: 3D {:e} vs 2D {:e}",
+                r.wavelengths_m[i] * 1e3,
+                r.growth_3d[i],
+                r.growth_2d[i]
+            );
+        }
+        assert_eq!(SmallAmplitudeGrowth::peak(&r.growth_3d), peak_2d);
+        // Frozen-creepage sensitivity: ΔẆ/Ẇ = ΔN/N in full sliding (C = 1 to 1e-2).
+        assert!(
+            (r.load_sensitivity[0] - 1.0).abs() < 1e-2,
+            "{:?}",
+            r.load_sensitivity
+        );
+    }
+}
