@@ -203,6 +203,17 @@ impl Chart {
     {
         let e = |err: &dyn std::fmt::Display| err.to_string();
         root.fill(&WHITE).map_err(|x| e(&x))?;
+        // Tick positions accumulate round-off (a zero tick can come out as −2e-16):
+        // values below 1e-9 of the axis span are zero.
+        let span = |axis: fn(&(f64, f64)) -> f64| -> f64 {
+            self.series
+                .iter()
+                .flat_map(|s| s.points.iter().map(axis))
+                .filter(|v| v.is_finite())
+                .fold(0.0, |m: f64, v| m.max(v.abs()))
+        };
+        let (x_span, y_span) = (span(|p| p.0), span(|p| p.1));
+        let snap = |v: f64, span: f64| if v.abs() < 1e-9 * span { 0.0 } else { v };
         let mut chart = ChartBuilder::on(&root)
             .caption(&self.title, ("sans-serif", 24))
             .margin(16)
@@ -216,8 +227,8 @@ impl Chart {
             .y_desc(&self.y_label)
             .label_style(("sans-serif", 16))
             .axis_desc_style(("sans-serif", 18))
-            .x_label_formatter(&|v| tick_label(*v))
-            .y_label_formatter(&|v| tick_label(*v))
+            .x_label_formatter(&|v| tick_label(snap(*v, x_span)))
+            .y_label_formatter(&|v| tick_label(snap(*v, y_span)))
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(|x| e(&x))?;

@@ -9,10 +9,12 @@ use corrugation::growth::WavelengthRange;
 use corrugation::io::read_profile;
 use corrugation::plot::{Chart, Series};
 use corrugation::sim3d::integrate::RailProfiles;
+use corrugation::sim3d::linear::{small_amplitude_growth, SmallAmplitudeGrowth};
 use corrugation::sim3d::montecarlo::{
-    aggregate_with, run_monte_carlo, windowed_spectrum, Estimator, MonteCarlo, MonteCarloResult,
-    SetResult,
+    aggregate_with, band_bins, run_monte_carlo, windowed_spectrum, Estimator, MonteCarlo,
+    MonteCarloResult, SetResult, DOMINANT_BAND_M,
 };
+use corrugation::sim3d::vehicle::Vehicle;
 use corrugation::sim3d::test_profile::{prepare_section, seeded_profile};
 use corrugation::sim3d::Sim3dParams;
 use corrugation::site::Site;
@@ -70,6 +72,11 @@ pub struct Args {
     /// Continue from DIR/checkpoint_3d.json (finished sets are not rerun).
     #[arg(long)]
     pub resume: bool,
+    /// Instead of the Monte Carlo: the small-amplitude growth spectrum of one bogie
+    /// pass at the mean speed, 3D against the 2D model built from the same modal
+    /// data, with the full contact and with the tangential coupling removed.
+    #[arg(long)]
+    pub small_amplitude: bool,
     #[command(flatten)]
     pub output: OutputArg,
 }
@@ -274,7 +281,128 @@ impl Setup {
     }
 }
 
+/// Peak friction of the "decoupled" small-amplitude case: small enough that the
+/// saturated creep force μΔN no longer drives the lateral dynamics.
+pub const DECOUPLED_FRICTION: f64 = 0.002;
+
+/// Small-amplitude growth (3D and 2D from the same data) at the site's mean speed:
+/// with the site's contact, and decoupled (friction 0.002, zero conicity). A 6 m loop
+/// of 1 µm rms, 20-500 mm roughness (linear: the Hertz penetration is ≈ 70 µm).
+pub fn small_amplitude(site: &Site, params: &Sim3dParams) -> Result<[SmallAmplitudeGrowth; 2]> {
+    let speed = site.speed()?.mean();
+    let (n, dx) = (6000, 1e-3);
+    let low = seeded_profile(n, dx, 1e-6, 11).heights_m;
+    let bins = band_bins(n, dx, DOMINANT_BAND_M);
+    let run = |p: &Sim3dParams| -> Result<SmallAmplitudeGrowth> {
+        let mut p = p.clone();
+        p.model.wear_coefficient *= p.model.wear_calibration;
+        let veh = Vehicle::new(&p, speed)?;
+        Ok(small_amplitude_growth(&veh, &low, dx, &bins, p.model.time_step, p.model.run_in)?)
+    };
+    let mut decoupled = params.clone();
+    decoupled.model.peak_friction = DECOUPLED_FRICTION;
+    decoupled.model.high_creep_friction = DECOUPLED_FRICTION / 2.0;
+    decoupled.wheelset.conicity = 0.0;
+    Ok([run(params)?, run(&decoupled)?])
+}
+
+/// Growth against wavelength of the small-amplitude comparison, each case divided by
+/// its 2D peak growth (the decoupled case wears ~300× less: low friction).
+pub fn small_amplitude_chart(r: &[SmallAmplitudeGrowth; 2]) -> Chart {
+    let pts = |g: &[f64], case: &SmallAmplitudeGrowth| -> Vec<(f64, f64)> {
+        let peak = case.growth_2d[SmallAmplitudeGrowth::peak(&case.growth_2d)];
+        case.wavelengths_m
+            .iter()
+            .zip(g)
+            .map(|(l, g)| (l * 1e3, g / peak))
+            .collect()
+    };
+    let [full, dec] = r;
+    Chart {
+        title: format!(
+            "Small-amplitude growth at {:.1} km/h: 3D vs 2D from the same modal data",
+            full.speed_m_s * 3.6
+        ),
+        x_label: "wavelength (mm)".into(),
+        y_label: "growth per wheelset pass / 2D peak growth (-)".into(),
+        series: vec![
+            Series::line("3D, site contact", pts(&full.growth_3d, full)),
+            Series::dashed(
+                "2D (either case: normalised, the same curve)",
+                pts(&full.growth_2d, full),
+            ),
+            Series::line("3D, decoupled (mu 0.002, no conicity)", pts(&dec.growth_3d, dec)),
+        ],
+        x_log: true,
+        y_log: false,
+    }
+}
+
+fn run_small_amplitude(a: &Args) -> Result<()> {
+    let site = a.site.load()?;
+    let mut params = Sim3dParams::from_raw(&site.raw)
+        .with_context(|| format!("{}: 3D model sections", site.source))?;
+    if let Some(c) = a.wear_calibration {
+        if !(c.is_finite() && c > 0.0) {
+            bail!("--wear-calibration must be > 0");
+        }
+        params.model.wear_calibration = c;
+    }
+    let r = small_amplitude(&site, &params)?;
+    if let Some(dir) = &a.out {
+        corrugation::io::create_dir(dir)?;
+        small_amplitude_chart(&r).write(&dir.join("small_amplitude_3d_vs_2d"))?;
+    }
+    let summary = |g: &SmallAmplitudeGrowth| {
+        let (i3, i2) = (
+            SmallAmplitudeGrowth::peak(&g.growth_3d),
+            SmallAmplitudeGrowth::peak(&g.growth_2d),
+        );
+        json!({
+            "peak_wavelength_3d_m": g.wavelengths_m[i3],
+            "peak_growth_3d": g.growth_3d[i3],
+            "peak_wavelength_2d_m": g.wavelengths_m[i2],
+            "peak_growth_2d": g.growth_2d[i2],
+            "wavelengths_m": g.wavelengths_m,
+            "growth_3d": g.growth_3d,
+            "growth_2d": g.growth_2d,
+            "load_sensitivity": g.load_sensitivity,
+            "steady_depth_m": g.steady_depth_m,
+        })
+    };
+    let out = json!({
+        "speed_m_s": r[0].speed_m_s,
+        "site_contact": summary(&r[0]),
+        "decoupled": summary(&r[1]),
+    });
+    if a.output.json {
+        return print_json(&out);
+    }
+    println!(
+        "Small-amplitude growth per wheelset pass at {:.1} km/h (one bogie pass, bay-average track)",
+        r[0].speed_m_s * 3.6
+    );
+    let row = |name: &str, k: &str| -> Vec<String> {
+        let v = &out[k];
+        vec![
+            name.into(),
+            format!("{:.1}", v["peak_wavelength_3d_m"].as_f64().unwrap_or(f64::NAN) * 1e3),
+            sci(v["peak_growth_3d"].as_f64().unwrap_or(f64::NAN)),
+            format!("{:.1}", v["peak_wavelength_2d_m"].as_f64().unwrap_or(f64::NAN) * 1e3),
+            sci(v["peak_growth_2d"].as_f64().unwrap_or(f64::NAN)),
+        ]
+    };
+    print_table(
+        &["contact", "3D peak (mm)", "3D growth", "2D peak (mm)", "2D growth"],
+        &[row("site", "site_contact"), row("decoupled", "decoupled")],
+    );
+    Ok(())
+}
+
 pub fn run(a: Args) -> Result<()> {
+    if a.small_amplitude {
+        return run_small_amplitude(&a);
+    }
     let setup = Setup::from_args(&a)?;
     if let Some(d) = &a.out {
         corrugation::io::create_dir(d)?;

@@ -12,7 +12,7 @@
 //! **2D, frequency domain (Eqs. 12, 19, 21).** Each wheelset w is a rigid unsprung
 //! mass on the linearised Hertz spring of its low-rail contact on the rail receptance
 //! of the same modal set (Appendix B at the same bay weight): P/z = T_w(ω) from
-//! [`VerticalCoupling`]. Eq. (19), with the lateral dynamics neglected, makes the
+//! [`crate::dynamics::coupling::VerticalCoupling`]. Eq. (19), with the lateral dynamics neglected, makes the
 //! wear perturbation Δz₀_w · C_w · ΔP/P₀_w, where Δz₀_w is the steady worn depth of
 //! the pass, P₀_w the static wheel load and C_w = ∂ln Ẇ/∂ln P the sensitivity of
 //! the frictional power to the normal load at the steady creepages (the C_ξP of
@@ -30,7 +30,6 @@ use super::curving::{steady_curving, SteadyCurving, SETTLE_BAY_WEIGHT};
 use super::integrate::{run_pass, RailProfiles};
 use super::vehicle::{Vehicle, LOW};
 use super::wear::{patch_samples, worn_depth};
-use crate::dynamics::coupling::VerticalCoupling;
 use crate::dynamics::{ModalReceptance, RailReceptance, SdofTerm};
 use crate::error::{Error, Result};
 use num_complex::Complex64;
@@ -111,7 +110,7 @@ fn moving_average_response(width: usize, k: usize, n: usize) -> f64 {
 /// contact forces and h the profile heights, the downward wheel displacement at
 /// contact s is Σ A_ss' N_s', A_ss' = 1/(mω²) + σ_s σ_s' b²/(Iω²) (σ = ±1 the side),
 /// and N_s/k_s = Σ A_ss' N_s' − R N_s + h_s (Eq. 12 for two contacts). For one wheel
-/// (I → ∞, m per wheel) this is [`VerticalCoupling`]'s 1/(R_w + R + 1/k_c).
+/// (I → ∞, m per wheel) this is [`crate::dynamics::coupling::VerticalCoupling`]'s 1/(R_w + R + 1/k_c).
 /// Omitted: the primary suspension (k_z/(mω²) < 2 % above 50 Hz), the lateral
 /// flexible modes (no vertical participation) and the vertical–lateral coupling.
 #[derive(Debug, Clone)]
@@ -251,6 +250,7 @@ pub fn small_amplitude_growth(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::coupling::VerticalCoupling;
     use crate::sim3d::montecarlo::band_bins;
     use crate::sim3d::params::Sim3dParams;
     use crate::sim3d::test_profile::seeded_profile;

@@ -274,6 +274,13 @@ pub fn validate_sections(raw: &RawSite) -> Result<()> {
 }
 
 impl Sim3dParams {
+    /// The same parameters with another wear calibration factor.
+    pub fn with_wear_calibration(&self, factor: f64) -> Self {
+        let mut p = self.clone();
+        p.model.wear_calibration = factor;
+        p
+    }
+
     /// From a site's raw sections; a missing section is named in the error.
     pub fn from_raw(raw: &RawSite) -> Result<Self> {
         let need = |what: &str| Error::param(what, "missing section (needed by simulate-3d)");

@@ -13,6 +13,8 @@
 
 use super::{Context, Row};
 use crate::cmd::simulate_3d::{analytic_rate, growth_chart, power_chart, spectrum_chart};
+use crate::cmd::simulate_3d::{small_amplitude, small_amplitude_chart};
+use corrugation::sim3d::linear::SmallAmplitudeGrowth;
 use crate::cmd::simulate_3d::{TEST_PROFILE_RMS_M, TEST_PROFILE_SEED};
 use anyhow::Result;
 use corrugation::control::spread_scaled;
@@ -114,8 +116,20 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
         )
         .write(&dir.join("fig14_growth_sd_2sd"))?;
     }
+    let small = small_amplitude(&ctx.site, &params.with_wear_calibration(calibration))?;
+    if let Some(dir) = &ctx.figures {
+        small_amplitude_chart(&small).write(&dir.join("small_amplitude_3d_vs_2d"))?;
+    }
+    let peak = |g: &[f64], w: &[f64]| w[SmallAmplitudeGrowth::peak(g)];
+    let [full, decoupled] = &small;
+    let small_rows = vec![
+        Row::new("3D small-amplitude peak wavelength", peak(&full.growth_3d, &full.wavelengths_m), None, "m", "one bogie pass at the mean speed, bay-average track; the 2D model from the same modal data peaks at the next row"),
+        Row::new("2D (same modal data) peak wavelength", peak(&full.growth_2d, &full.wavelengths_m), None, "m", "Eq. 19 with the 3D wheelset, Hertz and rail data; lateral dynamics neglected as in the paper"),
+        Row::new("3D / 2D small-amplitude peak growth", full.growth_3d[SmallAmplitudeGrowth::peak(&full.growth_3d)] / full.growth_2d[SmallAmplitudeGrowth::peak(&full.growth_2d)], None, "-", "the peaks are at different wavelengths: saturated creep (mu dN) drives the lateral dynamics, which the 2D model neglects"),
+        Row::new("3D decoupled peak wavelength", peak(&decoupled.growth_3d, &decoupled.wavelengths_m), Some(peak(&decoupled.growth_2d, &decoupled.wavelengths_m)), "m", "friction 0.002, zero conicity: 3D reduces to the 2D model (reference column = 2D, not the paper)"),
+    ];
     let note = format!("{SETS} sets x {PASSES} bogie passes at A = {:.0} (= 110,400 wheelset passes, 2 per bogie pass x A), {source}", tuned.accel);
-    Ok(vec![
+    let mut rows = vec![
         Row::new("3D Gr untuned (k_w = 4e-9 kg/Nm)", untuned.growth_rate, None, "per wheelset pass", "1 set x 8 passes at A = 50; no paper value: the paper reports only its tuned model"),
         Row::new("3D wear calibration factor", calibration, None, "-", "field Gr (8.77e-6) / untuned 3D Gr; multiplies the wear coefficient (documented tuning)"),
         Row::new("3D Gr at measured sd (tuned)", a1.growth_rate, paper_value("results.growth_rate_3d_measured_sd"), "per wheelset pass", &format!("tuned to the field rate, so a linearity check; 95 % CI +/- {:.2e}; {note}", a1.growth_rate_ci95.unwrap_or(f64::NAN))),
@@ -123,5 +137,7 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
         Row::new("3D Gr(sd) / Gr(2 sd) (prediction)", a1.growth_rate / a2.growth_rate, Some(8.8 / 5.4), "-", "paper: 8.8e-6 / 5.4e-6 = 1.63"),
         Row::new("3D dominant wavelength", a1.dominant_wavelength_m, paper_value("results.dominant_wavelength_3d_m"), "m", "largest mean growth in 50-300 mm; paper: about 110 mm, side peaks 100 and 125 mm"),
         Row::new("3D lateral share of frictional power", a1.lateral_frictional_power_fraction, paper_value("results.lateral_frictional_power_fraction_3d"), "-", &format!("rms lateral / (rms lateral + rms longitudinal), leading low wheel; energy share {:.2}", a1.lateral_frictional_energy_fraction)),
-    ])
+    ];
+    rows.extend(small_rows);
+    Ok(rows)
 }
