@@ -1,0 +1,123 @@
+//! `simulate-3d` end to end: the JSON contract, resume giving the uninterrupted
+//! result, the small-amplitude comparison, and bad input (clear error, non-zero exit).
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("corr-sim3d-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_corrugation"))
+        .arg("simulate-3d")
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).to_string()
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "{}", stderr(&o));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+/// The embedded site with one line replaced.
+fn site_with(d: &std::path::Path, from: &str, to: &str) -> PathBuf {
+    let text = include_str!("../../corrugation/data/case_study_site.toml");
+    assert!(text.contains(from), "{from}");
+    let p = d.join("site.toml");
+    std::fs::write(&p, text.replace(from, to)).unwrap();
+    p
+}
+
+#[test]
+fn json_contract_and_resume() {
+    let d = dir("resume");
+    let out = d.join("out");
+    let o = out.to_str().unwrap();
+    let args = ["--sets", "2", "--passes", "2", "--accel", "200", "--out", o, "--json"];
+    let first = json(&run(&args));
+    for key in [
+        "growth_rate",
+        "growth_rate_ci95",
+        "dominant_wavelength_m",
+        "lateral_frictional_power_fraction",
+    ] {
+        assert!(first[key].is_number(), "{key}: {}", first[key]);
+    }
+    let share = first["lateral_frictional_power_fraction"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&share));
+    let l = first["dominant_wavelength_m"].as_f64().unwrap();
+    assert!((0.05..=0.3).contains(&l), "outside the searched band: {l}");
+    assert!(out.join("checkpoint_3d.json").is_file());
+    // Both sets are in the checkpoint: resuming reruns nothing and must give the same
+    // bits (the aggregate is computed from the stored sets).
+    let mut resumed = args.to_vec();
+    resumed.push("--resume");
+    let second = json(&run(&resumed));
+    assert_eq!(first["growth_rate"], second["growth_rate"]);
+    assert_eq!(first["set_growth_rates"], second["set_growth_rates"]);
+    // Other options with the same checkpoint: refused, not mixed.
+    let mut other = resumed.clone();
+    other[5] = "300";
+    let o3 = run(&other);
+    assert!(!o3.status.success());
+    assert!(stderr(&o3).contains("different run"), "{}", stderr(&o3));
+}
+
+#[test]
+fn small_amplitude_json() {
+    let v = json(&run(&["--small-amplitude", "--json"]));
+    for case in ["site_contact", "decoupled"] {
+        for key in ["peak_wavelength_3d_m", "peak_wavelength_2d_m", "growth_3d", "growth_2d"] {
+            assert!(!v[case][key].is_null(), "{case}.{key}");
+        }
+    }
+    // The decoupled 3D model is the 2D model (see sim3d::linear's test): same peak.
+    assert_eq!(
+        v["decoupled"]["peak_wavelength_3d_m"],
+        v["decoupled"]["peak_wavelength_2d_m"]
+    );
+}
+
+#[test]
+fn bad_input_names_the_problem() {
+    let d = dir("bad");
+    let missing = d.join("nope.csv");
+    let o = run(&["--profile", missing.to_str().unwrap(), "--sets", "1", "--passes", "2"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("nope.csv"), "{}", stderr(&o));
+
+    let bad = d.join("bad.csv");
+    std::fs::write(&bad, "distance_m,height_um\n0.000,1.0\n0.001,abc\n").unwrap();
+    let o = run(&["--profile", bad.to_str().unwrap(), "--sets", "1", "--passes", "2"]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("bad.csv:3"), "{e}");
+
+    for args in [
+        vec!["--sets", "0"],
+        vec!["--passes", "1"],
+        vec!["--dt-s", "1e-3"],
+        vec!["--accel=-5"],
+        vec!["--wear-calibration", "0"],
+    ] {
+        let o = run(&args);
+        assert!(!o.status.success(), "{args:?} accepted");
+        let flag = args[0].split('=').next().unwrap();
+        assert!(stderr(&o).contains(flag), "{args:?}: {}", stderr(&o));
+    }
+
+    let site = site_with(&d, "peak_friction = 0.6", "peak_friction = -0.6");
+    let o = run(&["--site", site.to_str().unwrap(), "--sets", "1", "--passes", "2"]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("peak_friction") && e.contains("site.toml"), "{e}");
+}
