@@ -24,7 +24,7 @@ fn stderr(o: &Output) -> String {
 }
 
 fn json(o: &Output) -> serde_json::Value {
-    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(o.status.success(), "{}", stderr(o));
     serde_json::from_slice(&o.stdout).unwrap()
 }
 
@@ -42,7 +42,9 @@ fn json_contract_and_resume() {
     let d = dir("resume");
     let out = d.join("out");
     let o = out.to_str().unwrap();
-    let args = ["--sets", "2", "--passes", "2", "--accel", "200", "--out", o, "--json"];
+    let args = [
+        "--sets", "2", "--passes", "2", "--accel", "200", "--out", o, "--json",
+    ];
     let first = json(&run(&args));
     for key in [
         "growth_rate",
@@ -76,7 +78,12 @@ fn json_contract_and_resume() {
 fn small_amplitude_json() {
     let v = json(&run(&["--small-amplitude", "--json"]));
     for case in ["site_contact", "decoupled"] {
-        for key in ["peak_wavelength_3d_m", "peak_wavelength_2d_m", "growth_3d", "growth_2d"] {
+        for key in [
+            "peak_wavelength_3d_m",
+            "peak_wavelength_2d_m",
+            "growth_3d",
+            "growth_2d",
+        ] {
             assert!(!v[case][key].is_null(), "{case}.{key}");
         }
     }
@@ -91,13 +98,27 @@ fn small_amplitude_json() {
 fn bad_input_names_the_problem() {
     let d = dir("bad");
     let missing = d.join("nope.csv");
-    let o = run(&["--profile", missing.to_str().unwrap(), "--sets", "1", "--passes", "2"]);
+    let o = run(&[
+        "--profile",
+        missing.to_str().unwrap(),
+        "--sets",
+        "1",
+        "--passes",
+        "2",
+    ]);
     assert!(!o.status.success());
     assert!(stderr(&o).contains("nope.csv"), "{}", stderr(&o));
 
     let bad = d.join("bad.csv");
     std::fs::write(&bad, "distance_m,height_um\n0.000,1.0\n0.001,abc\n").unwrap();
-    let o = run(&["--profile", bad.to_str().unwrap(), "--sets", "1", "--passes", "2"]);
+    let o = run(&[
+        "--profile",
+        bad.to_str().unwrap(),
+        "--sets",
+        "1",
+        "--passes",
+        "2",
+    ]);
     assert!(!o.status.success());
     let e = stderr(&o);
     assert!(e.contains("bad.csv:3"), "{e}");
@@ -116,8 +137,18 @@ fn bad_input_names_the_problem() {
     }
 
     let site = site_with(&d, "peak_friction = 0.6", "peak_friction = -0.6");
-    let o = run(&["--site", site.to_str().unwrap(), "--sets", "1", "--passes", "2"]);
+    let o = run(&[
+        "--site",
+        site.to_str().unwrap(),
+        "--sets",
+        "1",
+        "--passes",
+        "2",
+    ]);
     assert!(!o.status.success());
     let e = stderr(&o);
-    assert!(e.contains("peak_friction") && e.contains("site.toml"), "{e}");
+    assert!(
+        e.contains("peak_friction") && e.contains("site.toml"),
+        "{e}"
+    );
 }

@@ -28,13 +28,44 @@ fn steady_state() -> usize {
     steady_curving(&veh, p.model.time_step).unwrap().state.len()
 }
 
-#[divan::bench(args = [6.0, 12.0, 24.0], sample_count = 3)]
-fn bogie_pass(length_m: f64) -> usize {
-    let p = Sim3dParams::case_study();
-    let veh = Vehicle::new(&p, 54.7 / 3.6).unwrap();
+/// A vehicle at the mean speed, its steady state and rails of the given length; the
+/// steady-curving solve is set-up, not timed (it has its own benchmark).
+fn setup(p: &Sim3dParams, length_m: f64) -> (Vehicle, Vec<f64>, RailProfiles) {
+    let veh = Vehicle::new(p, 54.7 / 3.6).unwrap();
     let st = steady_curving(&veh, p.model.time_step).unwrap();
-    let r = rails(length_m);
-    run_pass(&veh, &st.state, &r, p.model.time_step, p.model.run_in)
-        .unwrap()
-        .steps
+    (veh, st.state, rails(length_m))
+}
+
+/// One bogie pass (run-in + section) against the section length.
+#[divan::bench(args = [6.0, 12.0, 24.0], sample_count = 3)]
+fn bogie_pass(bencher: divan::Bencher, length_m: f64) {
+    let p = Sim3dParams::case_study();
+    bencher
+        .with_inputs(|| setup(&p, length_m))
+        .bench_values(|(veh, y, r)| {
+            run_pass(&veh, &y, &r, p.model.time_step, p.model.run_in)
+                .unwrap()
+                .steps
+        });
+}
+
+/// One 6 m bogie pass against the number of rail modes per set (vertical and lateral).
+#[divan::bench(args = [1, 3, 5], sample_count = 3)]
+fn bogie_pass_modes(bencher: divan::Bencher, modes: usize) {
+    let mut p = Sim3dParams::case_study();
+    for set in [
+        &mut p.rail.vertical_midspan,
+        &mut p.rail.vertical_sleeper,
+        &mut p.rail.lateral_midspan,
+        &mut p.rail.lateral_sleeper,
+    ] {
+        set.truncate(modes);
+    }
+    bencher
+        .with_inputs(|| setup(&p, 6.0))
+        .bench_values(|(veh, y, r)| {
+            run_pass(&veh, &y, &r, p.model.time_step, p.model.run_in)
+                .unwrap()
+                .steps
+        });
 }

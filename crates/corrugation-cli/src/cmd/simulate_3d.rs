@@ -14,8 +14,8 @@ use corrugation::sim3d::montecarlo::{
     aggregate_with, band_bins, run_monte_carlo, windowed_spectrum, Estimator, MonteCarlo,
     MonteCarloResult, SetResult, DOMINANT_BAND_M,
 };
-use corrugation::sim3d::vehicle::Vehicle;
 use corrugation::sim3d::test_profile::{prepare_section, seeded_profile};
+use corrugation::sim3d::vehicle::Vehicle;
 use corrugation::sim3d::Sim3dParams;
 use corrugation::site::Site;
 use serde_json::json;
@@ -297,7 +297,14 @@ pub fn small_amplitude(site: &Site, params: &Sim3dParams) -> Result<[SmallAmplit
         let mut p = p.clone();
         p.model.wear_coefficient *= p.model.wear_calibration;
         let veh = Vehicle::new(&p, speed)?;
-        Ok(small_amplitude_growth(&veh, &low, dx, &bins, p.model.time_step, p.model.run_in)?)
+        Ok(small_amplitude_growth(
+            &veh,
+            &low,
+            dx,
+            &bins,
+            p.model.time_step,
+            p.model.run_in,
+        )?)
     };
     let mut decoupled = params.clone();
     decoupled.model.peak_friction = DECOUPLED_FRICTION;
@@ -331,7 +338,10 @@ pub fn small_amplitude_chart(r: &[SmallAmplitudeGrowth; 2]) -> Chart {
                 "2D (either case: normalised, the same curve)",
                 pts(&full.growth_2d, full),
             ),
-            Series::line("3D, decoupled (mu 0.002, no conicity)", pts(&dec.growth_3d, dec)),
+            Series::line(
+                "3D, decoupled (mu 0.002, no conicity)",
+                pts(&dec.growth_3d, dec),
+            ),
         ],
         x_log: true,
         y_log: false,
@@ -386,14 +396,26 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
         let v = &out[k];
         vec![
             name.into(),
-            format!("{:.1}", v["peak_wavelength_3d_m"].as_f64().unwrap_or(f64::NAN) * 1e3),
+            format!(
+                "{:.1}",
+                v["peak_wavelength_3d_m"].as_f64().unwrap_or(f64::NAN) * 1e3
+            ),
             sci(v["peak_growth_3d"].as_f64().unwrap_or(f64::NAN)),
-            format!("{:.1}", v["peak_wavelength_2d_m"].as_f64().unwrap_or(f64::NAN) * 1e3),
+            format!(
+                "{:.1}",
+                v["peak_wavelength_2d_m"].as_f64().unwrap_or(f64::NAN) * 1e3
+            ),
             sci(v["peak_growth_2d"].as_f64().unwrap_or(f64::NAN)),
         ]
     };
     print_table(
-        &["contact", "3D peak (mm)", "3D growth", "2D peak (mm)", "2D growth"],
+        &[
+            "contact",
+            "3D peak (mm)",
+            "3D growth",
+            "2D peak (mm)",
+            "2D growth",
+        ],
         &[row("site", "site_contact"), row("decoupled", "decoupled")],
     );
     Ok(())

@@ -14,12 +14,12 @@
 use super::{Context, Row};
 use crate::cmd::simulate_3d::{analytic_rate, growth_chart, power_chart, spectrum_chart};
 use crate::cmd::simulate_3d::{small_amplitude, small_amplitude_chart};
-use corrugation::sim3d::linear::SmallAmplitudeGrowth;
 use crate::cmd::simulate_3d::{TEST_PROFILE_RMS_M, TEST_PROFILE_SEED};
 use anyhow::Result;
 use corrugation::control::spread_scaled;
 use corrugation::reference::paper_value;
 use corrugation::sim3d::integrate::RailProfiles;
+use corrugation::sim3d::linear::SmallAmplitudeGrowth;
 use corrugation::sim3d::montecarlo::{aggregate_with, run_monte_carlo, Estimator, MonteCarlo};
 use corrugation::sim3d::test_profile::seeded_profile;
 use corrugation::sim3d::Sim3dParams;
