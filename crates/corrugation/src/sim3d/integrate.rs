@@ -5,10 +5,10 @@
 //! on-sleeper vertical mode 1 (c/m = 1e5 1/s). RK4 is stable for |λ·dt| < 2.78 on the
 //! negative real axis, so dt = 2.5e-5 s (λ dt = 2.5 for that mode, ω dt = 0.2 for the
 //! contact) is stable and resolves the 100–1000 Hz band with ≥ 40 steps per period.
-//! Convergence (measured with `simulate-3d --dt-s`, 1 set × 6 passes, A = 100):
-//! Gr changes by 1.1e-5 (relative) from 2.5e-5 to 1.25e-5 s and by 6e-6 from 2e-5 to
-//! 1e-5 s. At 15 m/s one step is 0.38 mm, below the 1 mm profile spacing, so every
-//! profile sample is seen.
+//! Convergence (test `halving_the_time_step…` in `linear`): from 2.5e-5 to 1.25e-5 s
+//! the small-amplitude growth spectrum changes by at most 0.60 % of its peak. At
+//! 15 m/s one step is 0.38 mm, below the 1 mm profile spacing, so every profile
+//! sample is seen.
 
 use super::vehicle::{ContactOut, Excitation, Vehicle};
 use crate::error::{Error, Result};
@@ -224,9 +224,12 @@ pub fn run_pass(
     let mut ab_sum = [(0.0, 0.0, 0.0); 2];
     let lead_x = veh.wheelset_x(0);
     integrate(veh, &mut y, dt, steps, 0.0, Some(rails), |_, x, out| {
-        // The step's segment [x, x + V dt) clipped to the recorded window, so that
-        // every sample is covered exactly once by each wheel.
-        let (seg_start, seg_end) = (x.max(run_in), (x + v * dt).min(run_in + length));
+        // The power at x stands for the segment [x − V dt/2, x + V dt/2) (midpoint
+        // rule: a segment starting at x would shift the wear by V dt/2, a first-order
+        // phase error), clipped to the recorded window so that every sample is
+        // covered exactly once by each wheel.
+        let half = 0.5 * v * dt;
+        let (seg_start, seg_end) = ((x - half).max(run_in), (x + half).min(run_in + length));
         if seg_end <= seg_start {
             return;
         }

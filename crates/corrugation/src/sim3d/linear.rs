@@ -259,15 +259,41 @@ mod tests {
     /// Hertz penetration is ≈ 70 µm), large enough that the wear signal per bin is far
     /// above the round-off of the energy sums.
     fn run(peak_friction: f64, conicity: f64) -> SmallAmplitudeGrowth {
+        let dt = Sim3dParams::case_study().model.time_step;
+        run_with_step(Some((peak_friction, conicity)), dt)
+    }
+
+    /// `contact`: (peak friction, conicity) instead of the site's.
+    fn run_with_step(contact: Option<(f64, f64)>, dt: f64) -> SmallAmplitudeGrowth {
         let mut p = Sim3dParams::case_study();
-        p.model.peak_friction = peak_friction;
-        p.model.high_creep_friction = peak_friction / 2.0;
-        p.wheelset.conicity = conicity;
+        if let Some((peak_friction, conicity)) = contact {
+            p.model.peak_friction = peak_friction;
+            p.model.high_creep_friction = peak_friction / 2.0;
+            p.wheelset.conicity = conicity;
+        }
         let veh = Vehicle::new(&p, 54.7 / 3.6).unwrap();
         let (n, dx) = (6000, 1e-3);
         let low = seeded_profile(n, dx, 1e-6, 11).heights_m;
         let bins = band_bins(n, dx, (0.05, 0.3));
-        small_amplitude_growth(&veh, &low, dx, &bins, p.model.time_step, p.model.run_in).unwrap()
+        small_amplitude_growth(&veh, &low, dx, &bins, dt, p.model.run_in).unwrap()
+    }
+
+    #[test]
+    fn halving_the_time_step_changes_the_growth_spectrum_by_under_one_percent() {
+        // Full site contact (the stiff, saturated case). The measure is the largest
+        // change at any wavelength relative to the peak growth: a relative change per
+        // bin is meaningless where the growth crosses zero.
+        let dt = Sim3dParams::case_study().model.time_step;
+        let (a, b) = (run_with_step(None, dt), run_with_step(None, dt / 2.0));
+        let scale = a.growth_3d.iter().fold(0.0_f64, |m, g| m.max(g.abs()));
+        let worst = a
+            .growth_3d
+            .iter()
+            .zip(&b.growth_3d)
+            .map(|(x, y)| (x - y).abs() / scale)
+            .fold(0.0, f64::max);
+        eprintln!("dt -> dt/2: largest change {worst:e} of the peak growth");
+        assert!(worst < 0.01, "{worst:e}");
     }
 
     #[test]
@@ -308,7 +334,7 @@ mod tests {
         // contact-angle force λΔN): the 3D model's vertical dynamics and wear must
         // then be the 2D model's. Tolerance: 20 % of the peak growth, against the
         // residual couplings the 2D model omits (primary suspension, flange contact,
-        // the small remaining creep force), measured at 13 % at the resonance.
+        // the small remaining creep force), measured at 12 % at the resonance.
         let r = run(0.002, 0.0);
         let peak_2d = SmallAmplitudeGrowth::peak(&r.growth_2d);
         let scale = r.growth_2d[peak_2d];
