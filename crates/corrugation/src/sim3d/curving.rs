@@ -6,8 +6,8 @@
 //! (the equilibrium does not depend on damping, only the way to it does) until the
 //! velocities have died away. The same model then runs the dynamic pass about it.
 
-use super::integrate::integrate;
-use super::vehicle::{ContactOut, Vehicle, HIGH, LOW};
+use super::integrate::{excitation, integrate};
+use super::vehicle::{ContactOut, Excitation, Vehicle, HIGH, LOW};
 use crate::error::{Error, Result};
 
 /// Damper boost while settling.
@@ -79,30 +79,56 @@ pub fn steady_curving(veh: &Vehicle, dt: f64) -> Result<SteadyCurving> {
 }
 
 /// As `steady_curving`, starting from `start` (e.g. the steady state at a nearby
-/// speed: the Monte Carlo warm-starts each pass from the previous one).
+/// speed: the Monte Carlo warm-starts each pass from the previous one). A warm start
+/// goes straight to Newton's method on the static equilibrium; a cold start, or a
+/// warm start Newton cannot finish, first settles in time (which finds the stable
+/// equilibrium), then Newton polishes it.
 pub fn steady_curving_from(veh: &Vehicle, dt: f64, start: Option<&[f64]>) -> Result<SteadyCurving> {
+    let v = settling_vehicle(veh);
+    let warm = start.filter(|s| s.len() == v.state_len());
+    if let Some(s) = warm {
+        if let Some(y) = newton_equilibrium(&v, s) {
+            return Ok(finish(&v, y));
+        }
+    }
+    let y = match warm {
+        Some(s) => s.to_vec(),
+        None => initial_guess(&v),
+    };
+    let settled = settle_in_time(&v, dt, y)?;
+    let y = newton_equilibrium(&v, &settled).unwrap_or(settled);
+    Ok(finish(&v, y))
+}
+
+/// The model the steady state is solved on: bay-average track (no sleeper passing)
+/// and boosted dampers (which change the way to the equilibrium, not the equilibrium).
+fn settling_vehicle(veh: &Vehicle) -> Vehicle {
     let mut v = veh.clone();
     v.damping_boost = SETTLE_DAMPING_BOOST;
     v.vertical.fixed_weight = Some(SETTLE_BAY_WEIGHT);
     v.lateral.fixed_weight = Some(SETTLE_BAY_WEIGHT);
-    let mut y = match start {
-        Some(s) if s.len() == v.state_len() => s.to_vec(),
-        _ => initial_guess(&v),
-    };
+    v
+}
+
+/// Largest velocity of the non-spin degrees of freedom.
+fn residual_velocity(v: &Vehicle, y: &[f64]) -> f64 {
+    let l = v.layout;
+    let n = l.dofs();
+    (0..n)
+        .filter(|&i| {
+            let in_ws = i < l.bogie();
+            let k = i % l.per_wheelset();
+            !(in_ws && (k == 5 || k == 6))
+        })
+        .map(|i| y[n + i].abs())
+        .fold(0.0, f64::max)
+}
+
+/// Integrates in chunks of 0.02 s until the residual velocities are below 1 µm/s
+/// (µrad/s): residual inertial forces are then < 1e-4 of the wheel loads.
+fn settle_in_time(v: &Vehicle, dt: f64, mut y: Vec<f64>) -> Result<Vec<f64>> {
     let chunk = (0.02 / dt).ceil() as usize;
-    let mut last = [ContactOut::default(); 4];
     let n = v.layout.dofs();
-    let residual = |y: &[f64]| -> f64 {
-        let l = v.layout;
-        (0..n)
-            .filter(|&i| {
-                let in_ws = i < l.bogie();
-                let k = i % l.per_wheelset();
-                !(in_ws && (k == 5 || k == 6))
-            })
-            .map(|i| y[n + i].abs())
-            .fold(0.0, f64::max)
-    };
     let torsion_rate = |y: &[f64]| -> f64 {
         (0..2)
             .map(|w| {
@@ -111,28 +137,111 @@ pub fn steady_curving_from(veh: &Vehicle, dt: f64, start: Option<&[f64]>) -> Res
             })
             .fold(0.0, f64::max)
     };
-    // Converged when residual velocities are below 1 µm/s (µrad/s): residual
-    // inertial forces are then < 1e-4 of the wheel loads.
     for _ in 0..150 {
-        integrate(&v, &mut y, dt, chunk, 0.0, None, |_, _, out| last = *out)?;
-        if residual(&y) < 1e-6 && torsion_rate(&y) < 1e-5 {
+        integrate(v, &mut y, dt, chunk, 0.0, None, |_, _, _| {})?;
+        if residual_velocity(v, &y) < 1e-6 && torsion_rate(&y) < 1e-5 {
             break;
         }
     }
-    let res = residual(&y);
+    let res = residual_velocity(v, &y);
     if res > 1e-5 {
         return Err(Error::Numerical(format!(
             "steady curving did not settle (residual velocity {res:e})"
         )));
     }
+    Ok(y)
+}
+
+/// The static equilibrium by Newton's method from `start`: the unknowns are every
+/// position, except that each wheelset's low-wheel rotation slot carries the common
+/// steady spin rate Ω of its two wheels (their absolute rotation does not matter,
+/// only the torsion angle β_low − β_high); all other velocities are zero. The
+/// residual is the accelerations. Jacobian by forward differences; a halving line
+/// search keeps the residual decreasing. `None` if it does not converge (the caller
+/// then settles in time).
+fn newton_equilibrium(v: &Vehicle, start: &[f64]) -> Option<Vec<f64>> {
     let l = v.layout;
-    Ok(SteadyCurving {
+    let n = l.dofs();
+    let spin_slots: Vec<usize> = (0..2).map(|w| l.wheelset(w) + 5).collect();
+    let mut x: Vec<f64> = start[..n].to_vec();
+    for &i in &spin_slots {
+        x[i] = 0.5 * (start[n + i] + start[n + i + 1]);
+    }
+    let base_low_rotation: Vec<f64> = spin_slots.iter().map(|&i| start[i]).collect();
+    let to_state = |x: &[f64]| -> Vec<f64> {
+        let mut y = vec![0.0; 2 * n];
+        y[..n].copy_from_slice(x);
+        for (k, &i) in spin_slots.iter().enumerate() {
+            y[i] = base_low_rotation[k];
+            y[n + i] = x[i];
+            y[n + i + 1] = x[i];
+        }
+        y
+    };
+    let mut out = [ContactOut::default(); 4];
+    let mut dy = vec![0.0; 2 * n];
+    let smooth = smooth_track(v);
+    let mut residual = |x: &[f64]| -> Vec<f64> {
+        v.derivatives(&to_state(x), &smooth, &mut dy, &mut out);
+        dy[n..].to_vec()
+    };
+    let norm = |r: &[f64]| r.iter().map(|a| a * a).sum::<f64>().sqrt();
+    let mut r = residual(&x);
+    let r0 = norm(&r);
+    for _ in 0..30 {
+        let mut jac = nalgebra::DMatrix::<f64>::zeros(n, n);
+        for j in 0..n {
+            let h = 1e-7 * x[j].abs() + 1e-10;
+            let mut xp = x.clone();
+            xp[j] += h;
+            let rp = residual(&xp);
+            for i in 0..n {
+                jac[(i, j)] = (rp[i] - r[i]) / h;
+            }
+        }
+        let rhs = nalgebra::DVector::from_iterator(n, r.iter().map(|a| -a));
+        let step = jac.lu().solve(&rhs)?;
+        let mut t = 1.0;
+        let current = norm(&r);
+        let (next_x, next_r) = loop {
+            let xt: Vec<f64> = x.iter().zip(step.iter()).map(|(a, d)| a + t * d).collect();
+            let rt = residual(&xt);
+            if norm(&rt) < current || t < 1e-3 {
+                break (xt, rt);
+            }
+            t *= 0.5;
+        };
+        let moved = step.iter().map(|d| (t * d).abs()).fold(0.0, f64::max);
+        x = next_x;
+        r = next_r;
+        // Converged: the accelerations are at round-off (1e-12 of the start) or the
+        // step is below a picometre (picoradian).
+        if norm(&r) <= 1e-12 * r0.max(1.0) || moved < 1e-12 {
+            let y = to_state(&x);
+            return (residual_velocity(v, &y) == 0.0 && norm(&r) < 1e-6).then_some(y);
+        }
+    }
+    None
+}
+
+/// The excitation of the settling model: smooth rails at the bay-average weight.
+fn smooth_track(v: &Vehicle) -> Excitation {
+    excitation(v, None, 0.0, 0.0)
+}
+
+/// The steady state with its contact forces.
+fn finish(v: &Vehicle, y: Vec<f64>) -> SteadyCurving {
+    let l = v.layout;
+    let mut last = [ContactOut::default(); 4];
+    let mut dy = vec![0.0; y.len()];
+    v.derivatives(&y, &smooth_track(v), &mut dy, &mut last);
+    SteadyCurving {
         attack_angle: [y[l.wheelset(0) + 3], y[l.wheelset(1) + 3]],
         lateral: [y[l.wheelset(0)], y[l.wheelset(1)]],
+        residual_velocity: residual_velocity(v, &y),
         state: y,
         contacts: last,
-        residual_velocity: res,
-    })
+    }
 }
 
 #[cfg(test)]
@@ -180,5 +289,43 @@ mod tests {
         // The leading wheelset runs with a positive angle of attack (nose toward the
         // inside of the curve is negative here: flange forward on the high rail).
         assert!(st.attack_angle[0].abs() > st.attack_angle[1].abs());
+    }
+
+    #[test]
+    fn newton_equilibrium_is_the_settled_state_and_warm_starts_agree() {
+        let p = Sim3dParams::case_study();
+        let veh = Vehicle::new(&p, 54.7 / 3.6).unwrap();
+        let sv = settling_vehicle(&veh);
+        let settled = settle_in_time(&sv, p.model.time_step, initial_guess(&sv)).unwrap();
+        let newton = newton_equilibrium(&sv, &settled).unwrap();
+        let l = sv.layout;
+        let n = l.dofs();
+        let spins = [l.wheelset(0) + 5, l.wheelset(1) + 5];
+        // Positions: the settled state stops at residual velocities < 1e-6 m/s; with
+        // the slowest settling time constants (~0.1 s) it is within ~1e-7 m of the
+        // equilibrium, so 1e-6 m (rad) bounds the difference.
+        let d = (0..n)
+            .filter(|i| !spins.contains(i))
+            .map(|i| (settled[i] - newton[i]).abs())
+            .fold(0.0, f64::max);
+        assert!(d < 1e-6, "{d:e}");
+        // Newton's state is static: accelerations at round-off.
+        let mut dy = vec![0.0; 2 * n];
+        let mut out = [ContactOut::default(); 4];
+        sv.derivatives(&newton, &smooth_track(&sv), &mut dy, &mut out);
+        let acc = dy[n..].iter().fold(0.0_f64, |m, a| m.max(a.abs()));
+        assert!(acc < 1e-9, "{acc:e}");
+        // A warm start from another speed converges to the cold solution.
+        let other = Vehicle::new(&p, 40.0 / 3.6).unwrap();
+        let from_other = steady_curving(&other, p.model.time_step).unwrap();
+        let warm = steady_curving_from(&veh, p.model.time_step, Some(&from_other.state)).unwrap();
+        let cold = steady_curving(&veh, p.model.time_step).unwrap();
+        // (Both wheel rotations are left out: their absolute values are arbitrary.)
+        let rotations = [spins[0], spins[0] + 1, spins[1], spins[1] + 1];
+        let d = (0..n)
+            .filter(|i| !rotations.contains(i))
+            .map(|i| (warm.state[i] - cold.state[i]).abs())
+            .fold(0.0, f64::max);
+        assert!(d < 1e-12, "{d:e}");
     }
 }
