@@ -1,10 +1,12 @@
 //! Steady curving: the equilibrium of the bogie in the curve at a speed (steady
 //! creepages, angle of attack, flange contact on the high rail where it occurs).
 //!
-//! Found by integrating the full nonlinear model on smooth rails without sleeper
-//! passing (bay-average track) with the suspension and wheelset-mode dampers boosted
-//! (the equilibrium does not depend on damping, only the way to it does) until the
-//! velocities have died away. The same model then runs the dynamic pass about it.
+//! Solved on smooth rails without sleeper passing (bay-average track). From rest, the
+//! full nonlinear model is integrated with the suspension and wheelset-mode dampers
+//! boosted (the equilibrium does not depend on damping, only the way to it does)
+//! until the velocities have died away, which finds the stable equilibrium; Newton's
+//! method then makes it exact. From a nearby speed's steady state (a warm start),
+//! Newton's method alone. The same model then runs the dynamic pass about it.
 
 use super::integrate::{excitation, integrate};
 use super::vehicle::{ContactOut, Excitation, Vehicle, HIGH, LOW};
