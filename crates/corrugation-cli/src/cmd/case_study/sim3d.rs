@@ -7,9 +7,8 @@
 //! linear in the wear coefficient). Gr(σ) after tuning is then a check of that
 //! linearity, not a prediction; Gr(2σ) and Gr(σ)/Gr(2σ) are predictions.
 //!
-//! Runtime: fewer sets and passes than the paper's 6 × 48 (2 sets × 12 bogie passes
-//! per distribution, the wear factor raised so that the same 110,400 wheelset passes
-//! are represented); `simulate-3d` with no arguments runs the paper's full case.
+//! The runs are the paper's configuration: 6 sets × 48 bogie passes at A = 1150
+//! (110,400 wheelset passes), from a seeded featureless profile (see below).
 
 use super::{Context, Row};
 use crate::cmd::simulate_3d::{analytic_rate, growth_chart, power_chart, spectrum_chart};
@@ -27,8 +26,8 @@ use std::sync::atomic::AtomicUsize;
 
 /// Wheelset passes represented by the paper's run in this tool's convention (2·A per bogie pass).
 const REPRESENTED_WHEELSET_PASSES: f64 = 2.0 * 48.0 * 1150.0;
-const SETS: usize = 2;
-const PASSES: usize = 12;
+const SETS: usize = 6;
+const PASSES: usize = 48;
 
 pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
     let params = Sim3dParams::from_raw(&ctx.site.raw)?;
@@ -76,8 +75,11 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
             untuned.growth_rate
         );
     }
-    let calibration = field / untuned.growth_rate;
-    let tuned = MonteCarlo {
+    // First estimate from the short run (Gr ≪ 1 is nearly linear in the wear
+    // coefficient), then one secant step on the paper's configuration itself: the
+    // profile's evolution over 48 passes at A = 1150 makes it not quite linear.
+    let first_calibration = field / untuned.growth_rate;
+    let tuned_with = |calibration: f64| MonteCarlo {
         sets: SETS,
         passes: PASSES,
         accel: REPRESENTED_WHEELSET_PASSES / (2.0 * PASSES as f64),
@@ -85,13 +87,22 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
         ..base
     };
     let doubled = spread_scaled(existing, 2.0)?;
-    let run = |dist| -> Result<_> {
-        let sets = run_monte_carlo(&params, dist, &initial, &tuned, vec![], &progress, |_| {})?;
-        let agg = aggregate(&sets, tuned.accel)?;
+    let run = |dist, mc: &MonteCarlo| -> Result<_> {
+        let sets = run_monte_carlo(&params, dist, &initial, mc, vec![], &progress, |_| {})?;
+        let agg = aggregate(&sets, mc.accel)?;
         Ok((sets, agg))
     };
-    let (s1, a1) = run(existing)?;
-    let (s2, a2) = run(&doubled)?;
+    let (_, first) = run(existing, &tuned_with(first_calibration))?;
+    if !(first.growth_rate > 0.0) {
+        anyhow::bail!(
+            "3D model: growth rate {} after the first calibration is not positive",
+            first.growth_rate
+        );
+    }
+    let calibration = first_calibration * field / first.growth_rate;
+    let tuned = tuned_with(calibration);
+    let (s1, a1) = run(existing, &tuned)?;
+    let (s2, a2) = run(&doubled, &tuned)?;
     if let Some(dir) = &ctx.figures {
         spectrum_chart(&initial, &s1).write(&dir.join("fig10_spectrum_3d"))?;
         growth_chart(
@@ -131,8 +142,8 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
     let note = format!("{SETS} sets x {PASSES} bogie passes at A = {:.0} (= 110,400 wheelset passes, 2 per bogie pass x A), {source}", tuned.accel);
     let mut rows = vec![
         Row::new("3D Gr untuned (k_w = 4e-9 kg/Nm)", untuned.growth_rate, None, "per wheelset pass", "1 set x 8 passes at A = 50; no paper value: the paper reports only its tuned model"),
-        Row::new("3D wear calibration factor", calibration, None, "-", "field Gr (8.77e-6) / untuned 3D Gr; multiplies the wear coefficient (documented tuning)"),
-        Row::new("3D Gr at measured sd (tuned)", a1.growth_rate, paper_value("results.growth_rate_3d_measured_sd"), "per wheelset pass", &format!("tuned to the field rate, so a linearity check; 95 % CI +/- {:.2e}; {note}", a1.growth_rate_ci95.unwrap_or(f64::NAN))),
+        Row::new("3D wear calibration factor", calibration, None, "-", &format!("multiplies the wear coefficient (documented tuning): field Gr (8.77e-6) / untuned short-run Gr = {first_calibration:.4}, then one secant step on the full run (its Gr was {:.3e})", first.growth_rate)),
+        Row::new("3D Gr at measured sd (tuned)", a1.growth_rate, paper_value("results.growth_rate_3d_measured_sd"), "per wheelset pass", &format!("tuned to the field rate (the residual shows how far one secant step gets); 95 % CI +/- {:.2e}; {note}", a1.growth_rate_ci95.unwrap_or(f64::NAN))),
         Row::new("3D Gr at 2 x sd (prediction)", a2.growth_rate, paper_value("results.growth_rate_3d_2x_sd"), "per wheelset pass", &format!("95 % CI +/- {:.2e}; same seeds and profile", a2.growth_rate_ci95.unwrap_or(f64::NAN))),
         Row::new("3D Gr(sd) / Gr(2 sd) (prediction)", a1.growth_rate / a2.growth_rate, Some(8.8 / 5.4), "-", "paper: 8.8e-6 / 5.4e-6 = 1.63"),
         Row::new("3D dominant wavelength", a1.dominant_wavelength_m, paper_value("results.dominant_wavelength_3d_m"), "m", "largest mean growth in 50-300 mm; paper: about 110 mm, side peaks 100 and 125 mm"),
