@@ -93,7 +93,7 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
         Ok((sets, agg))
     };
     let (_, first) = run(existing, &tuned_with(first_calibration))?;
-    if !(first.growth_rate > 0.0) {
+    if first.growth_rate.is_nan() || first.growth_rate <= 0.0 {
         anyhow::bail!(
             "3D model: growth rate {} after the first calibration is not positive",
             first.growth_rate
