@@ -264,8 +264,16 @@ impl Setup {
             .enumerate()
             .map(|(i, v)| v * (1.0 + (i % 97) as f64))
             .sum();
+        // Every model parameter (a changed site file under the same path must not
+        // resume): a hash of their debug form, stable for a given build.
+        let params = {
+            use std::hash::{Hash, Hasher};
+            let mut hasher = std::collections::hash_map::DefaultHasher::new();
+            format!("{:?}", self.params).hash(&mut hasher);
+            hasher.finish()
+        };
         format!(
-            "sets={} passes={} accel={} seed={} dt={} cal={} sd_scale={} n={} dx={} h={:e} site={}",
+            "sets={} passes={} accel={} seed={} dt={} cal={} sd_scale={} n={} dx={} h={:e} site={} params={params:x}",
             self.mc.sets,
             self.mc.passes,
             self.mc.accel,

@@ -90,7 +90,7 @@ pub fn shen_hedrick_elkins_with(
     Ok(she_unchecked(input, k))
 }
 
-fn she_unchecked(input: &ContactInput, k: &KalkerCoefficients) -> ContactForces {
+pub(crate) fn she_unchecked(input: &ContactInput, k: &KalkerCoefficients) -> ContactForces {
     let (fx, fy, mz) = linear_forces(input, k);
     let f_lin = (fx * fx + fy * fy).sqrt();
     let limit = input.mu * input.normal_force_n;
@@ -208,7 +208,7 @@ pub fn polach_with(
     Ok(polach_unchecked(input, params, k))
 }
 
-fn polach_unchecked(
+pub(crate) fn polach_unchecked(
     input: &ContactInput,
     params: &PolachParams,
     k: &KalkerCoefficients,

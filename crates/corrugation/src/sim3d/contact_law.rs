@@ -1,16 +1,25 @@
-//! Thin contact adapter of the 3D model (Hertz normal contact, Polach creep forces
-//! with falling friction, frictional power).
-//!
-//! The project's contact module (`crate::contact`, branch `contact`) was not available
-//! when this was written; this adapter implements what the 3D model needs with the
-//! same published ingredients, and is the single place to switch over:
-//! - Hertz: constants from `crate::contact::hertz` (exact elliptic integrals; merged
-//!   from branch `contact`), scaled with the load exactly (a, b ∝ N^{1/3}, δ ∝ N^{2/3}).
-//! - Kalker c11, c22 from `crate::contact::kalker` (ν = 0.25, Kalker 1990 Table E.3).
-//! - Polach (2005): F = (2 N μ/π)(k_A ε/(1+(k_A ε)²) + arctan(k_S ε)),
-//!   ε = (2/3) C π a² b s /(N μ), C = 3 G c/(8 a), falling friction
-//!   μ = μ0 ((1−A) e^{−B w} + A), w the slip velocity, A = μ∞/μ0.
+//! Contact adapter of the 3D model: Hertz normal contact and the tangential law,
+//! both from the project's contact module (`crate::contact`), set up once per
+//! geometry so that the time-stepping loop pays no validation or table look-up.
+//! - Hertz: constants from `crate::contact::hertz` (exact elliptic integrals), scaled
+//!   with the load exactly (a, b ∝ N^{1/3}, δ ∝ N^{2/3}); Kalker's coefficients from
+//!   `crate::contact::kalker` for the (load-independent) ellipse shape.
+//! - Tangential law (`model_3d.creep_law`), both with falling friction
+//!   μ = μ0 ((1−A) e^{−B w} + A), w the slip velocity, A = μ∞/μ0 (Polach 2005):
+//!   `polach` (default): Polach's (2005) law, reduction factors kA = 1, kS = 0.4
+//!   (`contact::laws::polach`);
+//!   `she`: Shen–Hedrick–Elkins saturation of the linear Kalker forces at μ(w) N
+//!   (`contact::laws::shen_hedrick_elkins`), the combination the paper names. In
+//!   full sliding its force is exactly μ(w) N, whose slope against the creepage is
+//!   negative (falling friction): negative contact damping. At this site the leading
+//!   wheelset's steady curving state is then self-excited (the sleeper-passing
+//!   force is no longer periodic with the bay). Polach's slip term (arctan k_S ε)
+//!   keeps the slope positive at the curving creepages, so it is the default.
 //!   Spin creepage is neglected on the tread (conicity 0.05: spin ≈ 0.1 1/m).
+
+use crate::contact::kalker::KalkerCoefficients;
+use crate::contact::laws::{polach_unchecked, she_unchecked, PolachParams};
+use crate::contact::{ContactInput, Creepage, Material};
 
 /// Steel.
 pub const YOUNG_PA: f64 = 210e9;
@@ -56,8 +65,7 @@ pub struct Hertz {
     pub a_coef: f64,
     pub b_coef: f64,
     /// Kalker coefficients for this ellipse.
-    pub c11: f64,
-    pub c22: f64,
+    pub kalker: KalkerCoefficients,
 }
 
 impl Hertz {
@@ -73,8 +81,7 @@ impl Hertz {
             c_h: HERTZ_REFERENCE_LOAD_N / exact.approach_m.powf(1.5),
             a_coef: exact.a_m / c,
             b_coef: exact.b_m / c,
-            c11: kalker.c11,
-            c22: kalker.c22,
+            kalker,
         })
     }
 
@@ -105,13 +112,34 @@ impl Hertz {
     }
 }
 
-/// Friction law: falling friction between peak μ0 and high-creep μ∞.
+/// The tangential force law (`model_3d.creep_law`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CreepLaw {
+    /// Shen–Hedrick–Elkins with falling friction (the paper's).
+    SheFallingFriction,
+    /// Polach (2005) with falling friction.
+    Polach,
+}
+
+impl CreepLaw {
+    /// From the site key's value.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "she" => Some(CreepLaw::SheFallingFriction),
+            "polach" => Some(CreepLaw::Polach),
+            _ => None,
+        }
+    }
+}
+
+/// Friction: falling friction between peak μ0 and high-creep μ∞, and the law.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Friction {
     pub peak: f64,
     pub high_creep: f64,
     /// B (s/m).
     pub decay: f64,
+    pub law: CreepLaw,
 }
 
 impl Friction {
@@ -136,7 +164,9 @@ pub struct CreepForces {
     pub b: f64,
 }
 
-/// Polach creep forces for creepages (νx, νy) at normal force N and speed V.
+/// Creep forces for creepages (νx, νy) at normal force N and speed V, by the
+/// friction's law (contact module, inputs valid by construction: N > 0, semi-axes
+/// from Hertz, μ from the validated site).
 #[inline]
 pub fn creep_forces(h: &Hertz, fr: &Friction, n: f64, nu_x: f64, nu_y: f64, v: f64) -> CreepForces {
     if n <= 0.0 {
@@ -151,19 +181,42 @@ pub fn creep_forces(h: &Hertz, fr: &Friction, n: f64, nu_x: f64, nu_y: f64, v: f
             ..Default::default()
         };
     }
-    let mu = fr.mu(s * v);
-    let c_dir = ((h.c11 * nu_x / s).powi(2) + (h.c22 * nu_y / s).powi(2)).sqrt();
-    let c = 3.0 * SHEAR_PA * c_dir / (8.0 * a);
-    let eps = 2.0 / 3.0 * c * std::f64::consts::PI * a * a * b * s / (n * mu);
-    let ka = POLACH_KA * eps;
-    let f = 2.0 * n * mu / std::f64::consts::PI * (ka / (1.0 + ka * ka) + (POLACH_KS * eps).atan());
-    let fx = -f * nu_x / s;
-    let fy = -f * nu_y / s;
+    let mut input = ContactInput {
+        creepage: Creepage {
+            xi: nu_x,
+            eta: nu_y,
+            phi_per_m: 0.0,
+        },
+        normal_force_n: n,
+        a_m: a,
+        b_m: b,
+        mu: fr.peak,
+        material: Material {
+            shear_modulus_pa: SHEAR_PA,
+            poisson_ratio: POISSON,
+        },
+        speed_m_s: v,
+    };
+    let f = match fr.law {
+        CreepLaw::SheFallingFriction => {
+            input.mu = fr.mu(s * v);
+            she_unchecked(&input, &h.kalker)
+        }
+        CreepLaw::Polach => {
+            let params = PolachParams {
+                k_a: POLACH_KA,
+                k_s: POLACH_KS,
+                friction_ratio_a: fr.high_creep / fr.peak,
+                friction_decay_b_s_per_m: fr.decay,
+            };
+            polach_unchecked(&input, &params, &h.kalker)
+        }
+    };
     CreepForces {
-        fx,
-        fy,
-        power_long: -fx * nu_x * v,
-        power_lat: -fy * nu_y * v,
+        fx: f.fx_n,
+        fy: f.fy_n,
+        power_long: f.power.longitudinal_w,
+        power_lat: f.power.lateral_w,
         a,
         b,
     }
@@ -237,27 +290,74 @@ mod tests {
     #[test]
     fn small_creep_slope_and_saturation() {
         let h = hertz();
-        let fr = Friction {
+        let friction = |law| Friction {
             peak: 0.6,
             high_creep: 0.3,
             decay: 0.6,
+            law,
         };
         let n = 6e4;
         let (a, b) = h.semi_axes(n);
-        // Polach's initial slope = (k_A + k_S)/2 · Kalker's G a b c22 (from the series
-        // of the formula at ε → 0).
         let nu = 1e-7;
-        let f = creep_forces(&h, &fr, n, 0.0, nu, 15.0);
-        let kalker = SHEAR_PA * a * b * h.c22 * nu;
-        let expect = 0.5 * (POLACH_KA + POLACH_KS) * kalker;
-        assert!((-f.fy / expect - 1.0).abs() < 1e-4, "{} {}", f.fy, expect);
-        // Full sliding: |F| → μ(w) N as ε → ∞ (arctan → π/2); the adhesion term and
-        // arctan's remainder 1/(k_S ε) make it at most 2 % lower at ν = 0.5.
-        let f = creep_forces(&h, &fr, n, 0.0, 0.5, 15.0);
+        let kalker = SHEAR_PA * a * b * h.kalker.c22 * nu;
+        // Small creep: SHE is Kalker's linear law; Polach's initial slope is
+        // (k_A + k_S)/2 of it (the series of the formula at ε → 0).
+        for (law, slope) in [
+            (CreepLaw::SheFallingFriction, 1.0),
+            (CreepLaw::Polach, 0.5 * (POLACH_KA + POLACH_KS)),
+        ] {
+            let f = creep_forces(&h, &friction(law), n, 0.0, nu, 15.0);
+            assert!(
+                (-f.fy / (slope * kalker) - 1.0).abs() < 1e-4,
+                "{law:?}: {}",
+                f.fy
+            );
+        }
+        // Full sliding: |F| → μ(w) N. SHE reaches it exactly (its cubic saturates at
+        // u = 3); for Polach the adhesion term and arctan's remainder 1/(k_S ε) make it
+        // at most 2 % lower at ν = 0.5.
+        let fr = friction(CreepLaw::Polach);
         let mu_n = fr.mu(0.5 * 15.0) * n;
+        let f = creep_forces(&h, &fr, n, 0.0, 0.5, 15.0);
         assert!(-f.fy <= mu_n && -f.fy > 0.98 * mu_n, "{} {}", f.fy, mu_n);
+        let f = creep_forces(
+            &h,
+            &friction(CreepLaw::SheFallingFriction),
+            n,
+            0.0,
+            0.5,
+            15.0,
+        );
+        assert!((-f.fy / mu_n - 1.0).abs() < 1e-12, "{} {}", f.fy, mu_n);
         assert!(fr.mu(0.0) == 0.6 && (fr.mu(1e3) - 0.3).abs() < 1e-12);
         // Power = −F·ν V ≥ 0.
         assert!(f.power_lat > 0.0 && f.power_long == 0.0);
+    }
+
+    #[test]
+    fn slope_at_the_curving_creepage_positive_for_polach_negative_for_she() {
+        // The leading low wheel's steady creepage is ≈ (3.7e-3, 9.4e-3) at 15.2 m/s
+        // and 54 kN (curving test): d|F|/d|ν| there decides the sign of the contact
+        // damping. Central difference over ±1 % of the creepage.
+        let h = hertz();
+        let slope = |law| {
+            let fr = Friction {
+                peak: 0.6,
+                high_creep: 0.3,
+                decay: 0.6,
+                law,
+            };
+            let f = |k: f64| {
+                let c = creep_forces(&h, &fr, 5.4e4, 3.7e-3 * k, 9.4e-3 * k, 15.2);
+                c.fx.hypot(c.fy)
+            };
+            (f(1.01) - f(0.99)) / 0.02
+        };
+        assert!(slope(CreepLaw::Polach) > 0.0, "{}", slope(CreepLaw::Polach));
+        assert!(
+            slope(CreepLaw::SheFallingFriction) < 0.0,
+            "{}",
+            slope(CreepLaw::SheFallingFriction)
+        );
     }
 }

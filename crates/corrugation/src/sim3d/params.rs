@@ -5,6 +5,7 @@
 //! Values the paper does not give (conicity, flange clearance, bogie inertias, …) have
 //! documented defaults and may be set in the file.
 
+use super::contact_law::CreepLaw;
 use crate::error::{require_in_range, require_positive, Error, Result};
 use crate::site::RawSite;
 use serde::{Deserialize, Serialize};
@@ -132,6 +133,12 @@ pub struct RawModel3d {
     /// `cmd/case_study/sim3d.rs`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wear_calibration_factor: Option<f64>,
+    /// Tangential law: "polach" (Polach 2005 with falling friction, the default) or
+    /// "she" (Shen–Hedrick–Elkins saturated at the falling friction μ(w) N, as the
+    /// paper names it; at this site it makes the steady curving state self-excited,
+    /// see `contact_law`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub creep_law: Option<String>,
 }
 
 /// The curve in SI.
@@ -234,6 +241,7 @@ pub struct Model3d {
     pub time_step: f64,
     pub run_in: f64,
     pub wear_calibration: f64,
+    pub creep_law: CreepLaw,
 }
 
 /// Everything the 3D model needs.
@@ -549,7 +557,15 @@ fn model_from_raw(m: &RawModel3d) -> Result<Model3d> {
     if m.sets < 1 {
         return Err(Error::param(k("sets"), "needs at least 1"));
     }
+    let law_name = m.creep_law.as_deref().unwrap_or("polach");
+    let creep_law = CreepLaw::from_name(law_name).ok_or_else(|| {
+        Error::param(
+            k("creep_law"),
+            format!("must be \"she\" or \"polach\", got {law_name:?}"),
+        )
+    })?;
     Ok(Model3d {
+        creep_law,
         peak_friction: mu0,
         high_creep_friction: mu_inf,
         wear_coefficient: pos(
@@ -618,6 +634,13 @@ mod tests {
         raw.rail_modes.as_mut().unwrap().lateral_sleeper.pop();
         let e = Sim3dParams::from_raw(&raw).unwrap_err().to_string();
         assert!(e.contains("rail_modes.lateral_sleeper"), "{e}");
+        let mut raw = crate::site::Site::case_study().raw;
+        raw.model_3d.as_mut().unwrap().creep_law = Some("coulomb".into());
+        let e = Sim3dParams::from_raw(&raw).unwrap_err().to_string();
+        assert!(
+            e.contains("model_3d.creep_law") && e.contains("coulomb"),
+            "{e}"
+        );
         let mut raw = crate::site::Site::case_study().raw;
         raw.curve = None;
         let e = Sim3dParams::from_raw(&raw).unwrap_err().to_string();

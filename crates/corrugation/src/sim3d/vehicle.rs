@@ -175,6 +175,7 @@ impl Vehicle {
                 peak: p.model.peak_friction,
                 high_creep: p.model.high_creep_friction,
                 decay: p.model.friction_decay,
+                law: p.model.creep_law,
             },
             speed,
             ws_rot_inertia,
