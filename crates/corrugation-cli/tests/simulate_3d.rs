@@ -152,3 +152,62 @@ fn bad_input_names_the_problem() {
         "{e}"
     );
 }
+
+#[test]
+fn transverse_profiles_set_the_contact_geometry() {
+    let d = dir("geometry");
+    // Conical tread λ = 0.05 with a flange face of slope 2 from 32 mm; rail crown of
+    // 300 mm radius and a gauge face of slope 3 (the library's closed-form test checks
+    // the values in detail).
+    let mut wheel = String::from("y_mm,z_mm\n");
+    for i in -400..=460 {
+        let y = i as f64 * 0.1;
+        let z = if y < 32.0 {
+            0.05 * y
+        } else {
+            1.6 + 2.0 * (y - 32.0)
+        };
+        wheel.push_str(&format!("{y:.1},{z:.6}\n"));
+    }
+    let mut rail = String::from("y_mm,z_mm\n");
+    for i in -300..=300 {
+        let y = i as f64 * 0.1;
+        let z = if y <= 20.0 {
+            -(300.0 - (300.0f64 * 300.0 - y * y).sqrt())
+        } else {
+            -(300.0 - (300.0f64 * 300.0 - 400.0).sqrt()) - 3.0 * (y - 20.0)
+        };
+        rail.push_str(&format!("{y:.1},{z:.6}\n"));
+    }
+    let (w, r) = (d.join("wheel.csv"), d.join("rail.csv"));
+    std::fs::write(&w, wheel).unwrap();
+    std::fs::write(&r, rail).unwrap();
+    let (ws, rs) = (w.to_str().unwrap(), r.to_str().unwrap());
+    let v = json(&run(&[
+        "--small-amplitude",
+        "--json",
+        "--wheel-profile",
+        ws,
+        "--rail-profile",
+        rs,
+    ]));
+    let g = &v["contact_geometry"];
+    assert!((g["conicity"].as_f64().unwrap() - 0.05).abs() < 1e-3, "{g}");
+    assert!(
+        (g["rail_crown_radius_m"].as_f64().unwrap() / 0.3 - 1.0).abs() < 1e-2,
+        "{g}"
+    );
+    // A wheel without a flange: an error naming the file and the reason.
+    let flat = d.join("flat.csv");
+    std::fs::write(&flat, "y_mm,z_mm\n0,0\n1,0\n2,0\n3,0\n4,0\n5,0\n").unwrap();
+    let o = run(&[
+        "--small-amplitude",
+        "--wheel-profile",
+        flat.to_str().unwrap(),
+        "--rail-profile",
+        rs,
+    ]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("flat.csv") && e.contains("no flange"), "{e}");
+}

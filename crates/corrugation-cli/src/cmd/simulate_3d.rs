@@ -7,7 +7,9 @@ use anyhow::{bail, Context, Result};
 use corrugation::control::spread_scaled;
 use corrugation::growth::WavelengthRange;
 use corrugation::io::read_profile;
+use corrugation::io::read_transverse_profile;
 use corrugation::plot::{Chart, Series};
+use corrugation::sim3d::geometry::{profile_geometry, ProfileGeometry};
 use corrugation::sim3d::integrate::RailProfiles;
 use corrugation::sim3d::linear::{small_amplitude_growth, SmallAmplitudeGrowth};
 use corrugation::sim3d::montecarlo::{
@@ -72,6 +74,15 @@ pub struct Args {
     /// Continue from DIR/checkpoint_3d.json (finished sets are not rerun).
     #[arg(long)]
     pub resume: bool,
+    /// Transverse wheel profile (CSV y_mm,z_mm: from the taping line toward the
+    /// flange, radius increase); with --rail-profile it replaces the site's conicity,
+    /// contact radii, flange angle and clearance and rail crown radius.
+    #[arg(long, value_name = "FILE", requires = "rail_profile")]
+    pub wheel_profile: Option<PathBuf>,
+    /// Transverse rail-head profile (CSV y_mm,z_mm: from the rail centre toward the
+    /// gauge side, height), used with --wheel-profile.
+    #[arg(long, value_name = "FILE", requires = "wheel_profile")]
+    pub rail_profile: Option<PathBuf>,
     /// Instead of the Monte Carlo: the small-amplitude growth spectrum of one bogie
     /// pass at the mean speed, 3D against the 2D model built from the same modal
     /// data, with the full contact and with the tangential coupling removed.
@@ -81,10 +92,28 @@ pub struct Args {
     pub output: OutputArg,
 }
 
+/// The site's 3D parameters, with the contact geometry from the transverse profiles
+/// if they are given (and that geometry, for the outputs).
+pub fn model_params(a: &Args, site: &Site) -> Result<(Sim3dParams, Option<ProfileGeometry>)> {
+    let params = Sim3dParams::from_raw(&site.raw)
+        .with_context(|| format!("{}: 3D model sections", site.source))?;
+    let (Some(w), Some(r)) = (&a.wheel_profile, &a.rail_profile) else {
+        return Ok((params, None));
+    };
+    let wheel = read_transverse_profile(w)
+        .with_context(|| format!("cannot read wheel profile {}", w.display()))?;
+    let rail = read_transverse_profile(r)
+        .with_context(|| format!("cannot read rail profile {}", r.display()))?;
+    let g = profile_geometry(&wheel, &rail)
+        .with_context(|| format!("contact geometry of {} on {}", w.display(), r.display()))?;
+    Ok((params.with_profile_geometry(&g), Some(g)))
+}
+
 /// Everything a run needs, resolved from the arguments and the site.
 pub struct Setup {
     pub site: Site,
     pub params: Sim3dParams,
+    pub geometry: Option<ProfileGeometry>,
     pub initial: RailProfiles,
     pub mc: MonteCarlo,
     pub sd_scale: f64,
@@ -150,8 +179,7 @@ pub fn default_profile() -> Option<PathBuf> {
 impl Setup {
     pub fn from_args(a: &Args) -> Result<Self> {
         let site = a.site.load()?;
-        let params = Sim3dParams::from_raw(&site.raw)
-            .with_context(|| format!("{}: 3D model sections", site.source))?;
+        let (params, geometry) = model_params(a, &site)?;
         let m = &params.model;
         let mut mc = MonteCarlo {
             sets: a.sets.unwrap_or(m.sets),
@@ -183,6 +211,7 @@ impl Setup {
             Estimator::SpectralPeak
         };
         Ok(Setup {
+            geometry,
             estimator,
             site,
             params,
@@ -358,8 +387,7 @@ pub fn small_amplitude_chart(r: &[SmallAmplitudeGrowth; 2]) -> Chart {
 
 fn run_small_amplitude(a: &Args) -> Result<()> {
     let site = a.site.load()?;
-    let mut params = Sim3dParams::from_raw(&site.raw)
-        .with_context(|| format!("{}: 3D model sections", site.source))?;
+    let (mut params, geometry) = model_params(a, &site)?;
     if let Some(c) = a.wear_calibration {
         if !(c.is_finite() && c > 0.0) {
             bail!("--wear-calibration must be > 0");
@@ -389,6 +417,7 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
         })
     };
     let out = json!({
+        "contact_geometry": geometry,
         "speed_m_s": r[0].speed_m_s,
         "site_contact": summary(&r[0]),
         "decoupled": summary(&r[1]),
@@ -466,10 +495,21 @@ pub fn run(a: Args) -> Result<()> {
             "wear_calibration": setup.mc.wear_calibration,
             "profile": setup.profile_source,
             "analytic_growth_rate": analytic,
+            "contact_geometry": setup.geometry,
             "run_time_s": seconds,
         }));
     }
     println!("3D model, {} ({})", setup.site.name, setup.profile_source);
+    if let Some(g) = &setup.geometry {
+        println!(
+            "contact geometry from the profiles: conicity {:.4}, tread radius {:+.2} mm, rail crown radius {:.1} mm, flange clearance {:.2} mm, flange angle {:.1} deg",
+            g.conicity,
+            g.rolling_radius_offset_m * 1e3,
+            g.rail_crown_radius_m * 1e3,
+            g.flange_clearance_m * 1e3,
+            g.flange_angle_rad.to_degrees()
+        );
+    }
     print_table(
         &["quantity", "value"],
         &[

@@ -5,12 +5,14 @@ mod campaign;
 mod profile;
 mod receptance;
 mod speed_log;
+mod transverse;
 
 pub use campaign::{Campaign, Measurement};
 
 pub use profile::{read_profile, read_profile_from, Profile, SPACING_TOLERANCE};
 pub use receptance::{read_receptance, read_receptance_from, receptance_csv};
 pub use speed_log::{read_speed_log, read_speed_log_from};
+pub use transverse::{read_transverse_profile, TransverseProfile};
 
 use crate::error::{Error, Result};
 use std::io::Write;

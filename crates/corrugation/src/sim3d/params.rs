@@ -282,6 +282,22 @@ pub fn validate_sections(raw: &RawSite) -> Result<()> {
 }
 
 impl Sim3dParams {
+    /// The same parameters with the contact constants derived from transverse
+    /// profiles (`geometry::profile_geometry`): conicity, tread and flange contact
+    /// radii, flange angle and clearance, rail crown radius. (A derived bending mode
+    /// keeps the nominal radius: the offset is a few mm on 421 mm.)
+    pub fn with_profile_geometry(&self, g: &super::geometry::ProfileGeometry) -> Self {
+        let mut p = self.clone();
+        let nominal = p.wheelset.rolling_radius;
+        p.wheelset.rolling_radius = nominal + g.rolling_radius_offset_m;
+        p.wheelset.flange_radius = nominal + g.flange_radius_offset_m;
+        p.wheelset.conicity = g.conicity;
+        p.wheelset.flange_angle = g.flange_angle_rad;
+        p.wheelset.flange_clearance = g.flange_clearance_m;
+        p.curve.rail_crown_radius = g.rail_crown_radius_m;
+        p
+    }
+
     /// The same parameters with another wear calibration factor.
     pub fn with_wear_calibration(&self, factor: f64) -> Self {
         let mut p = self.clone();

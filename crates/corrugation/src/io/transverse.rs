@@ -1,0 +1,97 @@
+//! Transverse wheel and rail profiles: CSV `y_mm,z_mm`, y strictly increasing.
+//!
+//! Conventions (both positive toward the track centre, i.e. toward the flange):
+//! - wheel: y from the taping line (nominal rolling circle), z the increase of the
+//!   rolling radius over the nominal one (the flange rises to large z);
+//! - rail: y from the rail's centre line, z the height of the head (0 at the crown,
+//!   negative below).
+
+use super::{column_index, csv_reader, next_record, parse_field};
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// A transverse profile in metres.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TransverseProfile {
+    pub y_m: Vec<f64>,
+    pub z_m: Vec<f64>,
+}
+
+impl TransverseProfile {
+    /// At least 5 points, y strictly increasing, all finite.
+    pub fn new(y_m: Vec<f64>, z_m: Vec<f64>) -> Result<Self> {
+        if y_m.len() != z_m.len() || y_m.len() < 5 {
+            return Err(Error::param(
+                "transverse profile",
+                "needs at least 5 (y, z) points",
+            ));
+        }
+        if let Some(i) = y_m.windows(2).position(|w| !(w[1] > w[0])) {
+            return Err(Error::param(
+                "transverse profile",
+                format!("y must increase strictly (point {})", i + 1),
+            ));
+        }
+        if y_m.iter().chain(&z_m).any(|v| !v.is_finite()) {
+            return Err(Error::param("transverse profile", "values must be finite"));
+        }
+        Ok(TransverseProfile { y_m, z_m })
+    }
+
+    /// Linear interpolation; `None` outside the measured range.
+    pub fn at(&self, y: f64) -> Option<f64> {
+        let (first, last) = (self.y_m[0], self.y_m[self.y_m.len() - 1]);
+        if !(first..=last).contains(&y) {
+            return None;
+        }
+        let i = self
+            .y_m
+            .partition_point(|&v| v <= y)
+            .clamp(1, self.y_m.len() - 1);
+        let t = (y - self.y_m[i - 1]) / (self.y_m[i] - self.y_m[i - 1]);
+        Some(self.z_m[i - 1] + t * (self.z_m[i] - self.z_m[i - 1]))
+    }
+
+    /// Range of y (m).
+    pub fn span(&self) -> (f64, f64) {
+        (self.y_m[0], self.y_m[self.y_m.len() - 1])
+    }
+}
+
+/// Reads a transverse profile; errors name the file and line.
+pub fn read_transverse_profile(path: &Path) -> Result<TransverseProfile> {
+    let mut rdr = csv_reader(path)?;
+    let ycol = column_index(&mut rdr, path, "y_mm")?;
+    let zcol = column_index(&mut rdr, path, "z_mm")?;
+    let mut record = csv::StringRecord::new();
+    let (mut y, mut z) = (Vec::new(), Vec::new());
+    while next_record(&mut rdr, &mut record, path)? {
+        let yv = parse_field(&record, ycol, "y_mm", path)? * 1e-3;
+        let zv = parse_field(&record, zcol, "z_mm", path)? * 1e-3;
+        if let Some(&prev) = y.last() {
+            if !(yv > prev) {
+                let line = record.position().map(|p| p.line()).unwrap_or(0);
+                return Err(Error::data(path, line, "`y_mm` must increase strictly"));
+            }
+        }
+        y.push(yv);
+        z.push(zv);
+    }
+    TransverseProfile::new(y, z).map_err(|e| Error::data(path, 0, e.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_and_interpolates_and_names_bad_lines() {
+        let p = crate::io::test_file("tr", "w.csv", "y_mm,z_mm\n-2,0\n-1,0\n0,0\n1,0.5\n2,1\n");
+        let prof = read_transverse_profile(&p).unwrap();
+        assert!((prof.at(1.5e-3).unwrap() - 0.75e-3).abs() < 1e-15);
+        assert!(prof.at(3e-3).is_none());
+        let p = crate::io::test_file("tr", "b.csv", "y_mm,z_mm\n0,0\n1,0\n1,2\n2,0\n3,0\n");
+        let e = read_transverse_profile(&p).unwrap_err().to_string();
+        assert!(e.contains("b.csv") && e.contains(":4"), "{e}");
+    }
+}
