@@ -164,7 +164,8 @@ fn bay_average_receptance(veh: &Vehicle) -> Result<RailReceptance> {
 
 /// Both models' small-amplitude growth at the vehicle's speed over the low-rail
 /// profile `low` (small amplitude; every bin of the band must carry some of it).
-/// `bins` are (FFT bin, wavelength) pairs of the record, `wear_coefficient` in kg/(N m).
+/// `bins` are (FFT bin, wavelength) pairs of the record (`montecarlo::band_bins`);
+/// the wear coefficient is the vehicle's (`p.model.wear_coefficient`).
 pub fn small_amplitude_growth(
     veh: &Vehicle,
     low: &[f64],
@@ -193,6 +194,11 @@ pub fn small_amplitude_growth(
     );
     let (d_spec, h_spec) = (spectrum(&depth), spectrum(low));
     let n = low.len();
+    if let Some(&(k, _)) = bins.iter().find(|b| b.0 == 0 || b.0 >= h_spec.len()) {
+        return Err(Error::Numerical(format!(
+            "bin {k} is not a wavelength of a {n}-sample record"
+        )));
+    }
     let growth_3d = bins
         .iter()
         .map(|&(k, _)| {
