@@ -71,6 +71,10 @@ pub struct Args {
     /// `fastest` (fastest-growing bin).
     #[arg(long, default_value = "peak", value_parser = ["peak", "fastest"])]
     pub estimator: String,
+    /// Run on the bay-average track (no parametric sleeper-passing excitation), as the
+    /// 2D model does.
+    #[arg(long)]
+    pub no_sleeper_passing: bool,
     /// Continue from DIR/checkpoint_3d.json (finished sets are not rerun).
     #[arg(long)]
     pub resume: bool,
@@ -189,6 +193,7 @@ impl Setup {
             dt: a.dt_s.unwrap_or(m.time_step),
             run_in: m.run_in,
             wear_calibration: a.wear_calibration.unwrap_or(m.wear_calibration),
+            sleeper_passing: !a.no_sleeper_passing,
         };
         if mc.sets == 0 || mc.passes < 2 {
             bail!("--sets must be ≥ 1 and --passes ≥ 2");
@@ -302,13 +307,14 @@ impl Setup {
             hasher.finish()
         };
         format!(
-            "sets={} passes={} accel={} seed={} dt={} cal={} sd_scale={} n={} dx={} h={:e} site={} params={params:x}",
+            "sets={} passes={} accel={} seed={} dt={} cal={} sleepers={} sd_scale={} n={} dx={} h={:e} site={} params={params:x}",
             self.mc.sets,
             self.mc.passes,
             self.mc.accel,
             self.mc.seed,
             self.mc.dt,
             self.mc.wear_calibration,
+            self.mc.sleeper_passing,
             self.sd_scale,
             self.initial.len(),
             self.initial.spacing,
@@ -493,6 +499,7 @@ pub fn run(a: Args) -> Result<()> {
             "sd_scale": setup.sd_scale,
             "time_step_s": setup.mc.dt,
             "wear_calibration": setup.mc.wear_calibration,
+            "sleeper_passing": setup.mc.sleeper_passing,
             "profile": setup.profile_source,
             "analytic_growth_rate": analytic,
             "contact_geometry": setup.geometry,

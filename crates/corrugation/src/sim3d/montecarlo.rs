@@ -14,7 +14,7 @@
 //! final spectrum in 50–300 mm, the paper's FFT-peak method). The 95 % CI is
 //! t(0.975, n−1)·s/√n over sets.
 
-use super::curving::steady_curving_from;
+use super::curving::{steady_curving_from, SETTLE_BAY_WEIGHT};
 use super::integrate::{run_pass, RailProfiles};
 use super::params::Sim3dParams;
 use super::vehicle::Vehicle;
@@ -42,6 +42,9 @@ pub struct MonteCarlo {
     /// Multiplies the wear coefficient (1 = the site's value). The documented tuning
     /// of the case study (see `cmd/case_study/sim3d.rs`).
     pub wear_calibration: f64,
+    /// Whether the track stiffness varies over the sleeper bay (the parametric
+    /// excitation); `false` runs on the bay-average track, as the 2D model does.
+    pub sleeper_passing: bool,
 }
 
 /// Result of one set.
@@ -143,7 +146,11 @@ pub fn run_set(
     for &v in &speeds {
         let mut p = params.clone();
         p.model.wear_coefficient *= mc.wear_calibration;
-        let veh = Vehicle::new(&p, v)?;
+        let mut veh = Vehicle::new(&p, v)?;
+        if !mc.sleeper_passing {
+            veh.vertical.fixed_weight = Some(SETTLE_BAY_WEIGHT);
+            veh.lateral.fixed_weight = Some(SETTLE_BAY_WEIGHT);
+        }
         let steady = steady_curving_from(&veh, mc.dt, warm.as_deref())?;
         warm = Some(steady.state.clone());
         let pass = run_pass(&veh, &steady.state, &rails, mc.dt, mc.run_in)?;

@@ -55,6 +55,7 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
         dt: params.model.time_step,
         run_in: params.model.run_in,
         wear_calibration: 1.0,
+        sleeper_passing: true,
     };
     let existing = ctx.site.speed()?;
     let progress = AtomicUsize::new(0);
@@ -103,6 +104,14 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
     let tuned = tuned_with(calibration);
     let (s1, a1) = run(existing, &tuned)?;
     let (s2, a2) = run(&doubled, &tuned)?;
+    // The same without sleeper passing (bay-average track, as in the 2D model): the
+    // growth of the model's own instability, without the forced wear at 685/n mm.
+    let smooth_track = MonteCarlo {
+        sleeper_passing: false,
+        ..tuned.clone()
+    };
+    let (_, b1) = run(existing, &smooth_track)?;
+    let (_, b2) = run(&doubled, &smooth_track)?;
     if let Some(dir) = &ctx.figures {
         spectrum_chart(&initial, &s1).write(&dir.join("fig10_spectrum_3d"))?;
         growth_chart(
@@ -149,6 +158,11 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
         Row::new("3D dominant wavelength", a1.dominant_wavelength_m, paper_value("results.dominant_wavelength_3d_m"), "m", "largest mean growth in 50-300 mm; paper: about 110 mm, side peaks 100 and 125 mm"),
         Row::new("3D lateral share of frictional power", a1.lateral_frictional_power_fraction, paper_value("results.lateral_frictional_power_fraction_3d"), "-", &format!("rms lateral / (rms lateral + rms longitudinal), leading low wheel; energy share {:.2}", a1.lateral_frictional_energy_fraction)),
     ];
+    rows.extend([
+        Row::new("3D Gr at measured sd, no sleeper passing", b1.growth_rate, None, "per wheelset pass", &format!("bay-average track, same calibration, seeds and profile; fastest bin {:.1} mm; 95 % CI +/- {:.2e}", b1.dominant_wavelength_m * 1e3, b1.growth_rate_ci95.unwrap_or(f64::NAN))),
+        Row::new("3D Gr at 2 x sd, no sleeper passing", b2.growth_rate, None, "per wheelset pass", &format!("fastest bin {:.1} mm; 95 % CI +/- {:.2e}", b2.dominant_wavelength_m * 1e3, b2.growth_rate_ci95.unwrap_or(f64::NAN))),
+        Row::new("3D Gr(sd) / Gr(2 sd), no sleeper passing", b1.growth_rate / b2.growth_rate, Some(8.8 / 5.4), "-", "prediction of the model's instability alone; paper: 1.63 (with its sleeper passing)"),
+    ]);
     rows.extend(small_rows);
     Ok(rows)
 }
