@@ -211,3 +211,46 @@ fn transverse_profiles_set_the_contact_geometry() {
     let e = stderr(&o);
     assert!(e.contains("flat.csv") && e.contains("no flange"), "{e}");
 }
+
+#[test]
+fn interrupted_mid_set_resumes_with_the_same_bits() {
+    let d = dir("interrupt");
+    let (a, b) = (d.join("a"), d.join("b"));
+    let args = |out: &std::path::Path| -> Vec<String> {
+        [
+            "--sets", "2", "--passes", "3", "--accel", "200", "--json", "--out",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .chain([out.to_str().unwrap().to_string()])
+        .collect()
+    };
+    let argv = |v: &[String]| -> Output {
+        let refs: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
+        run(&refs)
+    };
+    let whole = json(&argv(&args(&a)));
+    // Stopped after 2 of 6 passes: both sets are part-way (one pass each, or two on
+    // one), so the checkpoint holds set states, not finished sets.
+    let mut stopped = args(&b);
+    stopped.extend(["--stop-after".into(), "2".into()]);
+    let o = argv(&stopped);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("interrupted"), "{}", stderr(&o));
+    let ck: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(b.join("checkpoint_3d.json")).unwrap())
+            .unwrap();
+    assert!(
+        ck["in_progress"].as_array().is_some_and(|p| !p.is_empty()),
+        "{ck}"
+    );
+    let mut resumed = args(&b);
+    resumed.push("--resume".into());
+    let rest = json(&argv(&resumed));
+    assert_eq!(whole["growth_rate"], rest["growth_rate"]);
+    assert_eq!(whole["set_growth_rates"], rest["set_growth_rates"]);
+    assert_eq!(
+        whole["lateral_frictional_power_fraction"],
+        rest["lateral_frictional_power_fraction"]
+    );
+}

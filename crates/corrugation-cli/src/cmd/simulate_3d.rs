@@ -13,8 +13,8 @@ use corrugation::sim3d::geometry::{profile_geometry, ProfileGeometry};
 use corrugation::sim3d::integrate::RailProfiles;
 use corrugation::sim3d::linear::{small_amplitude_growth, SmallAmplitudeGrowth};
 use corrugation::sim3d::montecarlo::{
-    aggregate_with, band_bins, run_monte_carlo, windowed_spectrum, Estimator, MonteCarlo,
-    MonteCarloResult, SetResult, DOMINANT_BAND_M,
+    aggregate_with, band_bins, run_monte_carlo_resumable, windowed_spectrum, Estimator, MonteCarlo,
+    MonteCarloResult, SetResult, SetState, DOMINANT_BAND_M,
 };
 use corrugation::sim3d::test_profile::{prepare_section, seeded_profile};
 use corrugation::sim3d::vehicle::Vehicle;
@@ -22,7 +22,7 @@ use corrugation::sim3d::Sim3dParams;
 use corrugation::site::Site;
 use serde_json::json;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 /// Seed and rms of the seeded test profile used when no `--profile` is given.
@@ -75,9 +75,13 @@ pub struct Args {
     /// 2D model does.
     #[arg(long)]
     pub no_sleeper_passing: bool,
-    /// Continue from DIR/checkpoint_3d.json (finished sets are not rerun).
+    /// Continue from DIR/checkpoint_3d.json (finished sets are not rerun, interrupted
+    /// ones continue where they stopped).
     #[arg(long)]
     pub resume: bool,
+    /// Stop as if interrupted after this many bogie passes (for testing).
+    #[arg(long, hide = true)]
+    pub stop_after: Option<usize>,
     /// Transverse wheel profile (CSV y_mm,z_mm: from the taping line toward the
     /// flange, radius increase); with --rail-profile it replaces the site's conicity,
     /// contact radii, flange angle and clearance and rail crown radius.
@@ -111,6 +115,32 @@ pub fn model_params(a: &Args, site: &Site) -> Result<(Sim3dParams, Option<Profil
     let g = profile_geometry(&wheel, &rail)
         .with_context(|| format!("contact geometry of {} on {}", w.display(), r.display()))?;
     Ok((params.with_profile_geometry(&g), Some(g)))
+}
+
+/// Finished sets and unfinished set states of a checkpoint (none if it does not
+/// exist yet); refused if it belongs to a run with other options.
+fn read_checkpoint(path: &Path, fingerprint: &str) -> Result<(Vec<SetResult>, Vec<SetState>)> {
+    if !path.exists() {
+        return Ok((vec![], vec![]));
+    }
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let v: serde_json::Value = serde_json::from_str(&text)
+        .with_context(|| format!("{}: invalid checkpoint", path.display()))?;
+    if v["fingerprint"] != json!(fingerprint) {
+        bail!(
+            "{}: checkpoint is of a different run (other options); remove it or drop --resume",
+            path.display()
+        );
+    }
+    let done = serde_json::from_value(v["sets"].clone())
+        .with_context(|| format!("{}: invalid checkpoint sets", path.display()))?;
+    let partial = match v.get("in_progress") {
+        Some(p) if !p.is_null() => serde_json::from_value(p.clone())
+            .with_context(|| format!("{}: invalid checkpoint set states", path.display()))?,
+        _ => vec![],
+    };
+    Ok((done, partial))
 }
 
 /// Everything a run needs, resolved from the arguments and the site.
@@ -227,67 +257,91 @@ impl Setup {
         })
     }
 
-    /// Runs (or resumes) the Monte Carlo; checkpoint in `out` if given.
+    /// Runs (or resumes) the Monte Carlo; checkpoint in `out` if given. Ctrl-C (or
+    /// `stop_after` passes, for tests) stops every set after its current pass and
+    /// writes the finished sets and the others' states; `--resume` continues them
+    /// with the bits of an uninterrupted run.
     pub fn run(
         &self,
         out: Option<&Path>,
         resume: bool,
         quiet: bool,
+        stop_after: Option<usize>,
     ) -> Result<(Vec<SetResult>, MonteCarloResult)> {
         let dist = spread_scaled(self.site.speed()?, self.sd_scale)?;
         let fingerprint = self.fingerprint();
         let checkpoint = out.map(|d| d.join("checkpoint_3d.json"));
-        let mut done: Vec<SetResult> = Vec::new();
-        if resume {
+        let (done, partial) = if resume {
             let path = checkpoint.as_ref().context("--resume needs --out DIR")?;
-            if path.exists() {
-                let text = std::fs::read_to_string(path)
-                    .with_context(|| format!("cannot read {}", path.display()))?;
-                let v: serde_json::Value = serde_json::from_str(&text)
-                    .with_context(|| format!("{}: invalid checkpoint", path.display()))?;
-                if v["fingerprint"] != json!(fingerprint) {
-                    bail!("{}: checkpoint is of a different run (other options); remove it or drop --resume", path.display());
-                }
-                done = serde_json::from_value(v["sets"].clone())
-                    .with_context(|| format!("{}: invalid checkpoint sets", path.display()))?;
-            }
-        }
+            read_checkpoint(path, &fingerprint)?
+        } else {
+            (vec![], vec![])
+        };
         let total = (self.mc.sets * self.mc.passes) as u64;
         let bar = progress(total, quiet, "3D bogie passes");
-        let counter = AtomicUsize::new(done.len() * self.mc.passes);
+        let already = done.len() * self.mc.passes + partial.iter().map(|p| p.done).sum::<usize>();
+        let counter = AtomicUsize::new(already);
         let saved = Mutex::new(done.clone());
-        let stop = std::sync::atomic::AtomicBool::new(false);
-        let sets = std::thread::scope(|sc| -> Result<Vec<SetResult>> {
+        let interrupted = std::sync::Arc::new(AtomicBool::new(false));
+        {
+            let flag = interrupted.clone();
+            // A second handler cannot be installed in one process; ignore that case.
+            let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+        }
+        let stop_after = stop_after.unwrap_or(usize::MAX);
+        let should_stop =
+            || interrupted.load(Ordering::SeqCst) || counter.load(Ordering::SeqCst) >= stop_after;
+        let write = |sets: &[SetResult], states: &[SetState]| -> Result<()> {
+            if let Some(path) = &checkpoint {
+                let text = serde_json::to_string(
+                    &json!({"fingerprint": fingerprint, "sets": sets, "in_progress": states}),
+                )?;
+                corrugation::io::atomic_write(path, text.as_bytes())?;
+            }
+            Ok(())
+        };
+        let ticking = AtomicBool::new(true);
+        let (sets, unfinished) = std::thread::scope(|sc| -> Result<_> {
             let ticker = sc.spawn(|| {
-                while !stop.load(Ordering::Relaxed) {
+                while ticking.load(Ordering::Relaxed) {
                     bar.set_position(counter.load(Ordering::Relaxed) as u64);
                     std::thread::sleep(std::time::Duration::from_millis(200));
                 }
             });
-            let res = run_monte_carlo(
+            let res = run_monte_carlo_resumable(
                 &self.params,
                 &dist,
                 &self.initial,
                 &self.mc,
-                done,
+                (done, partial),
                 &counter,
                 |r| {
-                    if let Some(path) = &checkpoint {
-                        let mut s = saved.lock().unwrap_or_else(|e| e.into_inner());
-                        s.push(r.clone());
-                        let text =
-                            serde_json::to_string(&json!({"fingerprint": fingerprint, "sets": *s}));
-                        if let Ok(t) = text {
-                            let _ = corrugation::io::atomic_write(path, t.as_bytes());
-                        }
-                    }
+                    let mut s = saved.lock().unwrap_or_else(|e| e.into_inner());
+                    s.push(r.clone());
+                    let _ = write(&s, &[]);
                 },
+                should_stop,
             );
-            stop.store(true, Ordering::Relaxed);
+            ticking.store(false, Ordering::Relaxed);
             let _ = ticker.join();
             Ok(res?)
         })?;
         bar.finish_and_clear();
+        if !unfinished.is_empty() {
+            let passes = counter.load(Ordering::SeqCst);
+            match &checkpoint {
+                Some(path) => {
+                    write(&sets, &unfinished)?;
+                    bail!(
+                        "interrupted after {passes} of {total} bogie passes; checkpoint written to {} — rerun with the same arguments and --resume",
+                        path.display()
+                    )
+                }
+                None => bail!(
+                    "interrupted after {passes} of {total} bogie passes (no --out: nothing saved)"
+                ),
+            }
+        }
         let agg = aggregate_with(&sets, &self.initial, self.mc.accel, self.estimator)?;
         Ok((sets, agg))
     }
@@ -474,7 +528,7 @@ pub fn run(a: Args) -> Result<()> {
     }
     let quiet = a.output.quiet || a.output.json;
     let t0 = std::time::Instant::now();
-    let (sets, agg) = setup.run(a.out.as_deref(), a.resume, quiet)?;
+    let (sets, agg) = setup.run(a.out.as_deref(), a.resume, quiet, a.stop_after)?;
     let seconds = t0.elapsed().as_secs_f64();
     let analytic = analytic_rate(&setup.site, setup.sd_scale);
     if let Some(dir) = &a.out {

@@ -119,6 +119,156 @@ pub fn windowed_spectrum(x: &[f64]) -> Vec<f64> {
     out.iter().map(|c| c.norm() * 4.0 / n as f64).collect()
 }
 
+/// A set part-way through its passes: everything the next pass and the final
+/// result need, so that an interrupted run resumes with the same bits (the speeds
+/// are drawn up front from the set's seed; the steady state of the previous pass,
+/// the warm start of the next, is kept exactly).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SetState {
+    pub set: usize,
+    pub speeds_m_s: Vec<f64>,
+    /// Passes done.
+    pub done: usize,
+    pub rails_low: Vec<f64>,
+    pub rails_high: Vec<f64>,
+    pub log_amplitude: Vec<Vec<f64>>,
+    pub energy_lat: f64,
+    pub energy_long: f64,
+    pub wear_low_sum_m: f64,
+    pub steps: usize,
+    pub warm: Option<Vec<f64>>,
+    pub power_lat_trace: Vec<f64>,
+    pub power_long_trace: Vec<f64>,
+}
+
+/// ln|Z| of a low-rail profile at the band's bins.
+fn log_amplitude(h: &[f64], bins: &[(usize, f64)]) -> Vec<f64> {
+    let s = windowed_spectrum(h);
+    bins.iter().map(|&(k, _)| s[k].max(1e-300).ln()).collect()
+}
+
+impl SetState {
+    /// A set before its first pass: its seeded speeds and the initial profiles.
+    pub fn new(
+        dist: &SpeedDistribution,
+        initial: &RailProfiles,
+        mc: &MonteCarlo,
+        set: usize,
+    ) -> Self {
+        let mut rng = Pcg64Mcg::seed_from_u64(
+            mc.seed ^ (0x9E37_79B9_7F4A_7C15u64.wrapping_mul(set as u64 + 1)),
+        );
+        let speeds_m_s = (0..mc.passes)
+            .map(|_| dist.sample(&mut rng).max(1.0))
+            .collect();
+        let bins = band_bins(initial.len(), initial.spacing, DOMINANT_BAND_M);
+        SetState {
+            set,
+            speeds_m_s,
+            done: 0,
+            rails_low: initial.heights[0].clone(),
+            rails_high: initial.heights[1].clone(),
+            log_amplitude: vec![log_amplitude(&initial.heights[0], &bins)],
+            energy_lat: 0.0,
+            energy_long: 0.0,
+            wear_low_sum_m: 0.0,
+            steps: 0,
+            warm: None,
+            power_lat_trace: vec![],
+            power_long_trace: vec![],
+        }
+    }
+
+    pub fn finished(&self) -> bool {
+        self.done >= self.speeds_m_s.len()
+    }
+
+    /// Simulates the next bogie pass and wears the profiles.
+    pub fn step(&mut self, params: &Sim3dParams, mc: &MonteCarlo, spacing: f64) -> Result<()> {
+        let v = self.speeds_m_s[self.done];
+        let mut p = params.clone();
+        p.model.wear_coefficient *= mc.wear_calibration;
+        let mut veh = Vehicle::new(&p, v)?;
+        if !mc.sleeper_passing {
+            veh.vertical.fixed_weight = Some(SETTLE_BAY_WEIGHT);
+            veh.lateral.fixed_weight = Some(SETTLE_BAY_WEIGHT);
+        }
+        let steady = steady_curving_from(&veh, mc.dt, self.warm.as_deref())?;
+        let mut rails = RailProfiles {
+            spacing,
+            heights: [
+                std::mem::take(&mut self.rails_low),
+                std::mem::take(&mut self.rails_high),
+            ],
+        };
+        let pass = run_pass(&veh, &steady.state, &rails, mc.dt, mc.run_in);
+        self.warm = Some(steady.state);
+        let pass = match pass {
+            Ok(pass) => pass,
+            Err(e) => {
+                [self.rails_low, self.rails_high] = rails.heights;
+                return Err(e);
+            }
+        };
+        for s in 0..2 {
+            let d = worn_depth(
+                &pass.energy[s],
+                spacing,
+                pass.semi_axes[s],
+                p.model.wear_coefficient,
+                params.model.rail_density,
+                mc.accel,
+            );
+            let m = apply_wear(&mut rails.heights[s], &d);
+            if s == 0 {
+                self.wear_low_sum_m += m;
+            }
+            self.energy_lat += pass.energy_lat[s];
+            self.energy_long += pass.energy_long[s];
+        }
+        let out_of_range = rails
+            .heights
+            .iter()
+            .flatten()
+            .any(|h| !h.is_finite() || h.abs() > 0.05);
+        let bins = band_bins(rails.len(), spacing, DOMINANT_BAND_M);
+        self.log_amplitude
+            .push(log_amplitude(&rails.heights[0], &bins));
+        [self.rails_low, self.rails_high] = rails.heights;
+        if out_of_range {
+            return Err(Error::Numerical(format!(
+                "set {}: the profile left the physical range (|h| > 50 mm); reduce --accel",
+                self.set
+            )));
+        }
+        self.steps += pass.steps;
+        self.power_lat_trace = pass.power_lat_lead_low;
+        self.power_long_trace = pass.power_long_lead_low;
+        self.done += 1;
+        Ok(())
+    }
+
+    /// The result of a finished set.
+    pub fn result(&self) -> SetResult {
+        let rms = |x: &[f64]| (x.iter().map(|v| v * v).sum::<f64>() / x.len().max(1) as f64).sqrt();
+        SetResult {
+            set: self.set,
+            speeds_kmh: self.speeds_m_s.iter().map(|v| v * 3.6).collect(),
+            log_amplitude: self.log_amplitude.clone(),
+            final_low: self.rails_low.clone(),
+            final_high: self.rails_high.clone(),
+            energy_lat: self.energy_lat,
+            energy_long: self.energy_long,
+            rms_power_lat: rms(&self.power_lat_trace),
+            rms_power_long: rms(&self.power_long_trace),
+            power_lat_trace: self.power_lat_trace.clone(),
+            power_long_trace: self.power_long_trace.clone(),
+            steady_wear_low_m: self.wear_low_sum_m / self.done.max(1) as f64,
+            steps: self.steps,
+        }
+    }
+}
+
 /// Runs one set from the initial profiles.
 pub fn run_set(
     params: &Sim3dParams,
@@ -128,80 +278,12 @@ pub fn run_set(
     set: usize,
     progress: &AtomicUsize,
 ) -> Result<SetResult> {
-    let mut rng =
-        Pcg64Mcg::seed_from_u64(mc.seed ^ (0x9E37_79B9_7F4A_7C15u64.wrapping_mul(set as u64 + 1)));
-    let speeds: Vec<f64> = (0..mc.passes)
-        .map(|_| dist.sample(&mut rng).max(1.0))
-        .collect();
-    let bins = band_bins(initial.len(), initial.spacing, DOMINANT_BAND_M);
-    let log_amp = |h: &[f64]| -> Vec<f64> {
-        let s = windowed_spectrum(h);
-        bins.iter().map(|&(k, _)| s[k].max(1e-300).ln()).collect()
-    };
-    let mut rails = initial.clone();
-    let mut history = vec![log_amp(&rails.heights[0])];
-    let (mut e_lat, mut e_long, mut wear_low, mut steps) = (0.0, 0.0, 0.0, 0);
-    let mut last = None;
-    let mut warm: Option<Vec<f64>> = None;
-    for &v in &speeds {
-        let mut p = params.clone();
-        p.model.wear_coefficient *= mc.wear_calibration;
-        let mut veh = Vehicle::new(&p, v)?;
-        if !mc.sleeper_passing {
-            veh.vertical.fixed_weight = Some(SETTLE_BAY_WEIGHT);
-            veh.lateral.fixed_weight = Some(SETTLE_BAY_WEIGHT);
-        }
-        let steady = steady_curving_from(&veh, mc.dt, warm.as_deref())?;
-        warm = Some(steady.state.clone());
-        let pass = run_pass(&veh, &steady.state, &rails, mc.dt, mc.run_in)?;
-        for s in 0..2 {
-            let d = worn_depth(
-                &pass.energy[s],
-                rails.spacing,
-                pass.semi_axes[s],
-                p.model.wear_coefficient,
-                params.model.rail_density,
-                mc.accel,
-            );
-            let m = apply_wear(&mut rails.heights[s], &d);
-            if s == 0 {
-                wear_low += m;
-            }
-            e_lat += pass.energy_lat[s];
-            e_long += pass.energy_long[s];
-        }
-        if rails
-            .heights
-            .iter()
-            .flatten()
-            .any(|h| !h.is_finite() || h.abs() > 0.05)
-        {
-            return Err(Error::Numerical(format!(
-                "set {set}: the profile left the physical range (|h| > 50 mm); reduce --accel"
-            )));
-        }
-        history.push(log_amp(&rails.heights[0]));
-        steps += pass.steps;
-        last = Some(pass);
+    let mut state = SetState::new(dist, initial, mc, set);
+    while !state.finished() {
+        state.step(params, mc, initial.spacing)?;
         progress.fetch_add(1, Ordering::Relaxed);
     }
-    let last = last.expect("passes ≥ 2");
-    let rms = |x: &[f64]| (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt();
-    Ok(SetResult {
-        set,
-        speeds_kmh: speeds.iter().map(|v| v * 3.6).collect(),
-        log_amplitude: history,
-        final_low: rails.heights[0].clone(),
-        final_high: rails.heights[1].clone(),
-        energy_lat: e_lat,
-        energy_long: e_long,
-        rms_power_lat: rms(&last.power_lat_lead_low),
-        rms_power_long: rms(&last.power_long_lead_low),
-        power_lat_trace: last.power_lat_lead_low,
-        power_long_trace: last.power_long_lead_low,
-        steady_wear_low_m: wear_low / mc.passes as f64,
-        steps,
-    })
+    Ok(state.result())
 }
 
 /// Least-squares slope of y against x.
@@ -343,22 +425,72 @@ pub fn run_monte_carlo<F: Fn(&SetResult) + Sync>(
     progress: &AtomicUsize,
     on_set: F,
 ) -> Result<Vec<SetResult>> {
+    let (sets, _) = run_monte_carlo_resumable(
+        params,
+        dist,
+        initial,
+        mc,
+        (done, vec![]),
+        progress,
+        on_set,
+        || false,
+    )?;
+    Ok(sets)
+}
+
+/// As [`run_monte_carlo`], resumable: starts from finished sets and sets part-way
+/// through (`resume`), checks `stop` after every pass, and returns the finished sets
+/// (in set order) and the unfinished ones' states. A resumed run gives the bits of
+/// an uninterrupted one.
+#[allow(clippy::too_many_arguments)]
+pub fn run_monte_carlo_resumable<F: Fn(&SetResult) + Sync, S: Fn() -> bool + Sync>(
+    params: &Sim3dParams,
+    dist: &SpeedDistribution,
+    initial: &RailProfiles,
+    mc: &MonteCarlo,
+    resume: (Vec<SetResult>, Vec<SetState>),
+    progress: &AtomicUsize,
+    on_set: F,
+    stop: S,
+) -> Result<(Vec<SetResult>, Vec<SetState>)> {
     use rayon::prelude::*;
-    let todo: Vec<usize> = (0..mc.sets)
+    let (done, partial) = resume;
+    let todo: Vec<SetState> = (0..mc.sets)
         .filter(|s| !done.iter().any(|d| d.set == *s))
+        .map(|s| {
+            partial
+                .iter()
+                .find(|p| p.set == s)
+                .cloned()
+                .unwrap_or_else(|| SetState::new(dist, initial, mc, s))
+        })
         .collect();
-    let new: Vec<SetResult> = todo
-        .par_iter()
-        .map(|&s| {
-            let r = run_set(params, dist, initial, mc, s, progress)?;
-            on_set(&r);
-            Ok(r)
+    let outcomes: Vec<std::result::Result<SetResult, SetState>> = todo
+        .into_par_iter()
+        .map(|mut state| {
+            while !state.finished() && !stop() {
+                state.step(params, mc, initial.spacing)?;
+                progress.fetch_add(1, Ordering::Relaxed);
+            }
+            if state.finished() {
+                let r = state.result();
+                on_set(&r);
+                Ok(Ok(r))
+            } else {
+                Ok(Err(state))
+            }
         })
         .collect::<Result<Vec<_>>>()?;
     let mut all = done;
-    all.extend(new);
+    let mut unfinished = Vec::new();
+    for o in outcomes {
+        match o {
+            Ok(r) => all.push(r),
+            Err(state) => unfinished.push(state),
+        }
+    }
     all.sort_by_key(|r| r.set);
-    Ok(all)
+    Ok((all, unfinished))
 }
 
 #[cfg(test)]
