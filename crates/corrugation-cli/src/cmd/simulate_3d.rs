@@ -114,7 +114,17 @@ pub fn model_params(a: &Args, site: &Site) -> Result<(Sim3dParams, Option<Profil
         .with_context(|| format!("cannot read rail profile {}", r.display()))?;
     let g = profile_geometry(&wheel, &rail)
         .with_context(|| format!("contact geometry of {} on {}", w.display(), r.display()))?;
-    Ok((params.with_profile_geometry(&g), Some(g)))
+    let params = params
+        .with_profile_geometry(&g)
+        .with_context(|| format!("contact geometry of {} on {}", w.display(), r.display()))?;
+    Ok((params, Some(g)))
+}
+
+/// 64-bit FNV-1a hash.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
 }
 
 /// Finished sets and unfinished set states of a checkpoint (none if it does not
@@ -285,8 +295,14 @@ impl Setup {
         let interrupted = std::sync::Arc::new(AtomicBool::new(false));
         {
             let flag = interrupted.clone();
-            // A second handler cannot be installed in one process; ignore that case.
-            let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+            // The first Ctrl-C stops after the current passes; a second one (or one
+            // after the run, while the outputs are written) exits at once. A second
+            // handler cannot be installed in one process; ignore that case.
+            let _ = ctrlc::set_handler(move || {
+                if flag.swap(true, Ordering::SeqCst) {
+                    std::process::exit(130);
+                }
+            });
         }
         let stop_after = stop_after.unwrap_or(usize::MAX);
         let should_stop =
@@ -353,13 +369,9 @@ impl Setup {
             .map(|(i, v)| v * (1.0 + (i % 97) as f64))
             .sum();
         // Every model parameter (a changed site file under the same path must not
-        // resume): a hash of their debug form, stable for a given build.
-        let params = {
-            use std::hash::{Hash, Hasher};
-            let mut hasher = std::collections::hash_map::DefaultHasher::new();
-            format!("{:?}", self.params).hash(&mut hasher);
-            hasher.finish()
-        };
+        // resume): a fixed hash (FNV-1a, not std's, whose algorithm may change) of
+        // their debug form.
+        let params = fnv1a(format!("{:?}", self.params).as_bytes());
         format!(
             "sets={} passes={} accel={} seed={} dt={} cal={} sleepers={} sd_scale={} n={} dx={} h={:e} site={} params={params:x}",
             self.mc.sets,
@@ -453,6 +465,12 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
             bail!("--wear-calibration must be > 0");
         }
         params.model.wear_calibration = c;
+    }
+    if let Some(dt) = a.dt_s {
+        if !(dt.is_finite() && dt > 0.0 && dt <= 1e-4) {
+            bail!("--dt-s must be in (0, 1e-4]");
+        }
+        params.model.time_step = dt;
     }
     let r = small_amplitude(&site, &params)?;
     if let Some(dir) = &a.out {

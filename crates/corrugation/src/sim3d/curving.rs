@@ -159,8 +159,9 @@ fn settle_in_time(v: &Vehicle, dt: f64, mut y: Vec<f64>) -> Result<Vec<f64>> {
 /// steady spin rate Ω of its two wheels (their absolute rotation does not matter,
 /// only the torsion angle β_low − β_high); all other velocities are zero. The
 /// residual is the accelerations. Jacobian by forward differences; a halving line
-/// search keeps the residual decreasing. `None` if it does not converge (the caller
-/// then settles in time).
+/// search (down to 1/1024 of the Newton step, which is then taken anyway). Accepted
+/// when the accelerations' norm is below 1e-6 (round-off is ~1e-12); `None` if that
+/// is not reached in 30 iterations (the caller then settles in time).
 fn newton_equilibrium(v: &Vehicle, start: &[f64]) -> Option<Vec<f64>> {
     let l = v.layout;
     let n = l.dofs();
@@ -220,7 +221,7 @@ fn newton_equilibrium(v: &Vehicle, start: &[f64]) -> Option<Vec<f64>> {
         // step is below a picometre (picoradian).
         if norm(&r) <= 1e-12 * r0.max(1.0) || moved < 1e-12 {
             let y = to_state(&x);
-            return (residual_velocity(v, &y) == 0.0 && norm(&r) < 1e-6).then_some(y);
+            return (norm(&r) < 1e-6).then_some(y);
         }
     }
     None

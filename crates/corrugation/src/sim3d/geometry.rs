@@ -8,8 +8,9 @@
 //! wheelset roll: with the wheel moved by u toward the field side, the rail point
 //! y faces the wheel point y + u, and the vertical gap is
 //! g(y) = −z_w(y + u) − z_r(y). The wheel touches where g is least. The wheel's
-//! tread and flange are separate zones (the flange zone starts where the wheel's slope
-//! first exceeds [`FLANGE_SLOPE`]), each with its own least gap:
+//! tread and flange are separate zones (the flange zone starts where the wheel's slope,
+//! from the taping line toward the flange, first exceeds [`FLANGE_SLOPE`]), each with
+//! its own least gap:
 //! - rolling radius offset and conicity: z_w at the tread contact at u = 0, and the
 //!   least-squares slope of z_w(contact(u)) against u over |u| ≤ clearance/2;
 //! - rail crown radius: the radius of curvature of a parabola fitted to the rail over
@@ -67,12 +68,14 @@ fn slope(p: &TransverseProfile, y: f64) -> f64 {
     (p.at(r).unwrap_or(0.0) - p.at(l).unwrap_or(0.0)) / (r - l)
 }
 
-/// Where the wheel's flange zone starts (m): the first grid step whose slope is
-/// above FLANGE_SLOPE (a forward difference, so the zone starts within one grid
-/// step of a kinked flange root).
+/// Where the wheel's flange zone starts (m): scanning from the taping line toward
+/// the flange (so a field-side chamfer is not taken for it), the first grid step
+/// whose slope is above FLANGE_SLOPE (a forward difference, so the zone starts
+/// within one grid step of a kinked flange root).
 fn flange_start(wheel: &TransverseProfile) -> Result<f64> {
-    let (a, b) = wheel.span();
-    let n = ((b - a) / GRID_M) as usize;
+    let (first, b) = wheel.span();
+    let a = first.max(0.0);
+    let n = ((b - a).max(0.0) / GRID_M) as usize;
     let rise = |y: f64| Some((wheel.at(y + GRID_M)? - wheel.at(y)?) / GRID_M);
     (0..n)
         .map(|i| a + i as f64 * GRID_M)
@@ -271,6 +274,25 @@ mod tests {
         assert!((g.flange_angle_rad - FLANGE.atan()).abs() < 1e-3, "{g:?}");
         let r_f = LAMBDA * ROOT_M + FLANGE * (y_f + u - ROOT_M);
         assert!((g.flange_radius_offset_m - r_f).abs() < 1e-4, "{g:?}");
+    }
+
+    #[test]
+    fn a_field_side_chamfer_is_not_the_flange() {
+        // A chamfer rising at slope −1 toward the field side (y < −35 mm): same
+        // constants as without it (the contact never reaches it).
+        let plain = cone_wheel();
+        let (y, mut z) = (plain.y_m.clone(), plain.z_m.clone());
+        for (yy, zz) in y.iter().zip(z.iter_mut()) {
+            if *yy < -0.035 {
+                *zz += -(yy + 0.035);
+            }
+        }
+        let chamfered = TransverseProfile::new(y, z).unwrap();
+        let (a, b) = (
+            profile_geometry(&plain, &rail()).unwrap(),
+            profile_geometry(&chamfered, &rail()).unwrap(),
+        );
+        assert_eq!(a, b);
     }
 
     #[test]

@@ -6,7 +6,7 @@
 //! negative real axis, so dt = 2.5e-5 s (λ dt = 2.5 for that mode, ω dt = 0.2 for the
 //! contact) is stable and resolves the 100–1000 Hz band with ≥ 40 steps per period.
 //! Convergence (test `halving_the_time_step…` in `linear`): from 2.5e-5 to 1.25e-5 s
-//! the small-amplitude growth spectrum changes by at most 0.60 % of its peak. At
+//! the small-amplitude growth spectrum changes by at most 4e-5 of its peak. At
 //! 15 m/s one step is 0.38 mm, below the 1 mm profile spacing, so every profile
 //! sample is seen.
 
@@ -207,7 +207,9 @@ pub fn run_pass(
     let n = rails.len();
     let length = rails.length();
     let v = veh.speed;
-    let steps = ((run_in + length) / (v * dt)).ceil() as usize;
+    // Step k stands for [x_k − V dt/2, x_k + V dt/2): the last one must reach past
+    // run_in + L, hence the extra half step.
+    let steps = ((run_in + length) / (v * dt) + 0.5).ceil() as usize;
     let mut y = y0.to_vec();
     let mut res = PassResult {
         energy: [vec![0.0; n], vec![0.0; n]],
@@ -310,6 +312,35 @@ mod tests {
         assert!(worst < 1e-9, "ripple {worst:e}");
         let total: f64 = e.iter().sum();
         assert!((total / (laps * per_lap) as f64 - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn every_sample_gets_the_same_energy_on_a_smooth_rail() {
+        // Bay-average track, no profile: the steady power is uniform, so the energy
+        // per sample of a pass must be uniform, at speeds whose window is covered by
+        // a whole, a more-than-half and a less-than-half last step. Tolerance 1e-4:
+        // the residual dynamics from the steady state (see the test below).
+        let p = Sim3dParams::case_study();
+        let n = 3000;
+        let rails = RailProfiles {
+            spacing: 1e-3,
+            heights: [vec![0.0; n], vec![0.0; n]],
+        };
+        for kmh in [40.0, 54.7, 61.3] {
+            let mut veh = Vehicle::new(&p, kmh / 3.6).unwrap();
+            veh.vertical.fixed_weight = Some(crate::sim3d::curving::SETTLE_BAY_WEIGHT);
+            veh.lateral.fixed_weight = Some(crate::sim3d::curving::SETTLE_BAY_WEIGHT);
+            let st = steady_curving(&veh, p.model.time_step).unwrap();
+            let r = run_pass(&veh, &st.state, &rails, p.model.time_step, 0.5).unwrap();
+            for e in &r.energy {
+                let mean = e.iter().sum::<f64>() / n as f64;
+                let worst = e.iter().map(|v| (v / mean - 1.0).abs()).fold(0.0, f64::max);
+                assert!(
+                    worst < 1e-4,
+                    "{kmh} km/h: energy per sample varies by {worst:e}"
+                );
+            }
+        }
     }
 
     #[test]

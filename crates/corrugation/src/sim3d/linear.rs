@@ -9,12 +9,14 @@
 //! accelerated-wear factor: for small amplitudes a bogie pass multiplies bin k by
 //! 1 − G₃(k), so the growth per wheelset pass is g₃ = −Re G₃ / 2 (two wheelsets).
 //!
-//! **2D, frequency domain (Eqs. 12, 19, 21).** Each wheelset w is a rigid unsprung
-//! mass on the linearised Hertz spring of its low-rail contact on the rail receptance
-//! of the same modal set (Appendix B at the same bay weight): P/z = T_w(ω) from
-//! [`crate::dynamics::coupling::VerticalCoupling`]. Eq. (19), with the lateral dynamics neglected, makes the
-//! wear perturbation Δz₀_w · C_w · ΔP/P₀_w, where Δz₀_w is the steady worn depth of
-//! the pass, P₀_w the static wheel load and C_w = ∂ln Ẇ/∂ln P the sensitivity of
+//! **2D, frequency domain (Eqs. 12, 19, 21).** Each wheelset w is rigid (mass,
+//! roll inertia) on the linearised Hertz springs of its two tread contacts, each on
+//! the rail receptance of the same modal set (Appendix B at the same bay weight):
+//! the low-rail force per unit low-rail profile is T_w(ω) ([`WheelsetVertical`]; for
+//! one wheel it is `dynamics::coupling::VerticalCoupling`). Eq. (19), with the
+//! lateral dynamics neglected, makes the wear perturbation Δz₀_w · C_w · ΔP/P₀_w,
+//! where Δz₀_w is the steady worn depth of the pass, P₀_w the wheel's steady-curving
+//! normal force (with its load transfer) and C_w = ∂ln Ẇ/∂ln P the sensitivity of
 //! the frictional power to the normal load at the steady creepages (the C_ξP of
 //! Eq. 19 for this creep law). The contact-patch average of the 3D wear (the moving
 //! average over 2a, `wear::worn_depth`) is applied to both, so
@@ -135,18 +137,28 @@ impl WheelsetVertical {
         }
     }
 
-    /// Low-rail contact force per unit low-rail profile height (N/m) at f (Hz),
-    /// the high rail smooth.
-    pub fn low_force_per_profile(&self, f: f64) -> Complex64 {
+    /// Contact forces [low, high] (N) for profile heights `h` [low, high] (m) at
+    /// f (Hz): the 2×2 system (1/k_s + R − A_ss) N_s − A_ss' N_s' = h_s.
+    pub fn contact_forces(&self, f: f64, h: [Complex64; 2]) -> [Complex64; 2] {
         let w2 = (2.0 * std::f64::consts::PI * f).powi(2);
         let b2 = self.half_spacing_m.powi(2);
         let same = 1.0 / (self.mass_kg * w2) + b2 / (self.roll_inertia_kg_m2 * w2);
         let cross = 1.0 / (self.mass_kg * w2) - b2 / (self.roll_inertia_kg_m2 * w2);
         let r = self.rail.at_hz(f);
         let diag = |s: usize| 1.0 / self.contact_stiffness_n_per_m[s] + r - same;
-        // M = [[d0, −cross], [−cross, d1]]; N = M⁻¹ (h, 0): N_low = d1 / det.
+        // M = [[d0, −cross], [−cross, d1]], N = M⁻¹ h (Cramer).
         let (d0, d1) = (diag(0), diag(1));
-        d1 / (d0 * d1 - cross * cross)
+        let det = d0 * d1 - cross * cross;
+        [
+            (d1 * h[0] + cross * h[1]) / det,
+            (cross * h[0] + d0 * h[1]) / det,
+        ]
+    }
+
+    /// Low-rail contact force per unit low-rail profile height (N/m) at f (Hz),
+    /// the high rail smooth.
+    pub fn low_force_per_profile(&self, f: f64) -> Complex64 {
+        self.contact_forces(f, [Complex64::new(1.0, 0.0), Complex64::new(0.0, 0.0)])[0]
     }
 }
 
@@ -285,7 +297,7 @@ mod tests {
     }
 
     #[test]
-    fn halving_the_time_step_changes_the_growth_spectrum_by_under_one_percent() {
+    fn halving_the_time_step_changes_the_growth_spectrum_by_under_a_permille() {
         // Full site contact (the stiff, saturated case). The measure is the largest
         // change at any wavelength relative to the peak growth: a relative change per
         // bin is meaningless where the growth crosses zero.
@@ -299,7 +311,9 @@ mod tests {
             .map(|(x, y)| (x - y).abs() / scale)
             .fold(0.0, f64::max);
         eprintln!("dt -> dt/2: largest change {worst:e} of the peak growth");
-        assert!(worst < 0.01, "{worst:e}");
+        // The issue asks < 1 %; measured 4e-5, so 1e-3 still catches a first-order
+        // error (a deposit shifted by V dt/2 gave 7e-3).
+        assert!(worst < 1e-3, "{worst:e}");
     }
 
     #[test]
@@ -320,6 +334,22 @@ mod tests {
             contact_stiffness_n_per_m: [k, k],
             rail: rail.clone(),
         };
+        // Finite roll inertia, antisymmetric profiles (h, −h) on equal contacts: by
+        // symmetry N = (N, −N), so (d + c) N = h with d + c = 1/k + R − 2b²/(Iω²):
+        // the roll term alone (heave cancels).
+        let (inertia, b) = (500.0, 0.75);
+        let rolling = WheelsetVertical {
+            roll_inertia_kg_m2: inertia,
+            ..ws.clone()
+        };
+        let one = Complex64::new(1.0, 0.0);
+        for f in [60.0, 130.0, 250.0] {
+            let w2 = (2.0 * std::f64::consts::PI * f).powi(2);
+            let expected = 1.0 / (1.0 / k + rail.at_hz(f) - 2.0 * b * b / (inertia * w2));
+            let [low, high] = rolling.contact_forces(f, [one, -one]);
+            assert!((low - expected).norm() < 1e-9 * expected.norm(), "{f} Hz");
+            assert!((high + expected).norm() < 1e-9 * expected.norm(), "{f} Hz");
+        }
         let single = VerticalCoupling::new(rail.clone(), m / 2.0, k).unwrap();
         for f in [60.0, 130.0, 250.0] {
             let c = 1.0 / (m * (2.0 * std::f64::consts::PI * f).powi(2));

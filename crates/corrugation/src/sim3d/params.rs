@@ -284,18 +284,30 @@ pub fn validate_sections(raw: &RawSite) -> Result<()> {
 impl Sim3dParams {
     /// The same parameters with the contact constants derived from transverse
     /// profiles (`geometry::profile_geometry`): conicity, tread and flange contact
-    /// radii, flange angle and clearance, rail crown radius. (A derived bending mode
-    /// keeps the nominal radius: the offset is a few mm on 421 mm.)
-    pub fn with_profile_geometry(&self, g: &super::geometry::ProfileGeometry) -> Self {
+    /// radii, flange angle and clearance, rail crown radius, checked against the
+    /// ranges the site keys have. (A derived bending mode keeps the nominal radius:
+    /// the offset is a few mm on 421 mm.)
+    pub fn with_profile_geometry(&self, g: &super::geometry::ProfileGeometry) -> Result<Self> {
         let mut p = self.clone();
         let nominal = p.wheelset.rolling_radius;
-        p.wheelset.rolling_radius = nominal + g.rolling_radius_offset_m;
-        p.wheelset.flange_radius = nominal + g.flange_radius_offset_m;
-        p.wheelset.conicity = g.conicity;
-        p.wheelset.flange_angle = g.flange_angle_rad;
-        p.wheelset.flange_clearance = g.flange_clearance_m;
-        p.curve.rail_crown_radius = g.rail_crown_radius_m;
-        p
+        p.wheelset.rolling_radius = pos(
+            "profiles: tread radius",
+            nominal + g.rolling_radius_offset_m,
+        )?;
+        p.wheelset.flange_radius = pos(
+            "profiles: flange radius",
+            nominal + g.flange_radius_offset_m,
+        )?;
+        p.wheelset.conicity = require_in_range("profiles: conicity", g.conicity, 1e-4, 0.5)?;
+        p.wheelset.flange_angle = require_in_range(
+            "profiles: flange angle",
+            g.flange_angle_rad,
+            0.1,
+            std::f64::consts::FRAC_PI_2 - 1e-3,
+        )?;
+        p.wheelset.flange_clearance = pos("profiles: flange clearance", g.flange_clearance_m)?;
+        p.curve.rail_crown_radius = pos("profiles: rail crown radius", g.rail_crown_radius_m)?;
+        Ok(p)
     }
 
     /// The same parameters with another wear calibration factor.
