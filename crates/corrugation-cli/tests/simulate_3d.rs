@@ -69,9 +69,8 @@ fn json_contract_and_resume() {
     // Other options with the same checkpoint: refused, not mixed.
     let mut other = resumed.clone();
     other[5] = "300";
-    let o3 = run(&other);
-    assert!(!o3.status.success());
-    assert!(stderr(&o3).contains("different run"), "{}", stderr(&o3));
+    let e = failure(&other);
+    assert!(e.contains("different run"), "{e}");
 }
 
 #[test]
@@ -94,33 +93,32 @@ fn small_amplitude_json() {
     );
 }
 
+/// Runs `args`, asserts a failure, returns stderr.
+fn failure(args: &[&str]) -> String {
+    let o = run(args);
+    assert!(!o.status.success(), "{args:?} accepted");
+    stderr(&o)
+}
+
 #[test]
 fn bad_input_names_the_problem() {
     let d = dir("bad");
+    let short = ["--sets", "1", "--passes", "2"];
+    let with = |extra: &[&str]| -> Vec<String> {
+        extra.iter().chain(&short).map(|s| s.to_string()).collect()
+    };
+    let fails = |extra: &[&str]| -> String {
+        let v = with(extra);
+        failure(&v.iter().map(|s| s.as_str()).collect::<Vec<_>>())
+    };
+
     let missing = d.join("nope.csv");
-    let o = run(&[
-        "--profile",
-        missing.to_str().unwrap(),
-        "--sets",
-        "1",
-        "--passes",
-        "2",
-    ]);
-    assert!(!o.status.success());
-    assert!(stderr(&o).contains("nope.csv"), "{}", stderr(&o));
+    let e = fails(&["--profile", missing.to_str().unwrap()]);
+    assert!(e.contains("nope.csv"), "{e}");
 
     let bad = d.join("bad.csv");
     std::fs::write(&bad, "distance_m,height_um\n0.000,1.0\n0.001,abc\n").unwrap();
-    let o = run(&[
-        "--profile",
-        bad.to_str().unwrap(),
-        "--sets",
-        "1",
-        "--passes",
-        "2",
-    ]);
-    assert!(!o.status.success());
-    let e = stderr(&o);
+    let e = fails(&["--profile", bad.to_str().unwrap()]);
     assert!(e.contains("bad.csv:3"), "{e}");
 
     for args in [
@@ -130,23 +128,13 @@ fn bad_input_names_the_problem() {
         vec!["--accel=-5"],
         vec!["--wear-calibration", "0"],
     ] {
-        let o = run(&args);
-        assert!(!o.status.success(), "{args:?} accepted");
+        let e = failure(&args);
         let flag = args[0].split('=').next().unwrap();
-        assert!(stderr(&o).contains(flag), "{args:?}: {}", stderr(&o));
+        assert!(e.contains(flag), "{args:?}: {e}");
     }
 
     let site = site_with(&d, "peak_friction = 0.6", "peak_friction = -0.6");
-    let o = run(&[
-        "--site",
-        site.to_str().unwrap(),
-        "--sets",
-        "1",
-        "--passes",
-        "2",
-    ]);
-    assert!(!o.status.success());
-    let e = stderr(&o);
+    let e = fails(&["--site", site.to_str().unwrap()]);
     assert!(
         e.contains("peak_friction") && e.contains("site.toml"),
         "{e}"
@@ -200,15 +188,13 @@ fn transverse_profiles_set_the_contact_geometry() {
     // A wheel without a flange: an error naming the file and the reason.
     let flat = d.join("flat.csv");
     std::fs::write(&flat, "y_mm,z_mm\n0,0\n1,0\n2,0\n3,0\n4,0\n5,0\n").unwrap();
-    let o = run(&[
+    let e = failure(&[
         "--small-amplitude",
         "--wheel-profile",
         flat.to_str().unwrap(),
         "--rail-profile",
         rs,
     ]);
-    assert!(!o.status.success());
-    let e = stderr(&o);
     assert!(e.contains("flat.csv") && e.contains("no flange"), "{e}");
 }
 
@@ -234,9 +220,8 @@ fn interrupted_mid_set_resumes_with_the_same_bits() {
     // one), so the checkpoint holds set states, not finished sets.
     let mut stopped = args(&b);
     stopped.extend(["--stop-after".into(), "2".into()]);
-    let o = argv(&stopped);
-    assert!(!o.status.success());
-    assert!(stderr(&o).contains("interrupted"), "{}", stderr(&o));
+    let e = failure(&stopped.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    assert!(e.contains("interrupted"), "{e}");
     let ck: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(b.join("checkpoint_3d.json")).unwrap())
             .unwrap();

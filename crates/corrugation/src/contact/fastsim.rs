@@ -195,10 +195,6 @@ mod tests {
     use super::super::test_support::*;
     use super::*;
 
-    fn rel(a: f64, b: f64) -> f64 {
-        (a / b - 1.0).abs()
-    }
-
     #[test]
     fn small_creep_limit_is_linear_kalker() {
         // Creepages 1e-8: the slip zone is the last element of each strip, whose

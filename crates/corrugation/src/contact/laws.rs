@@ -213,6 +213,24 @@ pub(crate) fn polach_unchecked(
     params: &PolachParams,
     k: &KalkerCoefficients,
 ) -> ContactForces {
+    let (fx, fy) = polach_tangential(input, params, k);
+    let (lx, ly, lm) = linear_forces(input, k);
+    let f_lin = (lx * lx + ly * ly).sqrt();
+    let mz = if f_lin > 0.0 {
+        lm * (fx * fx + fy * fy).sqrt() / f_lin
+    } else {
+        lm
+    };
+    ContactForces::new(fx, fy, mz, input)
+}
+
+/// Polach's tangential forces (Fx, Fy) alone, without the spin moment (for callers
+/// that do not use Mz, such as the 3D model's time-stepping loop).
+pub(crate) fn polach_tangential(
+    input: &ContactInput,
+    params: &PolachParams,
+    k: &KalkerCoefficients,
+) -> (f64, f64) {
     let cr = &input.creepage;
     let s = (cr.xi * cr.xi + cr.eta * cr.eta).sqrt();
     let mu = params.friction(input.mu, s * input.speed_m_s);
@@ -227,24 +245,13 @@ pub(crate) fn polach_unchecked(
         fy = -f * uy;
     }
     fy += polach_spin_force(input, k, mu);
-    let (lx, ly, lm) = linear_forces(input, k);
-    let f_lin = (lx * lx + ly * ly).sqrt();
-    let mz = if f_lin > 0.0 {
-        lm * (fx * fx + fy * fy).sqrt() / f_lin
-    } else {
-        lm
-    };
-    ContactForces::new(fx, fy, mz, input)
+    (fx, fy)
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::test_support::*;
     use super::*;
-
-    fn rel(a: f64, b: f64) -> f64 {
-        (a / b - 1.0).abs()
-    }
 
     #[test]
     fn small_creep_limit_is_linear_kalker() {

@@ -214,6 +214,11 @@ pub fn creep_forces(law: &Law, input: &ContactInput) -> Result<ContactForces> {
 pub(crate) mod test_support {
     use super::*;
 
+    /// Relative difference |a/b − 1|.
+    pub fn rel(a: f64, b: f64) -> f64 {
+        (a / b - 1.0).abs()
+    }
+
     /// The reference case: a = 8 mm, b = 4 mm, Fn = 82 kN, G = 82 GPa,
     /// ν = 0.28, μ = 0.3, ξ = 0, η = −6.25e-4, φ = 0.625 /m.
     pub fn reference_case() -> ContactInput {

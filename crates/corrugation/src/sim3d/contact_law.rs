@@ -18,7 +18,7 @@
 //!   Spin creepage is neglected on the tread (conicity 0.05: spin ≈ 0.1 1/m).
 
 use crate::contact::kalker::KalkerCoefficients;
-use crate::contact::laws::{polach_unchecked, she_unchecked, PolachParams};
+use crate::contact::laws::{polach_tangential, she_unchecked, PolachParams};
 use crate::contact::{ContactInput, Creepage, Material};
 
 /// Steel.
@@ -143,11 +143,21 @@ pub struct Friction {
 }
 
 impl Friction {
-    /// μ at slip velocity w (m/s).
+    /// Polach's parameters for this friction (kA, kS of the dry set; A = μ∞/μ0).
+    #[inline]
+    pub fn polach(&self) -> PolachParams {
+        PolachParams {
+            k_a: POLACH_KA,
+            k_s: POLACH_KS,
+            friction_ratio_a: self.high_creep / self.peak,
+            friction_decay_b_s_per_m: self.decay,
+        }
+    }
+
+    /// μ at slip velocity w (m/s): Polach's falling friction (`contact::laws`).
     #[inline]
     pub fn mu(&self, w: f64) -> f64 {
-        let a = self.high_creep / self.peak;
-        self.peak * ((1.0 - a) * (-self.decay * w).exp() + a)
+        self.polach().friction(self.peak, w)
     }
 }
 
@@ -197,26 +207,20 @@ pub fn creep_forces(h: &Hertz, fr: &Friction, n: f64, nu_x: f64, nu_y: f64, v: f
         },
         speed_m_s: v,
     };
-    let f = match fr.law {
+    // Mz is not used by the model: only the tangential forces are computed.
+    let (fx, fy) = match fr.law {
         CreepLaw::SheFallingFriction => {
             input.mu = fr.mu(s * v);
-            she_unchecked(&input, &h.kalker)
+            let f = she_unchecked(&input, &h.kalker);
+            (f.fx_n, f.fy_n)
         }
-        CreepLaw::Polach => {
-            let params = PolachParams {
-                k_a: POLACH_KA,
-                k_s: POLACH_KS,
-                friction_ratio_a: fr.high_creep / fr.peak,
-                friction_decay_b_s_per_m: fr.decay,
-            };
-            polach_unchecked(&input, &params, &h.kalker)
-        }
+        CreepLaw::Polach => polach_tangential(&input, &fr.polach(), &h.kalker),
     };
     CreepForces {
-        fx: f.fx_n,
-        fy: f.fy_n,
-        power_long: f.power.longitudinal_w,
-        power_lat: f.power.lateral_w,
+        fx,
+        fy,
+        power_long: -fx * nu_x * v,
+        power_lat: -fy * nu_y * v,
         a,
         b,
     }

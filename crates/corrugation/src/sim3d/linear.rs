@@ -34,8 +34,8 @@ use super::vehicle::{Vehicle, LOW};
 use super::wear::{patch_samples, worn_depth};
 use crate::dynamics::{ModalReceptance, RailReceptance, SdofTerm};
 use crate::error::{Error, Result};
+use crate::sim2d::fast::PeriodicSpectrum;
 use num_complex::Complex64;
-use realfft::RealFftPlanner;
 
 /// Relative step of the normal load for C = ∂ln Ẇ/∂ln P (central difference: error
 /// O(ε²) ≈ 1e-6 of C, far below the comparison's tolerance).
@@ -84,17 +84,6 @@ pub fn load_sensitivity(veh: &Vehicle, st: &SteadyCurving, c: usize) -> f64 {
     let up = tread_power(veh, st, c, 1.0 + LOAD_STEP);
     let down = tread_power(veh, st, c, 1.0 - LOAD_STEP);
     (up / down).ln() / ((1.0 + LOAD_STEP) / (1.0 - LOAD_STEP)).ln()
-}
-
-/// Complex FFT of a real periodic record.
-fn spectrum(x: &[f64]) -> Vec<Complex64> {
-    let mut buf = x.to_vec();
-    let mut planner = RealFftPlanner::<f64>::new();
-    let fft = planner.plan_fft_forward(buf.len());
-    let mut out = fft.make_output_vec();
-    fft.process(&mut buf, &mut out)
-        .expect("lengths from the planner");
-    out
 }
 
 /// Response of the discrete periodic moving average of `width` samples at bin k of n.
@@ -204,6 +193,7 @@ pub fn small_amplitude_growth(
         m.rail_density,
         1.0,
     );
+    let spectrum = |x: &[f64]| PeriodicSpectrum::from_heights(x, spacing).bins;
     let (d_spec, h_spec) = (spectrum(&depth), spectrum(low));
     let n = low.len();
     if let Some(&(k, _)) = bins.iter().find(|b| b.0 == 0 || b.0 >= h_spec.len()) {

@@ -20,10 +20,10 @@ use super::params::Sim3dParams;
 use super::vehicle::Vehicle;
 use super::wear::{apply_wear, worn_depth};
 use crate::error::{Error, Result};
+use crate::sim2d::fast::PeriodicSpectrum;
 use crate::speed::SpeedDistribution;
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
-use realfft::RealFftPlanner;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -103,20 +103,17 @@ pub fn band_bins(n: usize, dx: f64, band: (f64, f64)) -> Vec<(usize, f64)> {
 pub fn windowed_spectrum(x: &[f64]) -> Vec<f64> {
     let n = x.len();
     let mean = x.iter().sum::<f64>() / n as f64;
-    let mut buf: Vec<f64> = x
+    let windowed: Vec<f64> = x
         .iter()
-        .enumerate()
-        .map(|(i, v)| {
-            let w = 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / n as f64).cos();
-            (v - mean) * w
-        })
+        .zip(crate::field::spectrum::hann(n))
+        .map(|(v, w)| (v - mean) * w)
         .collect();
-    let mut planner = RealFftPlanner::<f64>::new();
-    let fft = planner.plan_fft_forward(n);
-    let mut out = fft.make_output_vec();
-    fft.process(&mut buf, &mut out)
-        .expect("lengths from the planner");
-    out.iter().map(|c| c.norm() * 4.0 / n as f64).collect()
+    // Σw = n/2 for the periodic Hann window, so amplitude = 2|X|/(n/2).
+    PeriodicSpectrum::from_heights(&windowed, 1.0)
+        .bins
+        .iter()
+        .map(|c| c.norm() * 4.0 / n as f64)
+        .collect()
 }
 
 /// A set part-way through its passes: everything the next pass and the final
