@@ -444,8 +444,12 @@ pub fn small_amplitude_chart(r: &[SmallAmplitudeGrowth; 2]) -> Chart {
         series: vec![
             Series::line("3D, site contact", pts(&full.growth_3d, full)),
             Series::dashed(
-                "2D (either case: normalised, the same curve)",
+                "2D Eq. 19 (either case: normalised, the same curve)",
                 pts(&full.growth_2d, full),
+            ),
+            Series::dashed(
+                "2D Eq. 18 (lateral path kept), site contact",
+                pts(&full.growth_2d_lateral, full),
             ),
             Series::line(
                 "3D, decoupled (mu 0.002, no conicity)",
@@ -453,6 +457,38 @@ pub fn small_amplitude_chart(r: &[SmallAmplitudeGrowth; 2]) -> Chart {
             ),
         ],
         x_log: true,
+        y_log: false,
+    }
+}
+
+/// Fig. 16 at the 3D model's own leading low contact: lateral impedance (rail and
+/// reduced wheelset, Eq. 16) over the contact damping, against frequency.
+pub fn impedance_ratio_chart(r: &SmallAmplitudeGrowth) -> Chart {
+    let pts: Vec<(f64, f64)> = r
+        .wavelengths_m
+        .iter()
+        .zip(&r.impedance_ratio)
+        .map(|(l, q)| (r.speed_m_s / l, *q))
+        .collect();
+    let (f0, f1) = pts.iter().fold((f64::INFINITY, 0.0_f64), |(a, b), p| {
+        (a.min(p.0), b.max(p.0))
+    });
+    Chart {
+        title: format!(
+            "Fig. 16 at the 3D leading low contact (c = {:.3e} Ns/m), {:.1} km/h",
+            r.contact_damping_ns_per_m,
+            r.speed_m_s * 3.6
+        ),
+        x_label: "frequency (Hz)".into(),
+        y_label: "|Z_l| / c (-)".into(),
+        series: vec![
+            Series::line("|Z_l|/c, Z_l = 1/(j w R_l)", pts),
+            Series::dashed(
+                "1 (the paper's Eq. 19 needs << 1)",
+                vec![(f0, 1.0), (f1, 1.0)],
+            ),
+        ],
+        x_log: false,
         y_log: false,
     }
 }
@@ -476,20 +512,30 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
     if let Some(dir) = &a.out {
         corrugation::io::create_dir(dir)?;
         small_amplitude_chart(&r).write(&dir.join("small_amplitude_3d_vs_2d"))?;
+        impedance_ratio_chart(&r[0]).write(&dir.join("fig16_3d_contact_impedance_ratio"))?;
     }
     let summary = |g: &SmallAmplitudeGrowth| {
-        let (i3, i2) = (
+        let (i3, i2, i18) = (
             SmallAmplitudeGrowth::peak(&g.growth_3d),
             SmallAmplitudeGrowth::peak(&g.growth_2d),
+            SmallAmplitudeGrowth::peak(&g.growth_2d_lateral),
         );
+        let corr = SmallAmplitudeGrowth::shape_correlation;
         json!({
             "peak_wavelength_3d_m": g.wavelengths_m[i3],
             "peak_growth_3d": g.growth_3d[i3],
             "peak_wavelength_2d_m": g.wavelengths_m[i2],
             "peak_growth_2d": g.growth_2d[i2],
+            "peak_wavelength_2d_lateral_m": g.wavelengths_m[i18],
+            "peak_growth_2d_lateral": g.growth_2d_lateral[i18],
+            "shape_correlation_3d_2d": corr(&g.growth_3d, &g.growth_2d),
+            "shape_correlation_3d_2d_lateral": corr(&g.growth_3d, &g.growth_2d_lateral),
+            "contact_damping_ns_per_m": g.contact_damping_ns_per_m,
             "wavelengths_m": g.wavelengths_m,
             "growth_3d": g.growth_3d,
             "growth_2d": g.growth_2d,
+            "growth_2d_lateral": g.growth_2d_lateral,
+            "impedance_ratio": g.impedance_ratio,
             "load_sensitivity": g.load_sensitivity,
             "steady_depth_m": g.steady_depth_m,
         })
@@ -521,6 +567,24 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
                 v["peak_wavelength_2d_m"].as_f64().unwrap_or(f64::NAN) * 1e3
             ),
             sci(v["peak_growth_2d"].as_f64().unwrap_or(f64::NAN)),
+            format!(
+                "{:.2}",
+                v["shape_correlation_3d_2d"].as_f64().unwrap_or(f64::NAN)
+            ),
+            format!(
+                "{:.1}",
+                v["peak_wavelength_2d_lateral_m"]
+                    .as_f64()
+                    .unwrap_or(f64::NAN)
+                    * 1e3
+            ),
+            sci(v["peak_growth_2d_lateral"].as_f64().unwrap_or(f64::NAN)),
+            format!(
+                "{:.2}",
+                v["shape_correlation_3d_2d_lateral"]
+                    .as_f64()
+                    .unwrap_or(f64::NAN)
+            ),
         ]
     };
     print_table(
@@ -528,8 +592,12 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
             "contact",
             "3D peak (mm)",
             "3D growth",
-            "2D peak (mm)",
-            "2D growth",
+            "Eq.19 peak (mm)",
+            "Eq.19 growth",
+            "corr 3D",
+            "Eq.18 peak (mm)",
+            "Eq.18 growth",
+            "corr 3D",
         ],
         &[row("site", "site_contact"), row("decoupled", "decoupled")],
     );

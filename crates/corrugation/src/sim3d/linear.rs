@@ -30,6 +30,7 @@
 
 use super::curving::{steady_curving, SteadyCurving, SETTLE_BAY_WEIGHT};
 use super::integrate::{run_pass, RailProfiles};
+use super::lateral_coupling::{self, ContactLinearisation, LateralReceptance};
 use super::vehicle::{Vehicle, LOW};
 use super::wear::{patch_samples, worn_depth};
 use crate::dynamics::{ModalReceptance, RailReceptance, SdofTerm};
@@ -48,8 +49,15 @@ pub struct SmallAmplitudeGrowth {
     pub wavelengths_m: Vec<f64>,
     /// Growth per wheelset pass at A = 1 (−Re G / 2), 3D time domain.
     pub growth_3d: Vec<f64>,
-    /// The same from the 2D frequency-domain model.
+    /// The same from the 2D frequency-domain model (Eq. 19: lateral dynamics
+    /// neglected, creepages frozen).
     pub growth_2d: Vec<f64>,
+    /// The same with the lateral path of Eq. (15)–(18) kept (`lateral_coupling`).
+    pub growth_2d_lateral: Vec<f64>,
+    /// Fig. 16's |Z_l|/c at the leading low wheel, per bin.
+    pub impedance_ratio: Vec<f64>,
+    /// Lateral contact damping of the leading low wheel (Ns/m).
+    pub contact_damping_ns_per_m: f64,
     /// Per wheelset (leading, trailing): Δz₀ (m per pass at A = 1), C and P₀ (N).
     pub steady_depth_m: [f64; 2],
     pub load_sensitivity: [f64; 2],
@@ -57,6 +65,13 @@ pub struct SmallAmplitudeGrowth {
 }
 
 impl SmallAmplitudeGrowth {
+    /// Agreement of the shapes of two growth spectra: Σab/√(Σa²Σb²), 1 for
+    /// proportional spectra, −1 for mirrored ones, 0 for unrelated ones.
+    pub fn shape_correlation(a: &[f64], b: &[f64]) -> f64 {
+        let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(p, q)| p * q).sum::<f64>();
+        dot(a, b) / (dot(a, a) * dot(b, b)).sqrt()
+    }
+
     /// Index of the largest growth of a spectrum.
     pub fn peak(spectrum: &[f64]) -> usize {
         (0..spectrum.len())
@@ -232,16 +247,34 @@ pub fn small_amplitude_growth(
     let wheelsets: Vec<WheelsetVertical> = (0..2)
         .map(|w| WheelsetVertical::new(&veh, &st, w, rail.clone()))
         .collect();
-    let growth_2d = bins
+    let contacts = [0, 1].map(|w| ContactLinearisation::at(&veh, &st, 2 * w + LOW));
+    let lateral = [0, 1].map(|w| LateralReceptance::new(&veh, &st, w, SETTLE_BAY_WEIGHT));
+    // Growth from a per-wheelset, per-frequency load sensitivity C_w(ω).
+    let growth_with = |sensitivity: &dyn Fn(usize, f64) -> Complex64| -> Vec<f64> {
+        bins.iter()
+            .map(|&(k, wavelength)| {
+                let f = veh.speed / wavelength;
+                let g: Complex64 = (0..2)
+                    .map(|w| {
+                        wheelsets[w].low_force_per_profile(f) * steady_depth[w] / load[w]
+                            * sensitivity(w, f)
+                    })
+                    .sum();
+                -(g * moving_average_response(patch, k, n)).re / 2.0
+            })
+            .collect()
+    };
+    let omega = |f: f64| 2.0 * std::f64::consts::PI * f;
+    let growth_2d = growth_with(&|w, _| Complex64::new(sens[w], 0.0));
+    let growth_2d_lateral = growth_with(&|w, f| {
+        contacts[w].load_sensitivity(omega(f), veh.speed, lateral[w].total(omega(f)))
+    });
+    let damping = contacts[0].contact_damping_ns_per_m(veh.speed);
+    let impedance_ratio = bins
         .iter()
-        .map(|&(k, wavelength)| {
-            let f = veh.speed / wavelength;
-            let g: Complex64 = (0..2)
-                .map(|w| {
-                    wheelsets[w].low_force_per_profile(f) * (steady_depth[w] * sens[w] / load[w])
-                })
-                .sum();
-            -(g * moving_average_response(patch, k, n)).re / 2.0
+        .map(|&(_, wavelength)| {
+            let w = omega(veh.speed / wavelength);
+            lateral_coupling::impedance_ratio(lateral[0].total(w), w, damping)
         })
         .collect();
     Ok(SmallAmplitudeGrowth {
@@ -249,6 +282,9 @@ pub fn small_amplitude_growth(
         wavelengths_m: bins.iter().map(|b| b.1).collect(),
         growth_3d,
         growth_2d,
+        growth_2d_lateral,
+        impedance_ratio,
+        contact_damping_ns_per_m: damping,
         steady_depth_m: steady_depth,
         load_sensitivity: sens,
         static_load_n: load,
@@ -304,6 +340,34 @@ mod tests {
         // The issue asks < 1 %; measured 4e-5, so 1e-3 still catches a first-order
         // error (a deposit shifted by V dt/2 gave 7e-3).
         assert!(worst < 1e-3, "{worst:e}");
+    }
+
+    #[test]
+    fn with_the_lateral_path_the_2d_model_follows_the_3d_at_the_site() {
+        // Site contact: the leading low wheel is near saturation (contact damping 11 %
+        // of the initial creep slope), so Eq. (19)'s frozen creepage misses the 3D
+        // response: its spectrum is nearly the 3D one mirrored. Keeping the lateral
+        // path (Eq. 15-18, reduced wheelset) must recover the 3D shape and peak.
+        // Tolerances: the reduced path omits yaw and the longitudinal creepage
+        // changes, so the shapes are not expected to coincide; a correlation above
+        // 0.6 (measured 0.82; Eq. 19 gives -0.84) and the peak within 3 % in
+        // wavelength (one bin near 67 mm is 1.1 %) say the lateral path is what the
+        // 3D model adds.
+        let dt = Sim3dParams::case_study().model.time_step;
+        let r = run_with_step(None, dt);
+        let corr = SmallAmplitudeGrowth::shape_correlation;
+        let (with_lateral, frozen) = (
+            corr(&r.growth_3d, &r.growth_2d_lateral),
+            corr(&r.growth_3d, &r.growth_2d),
+        );
+        let peak = |g: &[f64]| r.wavelengths_m[SmallAmplitudeGrowth::peak(g)];
+        let (p3, p18) = (peak(&r.growth_3d), peak(&r.growth_2d_lateral));
+        eprintln!(
+            "correlation with Eq. 18 {with_lateral:.3}, Eq. 19 {frozen:.3}; peaks {p3} {p18} m"
+        );
+        assert!(with_lateral > 0.6, "{with_lateral}");
+        assert!(frozen < 0.0, "{frozen}");
+        assert!((p18 / p3 - 1.0).abs() < 0.03, "{p3} vs {p18}");
     }
 
     #[test]

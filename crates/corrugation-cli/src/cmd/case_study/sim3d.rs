@@ -12,7 +12,7 @@
 
 use super::{Context, Row};
 use crate::cmd::simulate_3d::{analytic_rate, growth_chart, power_chart, spectrum_chart};
-use crate::cmd::simulate_3d::{small_amplitude, small_amplitude_chart};
+use crate::cmd::simulate_3d::{impedance_ratio_chart, small_amplitude, small_amplitude_chart};
 use crate::cmd::simulate_3d::{TEST_PROFILE_RMS_M, TEST_PROFILE_SEED};
 use anyhow::Result;
 use corrugation::control::spread_scaled;
@@ -139,13 +139,20 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
     let small = small_amplitude(&ctx.site, &params.with_wear_calibration(calibration))?;
     if let Some(dir) = &ctx.figures {
         small_amplitude_chart(&small).write(&dir.join("small_amplitude_3d_vs_2d"))?;
+        impedance_ratio_chart(&small[0]).write(&dir.join("fig16_3d_contact_impedance_ratio"))?;
     }
     let peak = |g: &[f64], w: &[f64]| w[SmallAmplitudeGrowth::peak(g)];
     let [full, decoupled] = &small;
     let small_rows = vec![
         Row::new("3D small-amplitude peak wavelength", peak(&full.growth_3d, &full.wavelengths_m), None, "m", "one bogie pass at the mean speed, bay-average track; the 2D model from the same modal data peaks at the next row"),
         Row::new("2D (same modal data) peak wavelength", peak(&full.growth_2d, &full.wavelengths_m), None, "m", "Eq. 19 with the 3D wheelset, Hertz and rail data; lateral dynamics neglected as in the paper"),
-        Row::new("3D / 2D small-amplitude peak growth", full.growth_3d[SmallAmplitudeGrowth::peak(&full.growth_3d)] / full.growth_2d[SmallAmplitudeGrowth::peak(&full.growth_2d)], None, "-", "the peaks are at different wavelengths: saturated creep (mu dN) drives the lateral dynamics, which the 2D model neglects"),
+        Row::new("3D / 2D small-amplitude peak growth", full.growth_3d[SmallAmplitudeGrowth::peak(&full.growth_3d)] / full.growth_2d[SmallAmplitudeGrowth::peak(&full.growth_2d)], None, "-", "the peaks are at different wavelengths: the near-saturated leading low wheel has little lateral contact damping, so the lateral dynamics the 2D model neglects matter"),
+        Row::new("3D vs Eq. 19 spectrum shape correlation", SmallAmplitudeGrowth::shape_correlation(&full.growth_3d, &full.growth_2d), None, "-", "1 = same shape, -1 = mirrored"),
+        Row::new("2D with the lateral path (Eq. 18) peak wavelength", peak(&full.growth_2d_lateral, &full.wavelengths_m), Some(peak(&full.growth_3d, &full.wavelengths_m)), "m", "Eq. 15-18 with the 3D creep-law derivatives, rail and reduced wheelset lateral receptance (reference column = 3D, not the paper)"),
+        Row::new("3D vs Eq. 18 spectrum shape correlation", SmallAmplitudeGrowth::shape_correlation(&full.growth_3d, &full.growth_2d_lateral), None, "-", "the lateral path recovers the 3D shape; the reduced wheelset omits yaw and longitudinal creepage changes"),
+        Row::new("3D / Eq. 18 small-amplitude peak growth", full.growth_3d[SmallAmplitudeGrowth::peak(&full.growth_3d)] / full.growth_2d_lateral[SmallAmplitudeGrowth::peak(&full.growth_2d_lateral)], None, "-", "peak growth of the two models"),
+        Row::new("Fig. 16 ratio |Z_l|/c at the 3D leading low wheel, min", full.impedance_ratio.iter().cloned().fold(f64::INFINITY, f64::min), None, "-", &format!("over 50-300 mm at the mean speed; contact damping {:.3e} Ns/m; the paper's Eq. 19 needs << 1", full.contact_damping_ns_per_m)),
+        Row::new("Fig. 16 ratio |Z_l|/c at the 3D leading low wheel, max", full.impedance_ratio.iter().cloned().fold(0.0, f64::max), None, "-", "same band"),
         Row::new("3D decoupled peak wavelength", peak(&decoupled.growth_3d, &decoupled.wavelengths_m), Some(peak(&decoupled.growth_2d, &decoupled.wavelengths_m)), "m", "friction 0.002, zero conicity: 3D reduces to the 2D model (reference column = 2D, not the paper)"),
     ];
     let note = format!("{SETS} sets x {PASSES} bogie passes at A = {:.0} (= 110,400 wheelset passes, 2 per bogie pass x A), {source}", tuned.accel);

@@ -1,0 +1,233 @@
+//! The 3D model's small-amplitude growth averaged over the pass-speed distribution:
+//! Eq. (2)/(23) with the 3D model's own wear transfer in place of the single mode.
+//!
+//! For small amplitudes a wheelset pass at speed V multiplies the profile's bin at
+//! wavelength λ by 1 + g(V, λ) (`linear::small_amplitude_growth`, one bogie pass over
+//! the same spatial profile at each speed, each from its own steady curving state).
+//! Over independent pass speeds the expected log-amplitude grows by E_V[ln(1 + g)]
+//! per pass (ERRATA, Eq. 2), and with |g| ~ 1e-5 per wheelset pass ln(1 + g) = g to
+//! 1e-10, so
+//!
+//! G(λ) = E_V[g(V, λ)],   Gr = max_λ G(λ).
+//!
+//! g is computed on a grid of speeds and interpolated linearly between them (the
+//! grid nodes are given to the quadrature as kinks); outside the grid it is held at
+//! the end values, which carries only the distribution's mass beyond the grid
+//! (the grid spans ±4 sd of the widest distribution asked for: 6e-5 of it).
+//! This is the frequency-domain counterpart of the Monte Carlo without sleeper
+//! passing (bay-average track): deterministic, free of the accelerated-wear error and
+//! of sampling noise, and it predicts Gr(σ)/Gr(2σ) of the model's own instability.
+
+use super::linear::{small_amplitude_growth, SmallAmplitudeGrowth};
+use super::params::Sim3dParams;
+use super::vehicle::Vehicle;
+use crate::error::{Error, Result};
+use crate::speed::{Feature, SpeedDistribution};
+use rayon::prelude::*;
+
+/// Which model's transfer to average.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Transfer {
+    /// The 3D time-domain model.
+    ThreeD,
+    /// The 2D model of Eq. (19) from the same data (creepages frozen).
+    Eq19,
+    /// The 2D model with the lateral path of Eq. (15)–(18).
+    Eq18,
+}
+
+/// Small-amplitude growth per wheelset pass on a grid of speeds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedGrid {
+    /// Ascending speeds (m/s).
+    pub speeds_m_s: Vec<f64>,
+    pub wavelengths_m: Vec<f64>,
+    /// One small-amplitude result per speed.
+    pub runs: Vec<SmallAmplitudeGrowth>,
+}
+
+/// The speed-averaged growth spectrum and its maximum.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AveragedGrowth {
+    pub wavelengths_m: Vec<f64>,
+    /// G(λ) per wheelset pass.
+    pub growth: Vec<f64>,
+    /// Gr = max G and its wavelength.
+    pub growth_rate: f64,
+    pub dominant_wavelength_m: f64,
+}
+
+/// `n` equally spaced speeds over [lo, hi] (m/s).
+pub fn speed_grid(lo: f64, hi: f64, n: usize) -> Result<Vec<f64>> {
+    if !(lo > 0.0 && hi > lo && n >= 2) {
+        return Err(Error::param(
+            "speed grid",
+            format!("need 0 < lo < hi and n >= 2 (got {lo}, {hi}, {n})"),
+        ));
+    }
+    Ok((0..n)
+        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+        .collect())
+}
+
+impl SpeedGrid {
+    /// Runs the small-amplitude comparison at every speed of `speeds` (parallel over
+    /// speeds; each run is independent, so the result does not depend on the thread
+    /// count). Arguments as `linear::small_amplitude_growth`.
+    pub fn compute(
+        p: &Sim3dParams,
+        speeds_m_s: &[f64],
+        low: &[f64],
+        spacing: f64,
+        bins: &[(usize, f64)],
+        dt: f64,
+        run_in: f64,
+    ) -> Result<Self> {
+        if speeds_m_s.windows(2).any(|w| w[1] <= w[0]) || speeds_m_s.len() < 2 {
+            return Err(Error::param(
+                "speed grid",
+                "at least two strictly ascending speeds",
+            ));
+        }
+        let runs = speeds_m_s
+            .par_iter()
+            .map(|&v| {
+                let veh = Vehicle::new(p, v)?;
+                small_amplitude_growth(&veh, low, spacing, bins, dt, run_in)
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(SpeedGrid {
+            speeds_m_s: speeds_m_s.to_vec(),
+            wavelengths_m: bins.iter().map(|b| b.1).collect(),
+            runs,
+        })
+    }
+
+    fn spectrum(run: &SmallAmplitudeGrowth, t: Transfer) -> &[f64] {
+        match t {
+            Transfer::ThreeD => &run.growth_3d,
+            Transfer::Eq19 => &run.growth_2d,
+            Transfer::Eq18 => &run.growth_2d_lateral,
+        }
+    }
+
+    /// g(V, λ_k) interpolated linearly in V, held at the end values outside the grid.
+    pub fn at(&self, t: Transfer, k: usize, v: f64) -> f64 {
+        let s = &self.speeds_m_s;
+        let g = |i: usize| Self::spectrum(&self.runs[i], t)[k];
+        let last = s.len() - 1;
+        if v <= s[0] {
+            return g(0);
+        }
+        if v >= s[last] {
+            return g(last);
+        }
+        let i = s.partition_point(|&x| x <= v) - 1;
+        let u = (v - s[i]) / (s[i + 1] - s[i]);
+        g(i) + u * (g(i + 1) - g(i))
+    }
+
+    /// G(λ) = E_V[g(V, λ)] over `dist` and its maximum.
+    pub fn average(&self, dist: &SpeedDistribution, t: Transfer) -> AveragedGrowth {
+        let kinks: Vec<Feature> = self
+            .speeds_m_s
+            .iter()
+            .map(|&at| Feature { at, width: 0.0 })
+            .collect();
+        let growth: Vec<f64> = (0..self.wavelengths_m.len())
+            .map(|k| dist.expect(|v| self.at(t, k, v), &kinks))
+            .collect();
+        let i = SmallAmplitudeGrowth::peak(&growth);
+        AveragedGrowth {
+            wavelengths_m: self.wavelengths_m.clone(),
+            growth_rate: growth[i],
+            dominant_wavelength_m: self.wavelengths_m[i],
+            growth,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A grid whose growth is given in closed form (no model run): each bin k has
+    /// g = a_k + b_k V, so the average is a_k + b_k E[V] exactly while V stays on
+    /// the grid.
+    fn synthetic(speeds: &[f64]) -> SpeedGrid {
+        let wavelengths_m = vec![0.06, 0.09, 0.12];
+        let runs = speeds
+            .iter()
+            .map(|&v| {
+                let g: Vec<f64> = (0..3)
+                    .map(|k| 1e-6 * (1.0 + k as f64) * (1.0 + 0.01 * v))
+                    .collect();
+                SmallAmplitudeGrowth {
+                    speed_m_s: v,
+                    wavelengths_m: wavelengths_m.clone(),
+                    growth_3d: g.clone(),
+                    growth_2d: g.iter().map(|x| -x).collect(),
+                    growth_2d_lateral: g,
+                    impedance_ratio: vec![1.0; 3],
+                    contact_damping_ns_per_m: 1.0,
+                    steady_depth_m: [0.0; 2],
+                    load_sensitivity: [0.0; 2],
+                    static_load_n: [0.0; 2],
+                }
+            })
+            .collect();
+        SpeedGrid {
+            speeds_m_s: speeds.to_vec(),
+            wavelengths_m,
+            runs,
+        }
+    }
+
+    #[test]
+    fn a_linear_growth_averages_to_its_value_at_the_mean_speed() {
+        let grid = synthetic(&speed_grid(5.0, 30.0, 11).unwrap());
+        // Normal 15 ± 2 m/s: ±5 sd inside the grid, so the hold beyond it carries
+        // < 1e-6 of the mass; the quadrature is 1e-10.
+        let dist = SpeedDistribution::normal(15.0, 2.0).unwrap();
+        let avg = grid.average(&dist, Transfer::ThreeD);
+        for k in 0..3 {
+            let expected = 1e-6 * (1.0 + k as f64) * (1.0 + 0.01 * 15.0);
+            assert!((avg.growth[k] / expected - 1.0).abs() < 1e-9, "{k}");
+        }
+        assert_eq!(avg.dominant_wavelength_m, 0.12);
+        // The model selector reads the right spectrum.
+        let eq19 = grid.average(&dist, Transfer::Eq19);
+        assert!((eq19.growth[0] + avg.growth[0]).abs() < 1e-18);
+    }
+
+    #[test]
+    fn one_speed_gives_the_growth_at_that_speed() {
+        // σ → 0: a constant distribution at a grid node returns the node's value
+        // bit for bit, and between nodes the linear interpolant.
+        let grid = synthetic(&[10.0, 20.0]);
+        let at_node = grid.average(
+            &SpeedDistribution::constant(20.0).unwrap(),
+            Transfer::ThreeD,
+        );
+        assert_eq!(at_node.growth[1], grid.runs[1].growth_3d[1]);
+        let between = grid.average(
+            &SpeedDistribution::constant(12.5).unwrap(),
+            Transfer::ThreeD,
+        );
+        let expected = 0.75 * grid.runs[0].growth_3d[2] + 0.25 * grid.runs[1].growth_3d[2];
+        assert!((between.growth[2] - expected).abs() < 1e-12 * expected);
+        // Outside the grid the end values are held.
+        let beyond = grid.average(
+            &SpeedDistribution::constant(40.0).unwrap(),
+            Transfer::ThreeD,
+        );
+        assert_eq!(beyond.growth[0], grid.runs[1].growth_3d[0]);
+    }
+
+    #[test]
+    fn bad_grids_are_errors() {
+        assert!(speed_grid(0.0, 10.0, 5).is_err());
+        assert!(speed_grid(10.0, 5.0, 5).is_err());
+        assert!(speed_grid(5.0, 10.0, 1).is_err());
+    }
+}
