@@ -91,6 +91,23 @@ fn small_amplitude_json() {
         v["decoupled"]["peak_wavelength_3d_m"],
         v["decoupled"]["peak_wavelength_2d_m"]
     );
+    // Speed-averaged rows of the three models: each reported rate is the maximum of
+    // its reported spectrum, and the ratio is their quotient.
+    let models = v["speed_averaged"].as_array().expect("speed_averaged");
+    assert_eq!(models.len(), 3);
+    for m in models {
+        let f = |k: &str| m[k].as_f64().unwrap_or_else(|| panic!("{k}"));
+        let max = |k: &str| {
+            m[k].as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .fold(f64::MIN, f64::max)
+        };
+        assert_eq!(f("growth_rate_sd"), max("growth_sd"));
+        assert_eq!(f("growth_rate_2sd"), max("growth_2sd"));
+        assert!((f("ratio_sd_2sd") - f("growth_rate_sd") / f("growth_rate_2sd")).abs() < 1e-12);
+    }
 }
 
 /// Runs `args`, asserts a failure, returns stderr.

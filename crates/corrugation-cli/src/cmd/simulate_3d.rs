@@ -16,6 +16,7 @@ use corrugation::sim3d::montecarlo::{
     aggregate_with, band_bins, run_monte_carlo_resumable, windowed_spectrum, Estimator, MonteCarlo,
     MonteCarloResult, SetResult, SetState, DOMINANT_BAND_M,
 };
+use corrugation::sim3d::speed_average::{speed_grid, AveragedGrowth, SpeedGrid, Transfer};
 use corrugation::sim3d::test_profile::{prepare_section, seeded_profile};
 use corrugation::sim3d::vehicle::Vehicle;
 use corrugation::sim3d::Sim3dParams;
@@ -67,9 +68,11 @@ pub struct Args {
     /// Output directory: figures, final profiles, per-set results, checkpoint.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Growth-rate bin: `peak` (final-spectrum peak, the paper's FFT-peak method) or
-    /// `fastest` (fastest-growing bin).
-    #[arg(long, default_value = "peak", value_parser = ["peak", "fastest"])]
+    /// Growth-rate bin: `peak` (final-spectrum peak, the paper's FFT-peak method),
+    /// `fastest` (fastest-growing bin) or `smoothed` (fastest growth of the spectrum
+    /// averaged over ±3 % in wavelength: robust to the bin-to-bin scatter that the
+    /// other rail's roughness adds).
+    #[arg(long, default_value = "peak", value_parser = ["peak", "fastest", "smoothed"])]
     pub estimator: String,
     /// Run on the bay-average track (no parametric sleeper-passing excitation), as the
     /// 2D model does.
@@ -250,10 +253,10 @@ impl Setup {
         }
         mc.dt = mc.dt.min(1e-4);
         let (initial, profile_source) = initial_rails(a.profile.as_deref(), m.profile_length)?;
-        let estimator = if a.estimator == "fastest" {
-            Estimator::FastestGrowth
-        } else {
-            Estimator::SpectralPeak
+        let estimator = match a.estimator.as_str() {
+            "fastest" => Estimator::FastestGrowth,
+            "smoothed" => Estimator::SmoothedFastest,
+            _ => Estimator::SpectralPeak,
         };
         Ok(Setup {
             geometry,
@@ -395,13 +398,11 @@ impl Setup {
 pub const DECOUPLED_FRICTION: f64 = 0.002;
 
 /// Small-amplitude growth (3D and 2D from the same data) at the site's mean speed:
-/// with the site's contact, and decoupled (friction 0.002, zero conicity). A 6 m loop
-/// of 1 µm rms, 20-500 mm roughness (linear: the Hertz penetration is ≈ 70 µm).
+/// with the site's contact, and decoupled (friction 0.002, zero conicity), on the
+/// test loop of `small_amplitude_loop`.
 pub fn small_amplitude(site: &Site, params: &Sim3dParams) -> Result<[SmallAmplitudeGrowth; 2]> {
     let speed = site.speed()?.mean();
-    let (n, dx) = (6000, 1e-3);
-    let low = seeded_profile(n, dx, 1e-6, 11).heights_m;
-    let bins = band_bins(n, dx, DOMINANT_BAND_M);
+    let (low, dx, bins) = small_amplitude_loop();
     let run = |p: &Sim3dParams| -> Result<SmallAmplitudeGrowth> {
         let mut p = p.clone();
         p.model.wear_coefficient *= p.model.wear_calibration;
@@ -420,6 +421,94 @@ pub fn small_amplitude(site: &Site, params: &Sim3dParams) -> Result<[SmallAmplit
     decoupled.model.high_creep_friction = DECOUPLED_FRICTION / 2.0;
     decoupled.wheelset.conicity = 0.0;
     Ok([run(params)?, run(&decoupled)?])
+}
+
+/// The small-amplitude test loop: 6 m of 1 µm rms, 20-500 mm roughness at 1 mm
+/// (linear: the Hertz penetration is ≈ 70 µm), and its 50-300 mm bins.
+fn small_amplitude_loop() -> (Vec<f64>, f64, Vec<(usize, f64)>) {
+    let (n, dx) = (6000, 1e-3);
+    let low = seeded_profile(n, dx, 1e-6, 11).heights_m;
+    (low, dx, band_bins(n, dx, DOMINANT_BAND_M))
+}
+
+/// Speeds of the speed-averaged grid: over mean ± 4 sd of the doubled spread (the
+/// hold beyond carries 6e-5 of its mass), 0.5 sd of the measured spread apart.
+pub const SPEED_GRID_NODES: usize = 33;
+
+/// Speed-averaged small-amplitude growth of one model at the measured and at twice
+/// the measured spread.
+pub struct SpeedAveraged {
+    pub transfer: Transfer,
+    pub at_sd: AveragedGrowth,
+    pub at_2sd: AveragedGrowth,
+}
+
+impl SpeedAveraged {
+    pub fn name(&self) -> &'static str {
+        match self.transfer {
+            Transfer::ThreeD => "3D",
+            Transfer::Eq19 => "2D Eq. 19",
+            Transfer::Eq18 => "2D Eq. 18",
+        }
+    }
+
+    /// Gr(σ)/Gr(2σ): the paper's 1.63 (Section 5).
+    pub fn ratio(&self) -> f64 {
+        self.at_sd.growth_rate / self.at_2sd.growth_rate
+    }
+}
+
+/// Gr(σ) and Gr(2σ) of the linearised 3D model, Eq. 19 and Eq. 18: the small-amplitude
+/// growth at each speed of a grid averaged over the site's distribution and over the
+/// doubled one (Eq. 2 with each model's own transfer, `sim3d::speed_average`). The
+/// deterministic counterpart of the Monte Carlo without sleeper passing.
+pub fn speed_averaged(site: &Site, params: &Sim3dParams) -> Result<[SpeedAveraged; 3]> {
+    let existing = site.speed()?;
+    let doubled = spread_scaled(existing, 2.0)?;
+    let (mean, sd) = (doubled.mean(), doubled.sd().max(0.01 * doubled.mean()));
+    let lo = (mean - 4.0 * sd).max(0.25 * mean);
+    let speeds = speed_grid(lo, mean + 4.0 * sd, SPEED_GRID_NODES)?;
+    let (low, dx, bins) = small_amplitude_loop();
+    let mut p = params.clone();
+    p.model.wear_coefficient *= p.model.wear_calibration;
+    let (dt, run_in) = (p.model.time_step, p.model.run_in);
+    let grid = SpeedGrid::compute(&p, &speeds, &low, dx, &bins, dt, run_in)?;
+    Ok(
+        [Transfer::ThreeD, Transfer::Eq19, Transfer::Eq18].map(|transfer| SpeedAveraged {
+            transfer,
+            at_sd: grid.average(existing, transfer),
+            at_2sd: grid.average(&doubled, transfer),
+        }),
+    )
+}
+
+/// Fig. 14 top from the linearised models: speed-averaged growth against wavelength
+/// at σ and 2σ.
+pub fn speed_averaged_chart(r: &[SpeedAveraged; 3]) -> Chart {
+    let pts = |a: &AveragedGrowth| -> Vec<(f64, f64)> {
+        a.wavelengths_m
+            .iter()
+            .zip(&a.growth)
+            .map(|(l, g)| (l * 1e3, *g))
+            .collect()
+    };
+    let mut series = Vec::new();
+    for m in r.iter().filter(|m| m.transfer != Transfer::Eq19) {
+        let style = |label: String, p| match m.transfer {
+            Transfer::ThreeD => Series::line(label, p),
+            _ => Series::dashed(label, p),
+        };
+        series.push(style(format!("{}, measured sd", m.name()), pts(&m.at_sd)));
+        series.push(style(format!("{}, 2 x sd", m.name()), pts(&m.at_2sd)));
+    }
+    Chart {
+        title: "Speed-averaged small-amplitude growth, 3D and Eq. 18 (Fig. 14 top, linear)".into(),
+        x_label: "wavelength (mm)".into(),
+        y_label: "expected growth per wheelset pass (-)".into(),
+        series,
+        x_log: true,
+        y_log: false,
+    }
 }
 
 /// Growth against wavelength of the small-amplitude comparison, each case divided by
@@ -509,10 +598,12 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
         params.model.time_step = dt;
     }
     let r = small_amplitude(&site, &params)?;
+    let averaged = speed_averaged(&site, &params)?;
     if let Some(dir) = &a.out {
         corrugation::io::create_dir(dir)?;
         small_amplitude_chart(&r).write(&dir.join("small_amplitude_3d_vs_2d"))?;
         impedance_ratio_chart(&r[0]).write(&dir.join("fig16_3d_contact_impedance_ratio"))?;
+        speed_averaged_chart(&averaged).write(&dir.join("fig14_linear_growth_sd_2sd"))?;
     }
     let summary = |g: &SmallAmplitudeGrowth| {
         let (i3, i2, i18) = (
@@ -545,6 +636,17 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
         "speed_m_s": r[0].speed_m_s,
         "site_contact": summary(&r[0]),
         "decoupled": summary(&r[1]),
+        "speed_averaged": averaged.iter().map(|m| json!({
+            "model": m.name(),
+            "growth_rate_sd": m.at_sd.growth_rate,
+            "dominant_wavelength_sd_m": m.at_sd.dominant_wavelength_m,
+            "growth_rate_2sd": m.at_2sd.growth_rate,
+            "dominant_wavelength_2sd_m": m.at_2sd.dominant_wavelength_m,
+            "ratio_sd_2sd": m.ratio(),
+            "wavelengths_m": m.at_sd.wavelengths_m,
+            "growth_sd": m.at_sd.growth,
+            "growth_2sd": m.at_2sd.growth,
+        })).collect::<Vec<_>>(),
     });
     if a.output.json {
         return print_json(&out);
@@ -600,6 +702,24 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
             "corr 3D",
         ],
         &[row("site", "site_contact"), row("decoupled", "decoupled")],
+    );
+    println!("\nSpeed-averaged (Eq. 2 with each model's transfer, site contact)");
+    let rows: Vec<Vec<String>> = averaged
+        .iter()
+        .map(|m| {
+            vec![
+                m.name().into(),
+                sci(m.at_sd.growth_rate),
+                format!("{:.1}", m.at_sd.dominant_wavelength_m * 1e3),
+                sci(m.at_2sd.growth_rate),
+                format!("{:.1}", m.at_2sd.dominant_wavelength_m * 1e3),
+                format!("{:.2}", m.ratio()),
+            ]
+        })
+        .collect();
+    print_table(
+        &["model", "Gr(sd)", "at (mm)", "Gr(2 sd)", "at (mm)", "ratio"],
+        &rows,
     );
     Ok(())
 }

@@ -330,6 +330,36 @@ pub enum Estimator {
     SpectralPeak,
     /// The fastest-growing bin (the model's own selection; for a featureless start).
     FastestGrowth,
+    /// The fastest growth of the spectrum averaged over ±`SMOOTHING_HALF_WIDTH` in
+    /// wavelength. With both rails rough, the high rail's roughness wears the low rail
+    /// at each wavelength with a phase unrelated to the low rail's own: that adds to
+    /// each bin's growth a term of zero mean that changes sign from bin to bin (rms
+    /// 10 % of the peak growth at the case-study site, 1.4 % with a flat high rail),
+    /// and the single fastest bin is the largest of ~200 such draws, biased up by
+    /// ~2.5 rms. Averaging over ~25 neighbouring bins cuts it by ~3.
+    SmoothedFastest,
+}
+
+/// Relative half-width of the `SmoothedFastest` average (±3 % in wavelength: 2 mm at
+/// 65 mm; the model's growth peak is ~40 % wide, so the average lowers a smooth peak
+/// by < 1 %).
+pub const SMOOTHING_HALF_WIDTH: f64 = 0.03;
+
+/// `spectrum` (on `bins`, ascending index k) averaged over the bins with
+/// |k' − k| ≤ w·k, i.e. within ±w in wavelength to first order.
+pub fn smooth_relative(spectrum: &[f64], bins: &[(usize, f64)], w: f64) -> Vec<f64> {
+    (0..bins.len())
+        .map(|j| {
+            let k = bins[j].0 as f64;
+            let near = |b: &&(usize, f64)| (b.0 as f64 - k).abs() <= w * k;
+            let (sum, count) = bins
+                .iter()
+                .zip(spectrum)
+                .filter(|(b, _)| near(b))
+                .fold((0.0, 0usize), |a, (_, g)| (a.0 + g, a.1 + 1));
+            sum / count as f64
+        })
+        .collect()
 }
 
 /// Aggregates sets (in set order) with the spectral-peak estimator.
@@ -353,7 +383,16 @@ pub fn aggregate_with(
     }
     let per = 2.0 * accel;
     let bins = band_bins(initial.len(), initial.spacing, DOMINANT_BAND_M);
-    let spectra: Vec<Vec<f64>> = sets.iter().map(|s| set_growth_spectrum(s, per)).collect();
+    let spectra: Vec<Vec<f64>> = sets
+        .iter()
+        .map(|s| {
+            let raw = set_growth_spectrum(s, per);
+            match estimator {
+                Estimator::SmoothedFastest => smooth_relative(&raw, &bins, SMOOTHING_HALF_WIDTH),
+                _ => raw,
+            }
+        })
+        .collect();
     let nb = bins.len();
     let mean: Vec<f64> = (0..nb)
         .map(|b| spectra.iter().map(|s| s[b]).sum::<f64>() / sets.len() as f64)
@@ -379,7 +418,7 @@ pub fn aggregate_with(
         .unwrap_or(dominant);
     let dominant = match estimator {
         Estimator::SpectralPeak => dominant,
-        Estimator::FastestGrowth => fastest,
+        Estimator::FastestGrowth | Estimator::SmoothedFastest => fastest,
     };
     let rates: Vec<f64> = spectra.iter().map(|s| s[dominant].exp_m1()).collect();
     let m = rates.iter().sum::<f64>() / n;
@@ -518,6 +557,34 @@ mod tests {
         };
         let s = set_growth_spectrum(&r, per);
         assert!((s[1].exp_m1() / g - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_smoothed_estimator_removes_alternating_noise_and_keeps_a_smooth_peak() {
+        // Bins k = 100..400 of a 24 m record; a linear-in-k growth (its average over a
+        // symmetric window is itself) plus noise alternating in sign between bins.
+        let bins: Vec<(usize, f64)> = (100..400).map(|k| (k, 24.0 / k as f64)).collect();
+        let smooth: Vec<f64> = bins.iter().map(|b| 1e-6 * b.0 as f64 / 100.0).collect();
+        let noisy: Vec<f64> = smooth
+            .iter()
+            .enumerate()
+            .map(|(j, g)| g + if j % 2 == 0 { 1e-6 } else { -1e-6 })
+            .collect();
+        let out = smooth_relative(&noisy, &bins, SMOOTHING_HALF_WIDTH);
+        // Away from the ends the window is symmetric with an odd count 2m+1 of bins:
+        // the alternating noise leaves at most ±1e-6/(2m+1) (m ≥ 3 here: ≤ 1.5e-7).
+        for j in 10..bins.len() - 20 {
+            let m = (SMOOTHING_HALF_WIDTH * bins[j].0 as f64).floor();
+            let bound = 1e-6 / (2.0 * m + 1.0) + 1e-18;
+            assert!(
+                (out[j] - smooth[j]).abs() <= bound,
+                "{j}: {}",
+                out[j] - smooth[j]
+            );
+        }
+        // A constant is kept exactly (the windows are clipped at the band's ends).
+        let flat = smooth_relative(&vec![2e-6; bins.len()], &bins, SMOOTHING_HALF_WIDTH);
+        assert!(flat.iter().all(|g| (g - 2e-6).abs() < 1e-18));
     }
 
     #[test]

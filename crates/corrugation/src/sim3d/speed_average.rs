@@ -224,6 +224,90 @@ mod tests {
         assert_eq!(beyond.growth[0], grid.runs[1].growth_3d[0]);
     }
 
+    /// The time-domain Monte Carlo (nonlinear contact, accelerated wear, profile update
+    /// pass by pass, log-slope estimate) against the small-amplitude transfer averaged
+    /// over the very speeds it drew: Eq. 2's E[ln(1 + g)] ≈ E[g] by two routes. Flat
+    /// high rail: the other rail's roughness would add a zero-mean bin-to-bin scatter
+    /// (see `Estimator::SmoothedFastest`) that is not part of E[g].
+    #[test]
+    fn the_monte_carlo_grows_at_the_speed_averaged_small_amplitude_rate() {
+        use crate::sim2d::fast::PeriodicSpectrum;
+        use crate::sim3d::integrate::RailProfiles;
+        use crate::sim3d::montecarlo::{band_bins, run_monte_carlo};
+        use crate::sim3d::test_profile::seeded_profile;
+        use std::sync::atomic::AtomicUsize;
+        let p = Sim3dParams::case_study();
+        let (n, dx) = (3000, 1e-3);
+        let low = seeded_profile(n, dx, 1e-6, 11).heights_m;
+        let initial = RailProfiles {
+            spacing: dx,
+            heights: [low.clone(), vec![0.0; n]],
+        };
+        let mc = crate::sim3d::montecarlo::MonteCarlo {
+            sets: 1,
+            passes: 8,
+            accel: 300.0,
+            seed: 5,
+            dt: p.model.time_step,
+            run_in: p.model.run_in,
+            wear_calibration: p.model.wear_calibration,
+            sleeper_passing: false,
+        };
+        let dist = SpeedDistribution::normal(54.7 / 3.6, 4.6 / 3.6).unwrap();
+        let sets = run_monte_carlo(
+            &p,
+            &dist,
+            &initial,
+            &mc,
+            vec![],
+            &AtomicUsize::new(0),
+            |_| {},
+        )
+        .unwrap();
+        // Growth per wheelset pass over the whole set from the periodic spectra of the
+        // initial and final profile (the loop is periodic; the history's Hann window
+        // would mix each bin with its neighbours): ln(|Z_N|/|Z_0|)/(2A·N), the plain
+        // mean over the N passes.
+        let bins = band_bins(n, dx, (0.05, 0.3));
+        let spectrum = |x: &[f64]| PeriodicSpectrum::from_heights(x, dx).bins;
+        let (z0, zn) = (spectrum(&low), spectrum(&sets[0].final_low));
+        let per_set = 2.0 * mc.accel * mc.passes as f64;
+        let measured: Vec<f64> = bins
+            .iter()
+            .map(|&(k, _)| ((zn[k].norm() / z0[k].norm()).ln() / per_set).exp_m1())
+            .collect();
+        let mut pw = p.clone();
+        pw.model.wear_coefficient *= p.model.wear_calibration;
+        let mut speeds: Vec<f64> = sets[0].speeds_kmh.iter().map(|v| v / 3.6).collect();
+        speeds.sort_by(f64::total_cmp);
+        let grid = SpeedGrid::compute(
+            &pw,
+            &speeds,
+            &low,
+            dx,
+            &bins,
+            p.model.time_step,
+            p.model.run_in,
+        )
+        .unwrap();
+        let nb = bins.len();
+        let expected: Vec<f64> = (0..nb)
+            .map(|k| grid.runs.iter().map(|r| r.growth_3d[k]).sum::<f64>() / grid.runs.len() as f64)
+            .collect();
+        let peak = expected.iter().cloned().fold(0.0, f64::max);
+        let rms = (measured
+            .iter()
+            .zip(&expected)
+            .map(|(m, e)| (m - e).powi(2))
+            .sum::<f64>()
+            / nb as f64)
+            .sqrt();
+        // 0.5 % of the peak: compounding the N steps of (1 + 2Ag) reads
+        // ln(1 + 2Ag)/2A, low by A·g = 0.15 % at the peak; the rest is the nonlinear
+        // contact at 1 µm on ~70 µm penetration (measured: rms 0.06 % of the peak).
+        assert!(rms < 0.005 * peak, "rms {rms:.3e} vs peak {peak:.3e}");
+    }
+
     #[test]
     fn bad_grids_are_errors() {
         assert!(speed_grid(0.0, 10.0, 5).is_err());

@@ -1,7 +1,7 @@
 //! Case-study rows of the 3D model (Sections 4.2, 5; Figs. 10-12, 14 top).
 //!
 //! Tuning (documented; the paper tuned its 3D model to the field data too): with the
-//! literature wear coefficient 4e-9 kg/Nm this model grows about 45× faster than the
+//! literature wear coefficient 4e-9 kg/Nm this model grows about 26× faster than the
 //! field. The wear coefficient is therefore multiplied by a calibration factor
 //! c = Gr_field / Gr_untuned(σ), measured here from a short untuned run (Gr ≪ 1 is
 //! linear in the wear coefficient). Gr(σ) after tuning is then a check of that
@@ -13,6 +13,7 @@
 use super::{Context, Row};
 use crate::cmd::simulate_3d::{analytic_rate, growth_chart, power_chart, spectrum_chart};
 use crate::cmd::simulate_3d::{impedance_ratio_chart, small_amplitude, small_amplitude_chart};
+use crate::cmd::simulate_3d::{speed_averaged, speed_averaged_chart, SPEED_GRID_NODES};
 use crate::cmd::simulate_3d::{TEST_PROFILE_RMS_M, TEST_PROFILE_SEED};
 use anyhow::Result;
 use corrugation::control::spread_scaled;
@@ -31,7 +32,9 @@ const PASSES: usize = 48;
 
 pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
     let params = Sim3dParams::from_raw(&ctx.site.raw)?;
-    // Seeded featureless start and the fastest-growth estimator: the model selects
+    // Seeded featureless start and the smoothed fastest-growth estimator (the single
+    // fastest bin is biased up by the high rail's zero-mean cross term, see
+    // `Estimator::SmoothedFastest`, measured in the README): the model selects
     // its own wavelength (with the synthetic 3-month example profile its 101 mm
     // corrugation does not grow in this model, see the report of issue 6).
     let n = (params.model.profile_length / 1e-3).round() as usize;
@@ -43,9 +46,9 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
         heights: [low, high],
     };
     let source =
-        format!("seeded test profile (seed {TEST_PROFILE_SEED}, rms 2 um), fastest-growth bin");
+        format!("seeded test profile (seed {TEST_PROFILE_SEED}, rms 2 um), fastest growth of the spectrum averaged over +/- 3 % in wavelength");
     let aggregate = |s: &[corrugation::sim3d::montecarlo::SetResult], a: f64| {
-        aggregate_with(s, &initial, a, Estimator::FastestGrowth)
+        aggregate_with(s, &initial, a, Estimator::SmoothedFastest)
     };
     let base = MonteCarlo {
         sets: 1,
@@ -136,11 +139,23 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
         )
         .write(&dir.join("fig14_growth_sd_2sd"))?;
     }
-    let small = small_amplitude(&ctx.site, &params.with_wear_calibration(calibration))?;
+    let tuned_params = params.with_wear_calibration(calibration);
+    let small = small_amplitude(&ctx.site, &tuned_params)?;
+    let averaged = speed_averaged(&ctx.site, &tuned_params)?;
     if let Some(dir) = &ctx.figures {
         small_amplitude_chart(&small).write(&dir.join("small_amplitude_3d_vs_2d"))?;
         impedance_ratio_chart(&small[0]).write(&dir.join("fig16_3d_contact_impedance_ratio"))?;
+        speed_averaged_chart(&averaged).write(&dir.join("fig14_linear_growth_sd_2sd"))?;
     }
+    let [three_d, eq19, eq18] = &averaged;
+    let grid_note = format!("small-amplitude growth on {SPEED_GRID_NODES} speeds over mean +/- 4 sd(2 sd) averaged over the distribution (Eq. 2 with the 3D transfer), bay-average track, same calibration");
+    let averaged_rows = vec![
+        Row::new("3D linear speed-averaged Gr at measured sd", three_d.at_sd.growth_rate, None, "per wheelset pass", &format!("at {:.1} mm; {grid_note}", three_d.at_sd.dominant_wavelength_m * 1e3)),
+        Row::new("3D linear speed-averaged Gr at 2 x sd", three_d.at_2sd.growth_rate, None, "per wheelset pass", &format!("at {:.1} mm", three_d.at_2sd.dominant_wavelength_m * 1e3)),
+        Row::new("3D linear Gr(sd) / Gr(2 sd) (prediction)", three_d.ratio(), Some(8.8 / 5.4), "-", "deterministic: no sampling noise, no accelerated-wear error, no max-of-noisy-bins bias; paper 1.63 (with sleeper passing)"),
+        Row::new("2D Eq. 19 (same data) Gr(sd) / Gr(2 sd)", eq19.ratio(), Some(8.8 / 5.4), "-", &format!("peaks {:.1} / {:.1} mm: the mirrored spectrum of the frozen-creepage model", eq19.at_sd.dominant_wavelength_m * 1e3, eq19.at_2sd.dominant_wavelength_m * 1e3)),
+        Row::new("2D Eq. 18 (lateral path) Gr(sd) / Gr(2 sd)", eq18.ratio(), Some(8.8 / 5.4), "-", &format!("peaks {:.1} / {:.1} mm", eq18.at_sd.dominant_wavelength_m * 1e3, eq18.at_2sd.dominant_wavelength_m * 1e3)),
+    ];
     let peak = |g: &[f64], w: &[f64]| w[SmallAmplitudeGrowth::peak(g)];
     let [full, decoupled] = &small;
     let small_rows = vec![
@@ -166,10 +181,11 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
         Row::new("3D lateral share of frictional power", a1.lateral_frictional_power_fraction, paper_value("results.lateral_frictional_power_fraction_3d"), "-", &format!("rms lateral / (rms lateral + rms longitudinal), leading low wheel; energy share {:.2}", a1.lateral_frictional_energy_fraction)),
     ];
     rows.extend([
-        Row::new("3D Gr at measured sd, no sleeper passing", b1.growth_rate, None, "per wheelset pass", &format!("bay-average track, same calibration, seeds and profile; fastest bin {:.1} mm; 95 % CI +/- {:.2e}", b1.dominant_wavelength_m * 1e3, b1.growth_rate_ci95.unwrap_or(f64::NAN))),
-        Row::new("3D Gr at 2 x sd, no sleeper passing", b2.growth_rate, None, "per wheelset pass", &format!("fastest bin {:.1} mm; 95 % CI +/- {:.2e}", b2.dominant_wavelength_m * 1e3, b2.growth_rate_ci95.unwrap_or(f64::NAN))),
+        Row::new("3D Gr at measured sd, no sleeper passing", b1.growth_rate, None, "per wheelset pass", &format!("bay-average track, same calibration, seeds and profile; at {:.1} mm; 95 % CI +/- {:.2e}", b1.dominant_wavelength_m * 1e3, b1.growth_rate_ci95.unwrap_or(f64::NAN))),
+        Row::new("3D Gr at 2 x sd, no sleeper passing", b2.growth_rate, None, "per wheelset pass", &format!("at {:.1} mm; 95 % CI +/- {:.2e}", b2.dominant_wavelength_m * 1e3, b2.growth_rate_ci95.unwrap_or(f64::NAN))),
         Row::new("3D Gr(sd) / Gr(2 sd), no sleeper passing", b1.growth_rate / b2.growth_rate, Some(8.8 / 5.4), "-", "prediction of the model's instability alone; paper: 1.63 (with its sleeper passing)"),
     ]);
+    rows.extend(averaged_rows);
     rows.extend(small_rows);
     Ok(rows)
 }
