@@ -202,6 +202,23 @@ fn transverse_profiles_set_the_contact_geometry() {
         (g["rail_crown_radius_m"].as_f64().unwrap() / 0.3 - 1.0).abs() < 1e-2,
         "{g}"
     );
+    // With this geometry the slowest grid speeds find no steady curving state: they
+    // are reported as dropped, all outside the grid that is used, and the mass the
+    // end values then stand for is reported too.
+    let grid: Vec<f64> = v["speed_grid_kmh"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let dropped = v["speed_grid_dropped_kmh"].as_array().unwrap();
+    assert!(!dropped.is_empty());
+    for d in dropped {
+        let d = d.as_f64().unwrap();
+        assert!(d < grid[0] || d > grid[1], "{d} inside {grid:?}");
+    }
+    let outside = v["speed_grid_mass_outside_2sd"].as_f64().unwrap();
+    assert!(outside > 0.0 && outside < 0.5, "{outside}");
     // A wheel without a flange: an error naming the file and the reason.
     let flat = d.join("flat.csv");
     std::fs::write(&flat, "y_mm,z_mm\n0,0\n1,0\n2,0\n3,0\n4,0\n5,0\n").unwrap();

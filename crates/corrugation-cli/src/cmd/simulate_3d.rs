@@ -462,7 +462,18 @@ impl SpeedAveraged {
 /// growth at each speed of a grid averaged over the site's distribution and over the
 /// doubled one (Eq. 2 with each model's own transfer, `sim3d::speed_average`). The
 /// deterministic counterpart of the Monte Carlo without sleeper passing.
-pub fn speed_averaged(site: &Site, params: &Sim3dParams) -> Result<[SpeedAveraged; 3]> {
+/// The three models' speed-averaged growth and the speed grid it came from.
+pub struct SpeedAveragedRun {
+    pub models: [SpeedAveraged; 3],
+    /// Speeds of the grid (m/s); beyond them g is held at the end values.
+    pub grid_m_s: (f64, f64),
+    /// Grid speeds without a steady curving state, dropped (m/s).
+    pub dropped_m_s: Vec<f64>,
+    /// Probability of the doubled spread outside the grid.
+    pub mass_outside_2sd: f64,
+}
+
+pub fn speed_averaged(site: &Site, params: &Sim3dParams) -> Result<SpeedAveragedRun> {
     let existing = site.speed()?;
     let doubled = spread_scaled(existing, 2.0)?;
     let (mean, sd) = (doubled.mean(), doubled.sd().max(0.01 * doubled.mean()));
@@ -473,13 +484,18 @@ pub fn speed_averaged(site: &Site, params: &Sim3dParams) -> Result<[SpeedAverage
     p.model.wear_coefficient *= p.model.wear_calibration;
     let (dt, run_in) = (p.model.time_step, p.model.run_in);
     let grid = SpeedGrid::compute(&p, &speeds, &low, dx, &bins, dt, run_in)?;
-    Ok(
-        [Transfer::ThreeD, Transfer::Eq19, Transfer::Eq18].map(|transfer| SpeedAveraged {
-            transfer,
-            at_sd: grid.average(existing, transfer),
-            at_2sd: grid.average(&doubled, transfer),
-        }),
-    )
+    let models = [Transfer::ThreeD, Transfer::Eq19, Transfer::Eq18].map(|transfer| SpeedAveraged {
+        transfer,
+        at_sd: grid.average(existing, transfer),
+        at_2sd: grid.average(&doubled, transfer),
+    });
+    let s = &grid.speeds_m_s;
+    Ok(SpeedAveragedRun {
+        models,
+        grid_m_s: (s[0], s[s.len() - 1]),
+        dropped_m_s: grid.dropped.iter().map(|d| d.0).collect(),
+        mass_outside_2sd: grid.mass_outside(&doubled),
+    })
 }
 
 /// Fig. 14 top from the linearised models: speed-averaged growth against wavelength
@@ -603,7 +619,7 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
         corrugation::io::create_dir(dir)?;
         small_amplitude_chart(&r).write(&dir.join("small_amplitude_3d_vs_2d"))?;
         impedance_ratio_chart(&r[0]).write(&dir.join("fig16_3d_contact_impedance_ratio"))?;
-        speed_averaged_chart(&averaged).write(&dir.join("fig14_linear_growth_sd_2sd"))?;
+        speed_averaged_chart(&averaged.models).write(&dir.join("fig14_linear_growth_sd_2sd"))?;
     }
     let summary = |g: &SmallAmplitudeGrowth| {
         let (i3, i2, i18) = (
@@ -636,7 +652,10 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
         "speed_m_s": r[0].speed_m_s,
         "site_contact": summary(&r[0]),
         "decoupled": summary(&r[1]),
-        "speed_averaged": averaged.iter().map(|m| json!({
+        "speed_grid_kmh": [averaged.grid_m_s.0 * 3.6, averaged.grid_m_s.1 * 3.6],
+        "speed_grid_dropped_kmh": averaged.dropped_m_s.iter().map(|v| v * 3.6).collect::<Vec<_>>(),
+        "speed_grid_mass_outside_2sd": averaged.mass_outside_2sd,
+        "speed_averaged": averaged.models.iter().map(|m| json!({
             "model": m.name(),
             "growth_rate_sd": m.at_sd.growth_rate,
             "dominant_wavelength_sd_m": m.at_sd.dominant_wavelength_m,
@@ -705,6 +724,7 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
     );
     println!("\nSpeed-averaged (Eq. 2 with each model's transfer, site contact)");
     let rows: Vec<Vec<String>> = averaged
+        .models
         .iter()
         .map(|m| {
             vec![
@@ -720,6 +740,13 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
     print_table(
         &["model", "Gr(sd)", "at (mm)", "Gr(2 sd)", "at (mm)", "ratio"],
         &rows,
+    );
+    println!(
+        "speed grid {:.1}-{:.1} km/h ({} unsettled speeds dropped); the doubled spread has {:.1e} of its mass beyond it (g held at the end values)",
+        averaged.grid_m_s.0 * 3.6,
+        averaged.grid_m_s.1 * 3.6,
+        averaged.dropped_m_s.len(),
+        averaged.mass_outside_2sd
     );
     Ok(())
 }

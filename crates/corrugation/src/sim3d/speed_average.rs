@@ -44,6 +44,10 @@ pub struct SpeedGrid {
     pub wavelengths_m: Vec<f64>,
     /// One small-amplitude result per speed.
     pub runs: Vec<SmallAmplitudeGrowth>,
+    /// Speeds asked for but dropped because the model found no steady curving state
+    /// there (e.g. hard flange contact far above the balance speed), with the reason.
+    /// The grid keeps the contiguous run of good speeds around the middle one.
+    pub dropped: Vec<(f64, String)>,
 }
 
 /// The speed-averaged growth spectrum and its maximum.
@@ -73,7 +77,9 @@ pub fn speed_grid(lo: f64, hi: f64, n: usize) -> Result<Vec<f64>> {
 impl SpeedGrid {
     /// Runs the small-amplitude comparison at every speed of `speeds` (parallel over
     /// speeds; each run is independent, so the result does not depend on the thread
-    /// count). Arguments as `linear::small_amplitude_growth`.
+    /// count). Arguments as `linear::small_amplitude_growth`. A numerical failure at
+    /// a speed drops it and every speed beyond it (seen from the middle speed); the
+    /// middle speed itself and at least one neighbour must succeed.
     pub fn compute(
         p: &Sim3dParams,
         speeds_m_s: &[f64],
@@ -89,18 +95,56 @@ impl SpeedGrid {
                 "at least two strictly ascending speeds",
             ));
         }
-        let runs = speeds_m_s
+        let results: Vec<Result<SmallAmplitudeGrowth>> = speeds_m_s
             .par_iter()
             .map(|&v| {
                 let veh = Vehicle::new(p, v)?;
                 small_amplitude_growth(&veh, low, spacing, bins, dt, run_in)
             })
-            .collect::<Result<Vec<_>>>()?;
+            .collect();
+        let good = |i: usize| !matches!(results[i], Err(Error::Numerical(_)));
+        let mid = speeds_m_s.len() / 2;
+        let (mut lo, mut hi) = (mid, mid);
+        while lo > 0 && good(lo - 1) {
+            lo -= 1;
+        }
+        while hi + 1 < speeds_m_s.len() && good(hi + 1) {
+            hi += 1;
+        }
+        let mut runs = Vec::new();
+        let mut dropped = Vec::new();
+        for (i, r) in results.into_iter().enumerate() {
+            match r {
+                Ok(run) if (lo..=hi).contains(&i) => runs.push(run),
+                Ok(_) => dropped.push((speeds_m_s[i], "beyond an unsettled speed".into())),
+                Err(Error::Numerical(m)) if i != mid => dropped.push((speeds_m_s[i], m)),
+                Err(e) => return Err(e),
+            }
+        }
+        if runs.len() < 2 {
+            return Err(Error::Numerical(format!(
+                "speed grid: the model settles only at {} of {} speeds around {:.2} m/s",
+                runs.len(),
+                speeds_m_s.len(),
+                speeds_m_s[mid]
+            )));
+        }
         Ok(SpeedGrid {
-            speeds_m_s: speeds_m_s.to_vec(),
+            speeds_m_s: speeds_m_s[lo..=hi].to_vec(),
             wavelengths_m: bins.iter().map(|b| b.1).collect(),
             runs,
+            dropped,
         })
+    }
+
+    /// Probability mass of `dist` outside the grid (there g is held at the end values).
+    pub fn mass_outside(&self, dist: &SpeedDistribution) -> f64 {
+        let (lo, hi) = (
+            self.speeds_m_s[0],
+            self.speeds_m_s[self.speeds_m_s.len() - 1],
+        );
+        let kinks = [lo, hi].map(|at| Feature { at, width: 0.0 });
+        dist.expect(|v| if (lo..=hi).contains(&v) { 0.0 } else { 1.0 }, &kinks)
     }
 
     fn spectrum(run: &SmallAmplitudeGrowth, t: Transfer) -> &[f64] {
@@ -180,6 +224,7 @@ mod tests {
             speeds_m_s: speeds.to_vec(),
             wavelengths_m,
             runs,
+            dropped: vec![],
         }
     }
 
@@ -195,6 +240,9 @@ mod tests {
             assert!((avg.growth[k] / expected - 1.0).abs() < 1e-9, "{k}");
         }
         assert_eq!(avg.dominant_wavelength_m, 0.12);
+        // 15 ± 2 on [5, 30]: outside lies 2Φ(-5) + ... = Φ(-5) + Φ(-7.5) = 2.87e-7.
+        let outside = grid.mass_outside(&dist);
+        assert!((outside / 2.8665e-7 - 1.0).abs() < 1e-3, "{outside:e}");
         // The model selector reads the right spectrum.
         let eq19 = grid.average(&dist, Transfer::Eq19);
         assert!((eq19.growth[0] + avg.growth[0]).abs() < 1e-18);
