@@ -722,7 +722,7 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
         ],
         &[row("site", "site_contact"), row("decoupled", "decoupled")],
     );
-    println!("\nSpeed-averaged (Eq. 2 with each model's transfer, site contact)");
+    println!("\nSpeed-averaged (Eq. 2 with each model's transfer)");
     let rows: Vec<Vec<String>> = averaged
         .models
         .iter()
