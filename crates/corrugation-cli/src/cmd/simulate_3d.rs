@@ -458,21 +458,41 @@ impl SpeedAveraged {
     }
 }
 
-/// Gr(σ) and Gr(2σ) of the linearised 3D model, Eq. 19 and Eq. 18: the small-amplitude
-/// growth at each speed of a grid averaged over the site's distribution and over the
-/// doubled one (Eq. 2 with each model's own transfer, `sim3d::speed_average`). The
-/// deterministic counterpart of the Monte Carlo without sleeper passing.
+/// Above this probability of the doubled spread beyond the grid, the held end values
+/// stand for enough of the distribution to be warned about.
+pub const MASS_OUTSIDE_WARNING: f64 = 1e-3;
+
 /// The three models' speed-averaged growth and the speed grid it came from.
 pub struct SpeedAveragedRun {
     pub models: [SpeedAveraged; 3],
     /// Speeds of the grid (m/s); beyond them g is held at the end values.
     pub grid_m_s: (f64, f64),
-    /// Grid speeds without a steady curving state, dropped (m/s).
-    pub dropped_m_s: Vec<f64>,
+    /// Grid speeds dropped (m/s) and why: no steady curving state there, or beyond
+    /// such a speed.
+    pub dropped: Vec<(f64, String)>,
     /// Probability of the doubled spread outside the grid.
     pub mass_outside_2sd: f64,
 }
 
+impl SpeedAveragedRun {
+    /// A one-line warning when the grid was cut short enough to matter.
+    pub fn warning(&self) -> Option<String> {
+        (self.mass_outside_2sd > MASS_OUTSIDE_WARNING).then(|| {
+            format!(
+                "the speed grid stops at {:.1}-{:.1} km/h ({} speeds dropped: no steady curving state); {:.1e} of the doubled spread lies beyond it and is given the end values",
+                self.grid_m_s.0 * 3.6,
+                self.grid_m_s.1 * 3.6,
+                self.dropped.len(),
+                self.mass_outside_2sd
+            )
+        })
+    }
+}
+
+/// Gr(σ) and Gr(2σ) of the linearised 3D model, Eq. 19 and Eq. 18: the small-amplitude
+/// growth at each speed of a grid averaged over the site's distribution and over the
+/// doubled one (Eq. 2 with each model's own transfer, `sim3d::speed_average`). The
+/// deterministic counterpart of the Monte Carlo without sleeper passing.
 pub fn speed_averaged(site: &Site, params: &Sim3dParams) -> Result<SpeedAveragedRun> {
     let existing = site.speed()?;
     let doubled = spread_scaled(existing, 2.0)?;
@@ -483,7 +503,7 @@ pub fn speed_averaged(site: &Site, params: &Sim3dParams) -> Result<SpeedAveraged
     let mut p = params.clone();
     p.model.wear_coefficient *= p.model.wear_calibration;
     let (dt, run_in) = (p.model.time_step, p.model.run_in);
-    let grid = SpeedGrid::compute(&p, &speeds, &low, dx, &bins, dt, run_in)?;
+    let grid = SpeedGrid::compute(&p, &speeds, existing.mean(), &low, dx, &bins, dt, run_in)?;
     let models = [Transfer::ThreeD, Transfer::Eq19, Transfer::Eq18].map(|transfer| SpeedAveraged {
         transfer,
         at_sd: grid.average(existing, transfer),
@@ -493,7 +513,7 @@ pub fn speed_averaged(site: &Site, params: &Sim3dParams) -> Result<SpeedAveraged
     Ok(SpeedAveragedRun {
         models,
         grid_m_s: (s[0], s[s.len() - 1]),
-        dropped_m_s: grid.dropped.iter().map(|d| d.0).collect(),
+        dropped: grid.dropped.clone(),
         mass_outside_2sd: grid.mass_outside(&doubled),
     })
 }
@@ -653,7 +673,8 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
         "site_contact": summary(&r[0]),
         "decoupled": summary(&r[1]),
         "speed_grid_kmh": [averaged.grid_m_s.0 * 3.6, averaged.grid_m_s.1 * 3.6],
-        "speed_grid_dropped_kmh": averaged.dropped_m_s.iter().map(|v| v * 3.6).collect::<Vec<_>>(),
+        "speed_grid_dropped_kmh": averaged.dropped.iter().map(|d| d.0 * 3.6).collect::<Vec<_>>(),
+        "speed_grid_dropped_reasons": averaged.dropped.iter().map(|d| d.1.clone()).collect::<Vec<_>>(),
         "speed_grid_mass_outside_2sd": averaged.mass_outside_2sd,
         "speed_averaged": averaged.models.iter().map(|m| json!({
             "model": m.name(),
@@ -667,6 +688,9 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
             "growth_2sd": m.at_2sd.growth,
         })).collect::<Vec<_>>(),
     });
+    if let Some(w) = averaged.warning() {
+        eprintln!("warning: {w}");
+    }
     if a.output.json {
         return print_json(&out);
     }
@@ -742,10 +766,10 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
         &rows,
     );
     println!(
-        "speed grid {:.1}-{:.1} km/h ({} unsettled speeds dropped); the doubled spread has {:.1e} of its mass beyond it (g held at the end values)",
+        "speed grid {:.1}-{:.1} km/h ({} speeds dropped); the doubled spread has {:.1e} of its mass beyond it (g held at the end values)",
         averaged.grid_m_s.0 * 3.6,
         averaged.grid_m_s.1 * 3.6,
-        averaged.dropped_m_s.len(),
+        averaged.dropped.len(),
         averaged.mass_outside_2sd
     );
     Ok(())
@@ -787,6 +811,7 @@ pub fn run(a: Args) -> Result<()> {
             "time_step_s": setup.mc.dt,
             "wear_calibration": setup.mc.wear_calibration,
             "sleeper_passing": setup.mc.sleeper_passing,
+            "estimator": a.estimator,
             "profile": setup.profile_source,
             "analytic_growth_rate": analytic,
             "contact_geometry": setup.geometry,

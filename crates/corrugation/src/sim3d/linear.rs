@@ -243,6 +243,14 @@ pub fn small_amplitude_growth(
         steady_depth[w] = m.wear_coefficient * power / veh.speed / (m.rail_density * 2.0 * b_mean);
         sens[w] = load_sensitivity(&veh, &st, c);
         load[w] = o.normal;
+        // The transfers divide by the steady load and power: a low wheel off its rail
+        // or without frictional power has no small-amplitude wear to linearise.
+        if !(o.normal > 0.0 && power > 0.0) {
+            return Err(Error::Numerical(format!(
+                "wheelset {w}: low-rail contact unloaded or without frictional power at {:.2} m/s",
+                veh.speed
+            )));
+        }
     }
     let wheelsets: Vec<WheelsetVertical> = (0..2)
         .map(|w| WheelsetVertical::new(&veh, &st, w, rail.clone()))
@@ -350,7 +358,7 @@ mod tests {
         // path (Eq. 15-18, reduced wheelset) must recover the 3D shape and peak.
         // Tolerances: the reduced path omits yaw and the longitudinal creepage
         // changes, so the shapes are not expected to coincide; a correlation above
-        // 0.6 (measured 0.82; Eq. 19 gives -0.84) and the peak within 3 % in
+        // 0.6 (measured 0.81; Eq. 19 gives -0.84) and the peak within 3 % in
         // wavelength (one bin near 67 mm is 1.1 %) say the lateral path is what the
         // 3D model adds.
         let dt = Sim3dParams::case_study().model.time_step;

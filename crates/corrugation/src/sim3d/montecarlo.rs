@@ -78,12 +78,15 @@ pub struct MonteCarloResult {
     pub growth_rate_ci95: Option<f64>,
     pub set_growth_rates: Vec<f64>,
     pub dominant_wavelength_m: f64,
+    /// The fastest-growing wavelength and its rate (of the smoothed spectrum with
+    /// `Estimator::SmoothedFastest`).
     pub fastest_growth_wavelength_m: f64,
     pub fastest_growth_rate: f64,
     pub lateral_frictional_power_fraction: f64,
     pub lateral_frictional_energy_fraction: f64,
     pub wheelset_passes_per_bogie_pass: f64,
-    /// Wavelengths of the band bins (m) and the mean growth per wheelset pass there.
+    /// Wavelengths of the band bins (m) and the mean log-growth per wheelset pass
+    /// there (smoothed with `Estimator::SmoothedFastest`).
     pub wavelengths_m: Vec<f64>,
     pub mean_growth_spectrum: Vec<f64>,
     pub dominant_bin: usize,
@@ -334,9 +337,12 @@ pub enum Estimator {
     /// wavelength. With both rails rough, the high rail's roughness wears the low rail
     /// at each wavelength with a phase unrelated to the low rail's own: that adds to
     /// each bin's growth a term of zero mean that changes sign from bin to bin (rms
-    /// 10 % of the peak growth at the case-study site, 1.4 % with a flat high rail),
-    /// and the single fastest bin is the largest of ~200 such draws, biased up by
-    /// ~2.5 rms. Averaging over ~25 neighbouring bins cuts it by ~3.
+    /// 10 % of the peak growth at the case-study site, where the Monte Carlo with a
+    /// flat high rail follows the linear model to 1.4 % rms), and the single fastest
+    /// bin is the largest of ~200 such draws, biased up by ~2.5 rms. Averaging over
+    /// ~25 neighbouring bins cuts it by ~3. The windows are clipped at the band's
+    /// ends (one-sided there), and they average the 3-bin means of
+    /// `set_growth_spectrum`, so the effective width is slightly over ±3 %.
     SmoothedFastest,
 }
 

@@ -13,7 +13,9 @@
 //! g is computed on a grid of speeds and interpolated linearly between them (the
 //! grid nodes are given to the quadrature as kinks); outside the grid it is held at
 //! the end values, which carries only the distribution's mass beyond the grid
-//! (the grid spans ±4 sd of the widest distribution asked for: 6e-5 of it).
+//! (`SpeedGrid::mass_outside`; ±4 sd of a normal distribution leave 6e-5 of it, but
+//! a grid cut short by speeds without a steady state leaves more, and the caller
+//! should report it).
 //! This is the frequency-domain counterpart of the Monte Carlo without sleeper
 //! passing (bay-average track): deterministic, free of the accelerated-wear error and
 //! of sampling noise, and it predicts Gr(σ)/Gr(2σ) of the model's own instability.
@@ -34,6 +36,29 @@ pub enum Transfer {
     Eq19,
     /// The 2D model with the lateral path of Eq. (15)–(18).
     Eq18,
+}
+
+/// Index of the element of ascending `xs` nearest `x`.
+fn nearest(xs: &[f64], x: f64) -> usize {
+    (0..xs.len())
+        .min_by(|&a, &b| (xs[a] - x).abs().total_cmp(&(xs[b] - x).abs()))
+        .unwrap_or(0)
+}
+
+/// The contiguous run of `true` around `anchor`, if it holds the anchor and at
+/// least one neighbour.
+fn settled_span(ok: &[bool], anchor: usize) -> Option<(usize, usize)> {
+    if !ok.get(anchor).copied().unwrap_or(false) {
+        return None;
+    }
+    let (mut lo, mut hi) = (anchor, anchor);
+    while lo > 0 && ok[lo - 1] {
+        lo -= 1;
+    }
+    while hi + 1 < ok.len() && ok[hi + 1] {
+        hi += 1;
+    }
+    (hi > lo).then_some((lo, hi))
 }
 
 /// Small-amplitude growth per wheelset pass on a grid of speeds.
@@ -78,21 +103,25 @@ impl SpeedGrid {
     /// Runs the small-amplitude comparison at every speed of `speeds` (parallel over
     /// speeds; each run is independent, so the result does not depend on the thread
     /// count). Arguments as `linear::small_amplitude_growth`. A numerical failure at
-    /// a speed drops it and every speed beyond it (seen from the middle speed); the
-    /// middle speed itself and at least one neighbour must succeed.
+    /// a speed (no steady curving state) drops it and every speed beyond it, seen
+    /// from the node nearest `anchor_m_s` (the distribution's mean); that node and at
+    /// least one neighbour must succeed.
+    #[allow(clippy::too_many_arguments)]
     pub fn compute(
         p: &Sim3dParams,
         speeds_m_s: &[f64],
+        anchor_m_s: f64,
         low: &[f64],
         spacing: f64,
         bins: &[(usize, f64)],
         dt: f64,
         run_in: f64,
     ) -> Result<Self> {
-        if speeds_m_s.windows(2).any(|w| w[1] <= w[0]) || speeds_m_s.len() < 2 {
+        let ascending = speeds_m_s.windows(2).all(|w| w[1] > w[0]);
+        if speeds_m_s.len() < 2 || !ascending || !(speeds_m_s[0] > 0.0) {
             return Err(Error::param(
                 "speed grid",
-                "at least two strictly ascending speeds",
+                "at least two positive, strictly ascending speeds",
             ));
         }
         let results: Vec<Result<SmallAmplitudeGrowth>> = speeds_m_s
@@ -102,32 +131,30 @@ impl SpeedGrid {
                 small_amplitude_growth(&veh, low, spacing, bins, dt, run_in)
             })
             .collect();
-        let good = |i: usize| !matches!(results[i], Err(Error::Numerical(_)));
-        let mid = speeds_m_s.len() / 2;
-        let (mut lo, mut hi) = (mid, mid);
-        while lo > 0 && good(lo - 1) {
-            lo -= 1;
-        }
-        while hi + 1 < speeds_m_s.len() && good(hi + 1) {
-            hi += 1;
-        }
+        let anchor = nearest(speeds_m_s, anchor_m_s);
+        let settled: Vec<bool> = results
+            .iter()
+            .map(|r| !matches!(r, Err(Error::Numerical(_))))
+            .collect();
+        let (lo, hi) = match settled_span(&settled, anchor) {
+            Some(span) => span,
+            None => {
+                return Err(Error::Numerical(format!(
+                    "speed grid: no steady curving state at {:.2} m/s or at both its neighbours",
+                    speeds_m_s[anchor]
+                )))
+            }
+        };
         let mut runs = Vec::new();
         let mut dropped = Vec::new();
         for (i, r) in results.into_iter().enumerate() {
+            let v = speeds_m_s[i];
             match r {
                 Ok(run) if (lo..=hi).contains(&i) => runs.push(run),
-                Ok(_) => dropped.push((speeds_m_s[i], "beyond an unsettled speed".into())),
-                Err(Error::Numerical(m)) if i != mid => dropped.push((speeds_m_s[i], m)),
+                Ok(_) => dropped.push((v, "beyond a speed without a steady state".into())),
+                Err(Error::Numerical(m)) => dropped.push((v, m)),
                 Err(e) => return Err(e),
             }
-        }
-        if runs.len() < 2 {
-            return Err(Error::Numerical(format!(
-                "speed grid: the model settles only at {} of {} speeds around {:.2} m/s",
-                runs.len(),
-                speeds_m_s.len(),
-                speeds_m_s[mid]
-            )));
         }
         Ok(SpeedGrid {
             speeds_m_s: speeds_m_s[lo..=hi].to_vec(),
@@ -230,9 +257,9 @@ mod tests {
 
     #[test]
     fn a_linear_growth_averages_to_its_value_at_the_mean_speed() {
-        let grid = synthetic(&speed_grid(5.0, 30.0, 11).unwrap());
-        // Normal 15 ± 2 m/s: ±5 sd inside the grid, so the hold beyond it carries
-        // < 1e-6 of the mass; the quadrature is 1e-10.
+        let grid = synthetic(&speed_grid(3.0, 30.0, 10).unwrap());
+        // Normal 15 ± 2 m/s: ±6 sd inside the grid, so holding g(3) below it biases
+        // E[g] by b·σ·(φ(6) − 6Φ(−6)) ≈ 2e-12 relative; the quadrature is 1e-10.
         let dist = SpeedDistribution::normal(15.0, 2.0).unwrap();
         let avg = grid.average(&dist, Transfer::ThreeD);
         for k in 0..3 {
@@ -240,9 +267,9 @@ mod tests {
             assert!((avg.growth[k] / expected - 1.0).abs() < 1e-9, "{k}");
         }
         assert_eq!(avg.dominant_wavelength_m, 0.12);
-        // 15 ± 2 on [5, 30]: outside lies 2Φ(-5) + ... = Φ(-5) + Φ(-7.5) = 2.87e-7.
-        let outside = grid.mass_outside(&dist);
-        assert!((outside / 2.8665e-7 - 1.0).abs() < 1e-3, "{outside:e}");
+        // A grid of 12-18 m/s leaves 2Φ(−1.5) = 0.133614 of 15 ± 2 outside.
+        let outside = synthetic(&[12.0, 18.0]).mass_outside(&dist);
+        assert!((outside / 0.133614 - 1.0).abs() < 1e-5, "{outside:e}");
         // The model selector reads the right spectrum.
         let eq19 = grid.average(&dist, Transfer::Eq19);
         assert!((eq19.growth[0] + avg.growth[0]).abs() < 1e-18);
@@ -273,10 +300,12 @@ mod tests {
     }
 
     /// The time-domain Monte Carlo (nonlinear contact, accelerated wear, profile update
-    /// pass by pass, log-slope estimate) against the small-amplitude transfer averaged
-    /// over the very speeds it drew: Eq. 2's E[ln(1 + g)] ≈ E[g] by two routes. Flat
-    /// high rail: the other rail's roughness would add a zero-mean bin-to-bin scatter
-    /// (see `Estimator::SmoothedFastest`) that is not part of E[g].
+    /// pass by pass) against the small-amplitude transfer g(V, λ) that `SpeedGrid`
+    /// averages, taken at the very speeds the Monte Carlo drew: that per-pass transfer
+    /// compounds to the Monte Carlo's growth (the premise of the speed average; the
+    /// averaging itself is tested on closed forms above). Flat high rail: the other
+    /// rail's roughness would add a zero-mean bin-to-bin scatter (see
+    /// `Estimator::SmoothedFastest`) that is not part of E[g].
     #[test]
     fn the_monte_carlo_grows_at_the_speed_averaged_small_amplitude_rate() {
         use crate::sim2d::fast::PeriodicSpectrum;
@@ -328,9 +357,11 @@ mod tests {
         pw.model.wear_coefficient *= p.model.wear_calibration;
         let mut speeds: Vec<f64> = sets[0].speeds_kmh.iter().map(|v| v / 3.6).collect();
         speeds.sort_by(f64::total_cmp);
+        let mean = speeds.iter().sum::<f64>() / speeds.len() as f64;
         let grid = SpeedGrid::compute(
             &pw,
             &speeds,
+            mean,
             &low,
             dx,
             &bins,
@@ -338,9 +369,22 @@ mod tests {
             p.model.run_in,
         )
         .unwrap();
+        assert!(grid.dropped.is_empty(), "{:?}", grid.dropped);
         let nb = bins.len();
+        // Each bogie pass multiplies the bin by 1 + 2A·g(V_i) (two wheelsets, wear
+        // scaled by A): the set's growth per wheelset pass is then
+        // exp(mean ln(1 + 2A·g)/2A) − 1, compounded as the Monte Carlo does.
+        let two_a = 2.0 * mc.accel;
         let expected: Vec<f64> = (0..nb)
-            .map(|k| grid.runs.iter().map(|r| r.growth_3d[k]).sum::<f64>() / grid.runs.len() as f64)
+            .map(|k| {
+                let runs = &grid.runs;
+                let mean_log = runs
+                    .iter()
+                    .map(|r| (two_a * r.growth_3d[k]).ln_1p())
+                    .sum::<f64>()
+                    / runs.len() as f64;
+                (mean_log / two_a).exp_m1()
+            })
             .collect();
         let peak = expected.iter().cloned().fold(0.0, f64::max);
         let rms = (measured
@@ -350,10 +394,28 @@ mod tests {
             .sum::<f64>()
             / nb as f64)
             .sqrt();
-        // 0.5 % of the peak: compounding the N steps of (1 + 2Ag) reads
-        // ln(1 + 2Ag)/2A, low by A·g = 0.15 % at the peak; the rest is the nonlinear
-        // contact at 1 µm on ~70 µm penetration (measured: rms 0.06 % of the peak).
+        // 0.5 % of the peak: what is left is the nonlinear contact at 1 µm on ~70 µm
+        // Hertz penetration and the profile's change within the set (2A·g·N ≈ 5 %
+        // at the peak), which moves each bin's phase against the transfer's (measured
+        // 0.1 %).
         assert!(rms < 0.005 * peak, "rms {rms:.3e} vs peak {peak:.3e}");
+    }
+
+    #[test]
+    fn the_settled_span_is_the_contiguous_run_around_the_anchor() {
+        let (t, f) = (true, false);
+        assert_eq!(settled_span(&[t, t, t, t, t], 2), Some((0, 4)));
+        assert_eq!(settled_span(&[f, t, t, t, f], 2), Some((1, 3)));
+        // A good speed beyond a failed one is not part of the span.
+        assert_eq!(settled_span(&[t, f, t, t, t, f, t], 3), Some((2, 4)));
+        assert_eq!(settled_span(&[t, t], 1), Some((0, 1)));
+        // The anchor must settle, and so must a neighbour.
+        assert_eq!(settled_span(&[t, t, f, t, t], 2), None);
+        assert_eq!(settled_span(&[f, t, f], 1), None);
+        assert_eq!(settled_span(&[t, f, t, f, t], 2), None);
+        assert_eq!(settled_span(&[t], 3), None);
+        assert_eq!(nearest(&[1.0, 2.0, 4.0], 2.9), 1);
+        assert_eq!(nearest(&[1.0, 2.0, 4.0], 3.1), 2);
     }
 
     #[test]

@@ -148,7 +148,10 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
         speed_averaged_chart(&averaged.models).write(&dir.join("fig14_linear_growth_sd_2sd"))?;
     }
     let [three_d, eq19, eq18] = &averaged.models;
-    let grid_note = format!("small-amplitude growth on {} of {SPEED_GRID_NODES} speeds over mean +/- 4 sd(2 sd) ({:.1}-{:.1} km/h) averaged over the distribution (Eq. 2 with the 3D transfer), bay-average track, same calibration", SPEED_GRID_NODES - averaged.dropped_m_s.len(), averaged.grid_m_s.0 * 3.6, averaged.grid_m_s.1 * 3.6);
+    let grid_note = format!("small-amplitude growth on {} of {SPEED_GRID_NODES} speeds over mean +/- 4 sd(2 sd) ({:.1}-{:.1} km/h, {:.1e} of the 2 sd distribution beyond) averaged over the distribution (Eq. 2 with the 3D transfer), bay-average track, same calibration", SPEED_GRID_NODES - averaged.dropped.len(), averaged.grid_m_s.0 * 3.6, averaged.grid_m_s.1 * 3.6, averaged.mass_outside_2sd);
+    if let Some(w) = averaged.warning() {
+        eprintln!("warning: 3D speed average: {w}");
+    }
     let averaged_rows = vec![
         Row::new("3D linear speed-averaged Gr at measured sd", three_d.at_sd.growth_rate, None, "per wheelset pass", &format!("at {:.1} mm; {grid_note}", three_d.at_sd.dominant_wavelength_m * 1e3)),
         Row::new("3D linear speed-averaged Gr at 2 x sd", three_d.at_2sd.growth_rate, None, "per wheelset pass", &format!("at {:.1} mm", three_d.at_2sd.dominant_wavelength_m * 1e3)),
