@@ -404,8 +404,7 @@ pub fn small_amplitude(site: &Site, params: &Sim3dParams) -> Result<[SmallAmplit
     let speed = site.speed()?.mean();
     let (low, dx, bins) = small_amplitude_loop();
     let run = |p: &Sim3dParams| -> Result<SmallAmplitudeGrowth> {
-        let mut p = p.clone();
-        p.model.wear_coefficient *= p.model.wear_calibration;
+        let p = p.calibrated();
         let veh = Vehicle::new(&p, speed)?;
         Ok(small_amplitude_growth(
             &veh,
@@ -475,17 +474,20 @@ pub struct SpeedAveragedRun {
 }
 
 impl SpeedAveragedRun {
-    /// A one-line warning when the grid was cut short enough to matter.
+    /// The grid in one line: its speeds, what was dropped, the mass beyond it.
+    pub fn grid_summary(&self) -> String {
+        format!(
+            "speed grid {:.1}-{:.1} km/h ({} speeds dropped: no steady curving state there or beyond); the doubled spread has {:.1e} of its mass beyond it (g held at the end values)",
+            self.grid_m_s.0 * 3.6,
+            self.grid_m_s.1 * 3.6,
+            self.dropped.len(),
+            self.mass_outside_2sd
+        )
+    }
+
+    /// The summary as a warning when the grid was cut short enough to matter.
     pub fn warning(&self) -> Option<String> {
-        (self.mass_outside_2sd > MASS_OUTSIDE_WARNING).then(|| {
-            format!(
-                "the speed grid stops at {:.1}-{:.1} km/h ({} speeds dropped: no steady curving state); {:.1e} of the doubled spread lies beyond it and is given the end values",
-                self.grid_m_s.0 * 3.6,
-                self.grid_m_s.1 * 3.6,
-                self.dropped.len(),
-                self.mass_outside_2sd
-            )
-        })
+        (self.mass_outside_2sd > MASS_OUTSIDE_WARNING).then(|| self.grid_summary())
     }
 }
 
@@ -500,8 +502,7 @@ pub fn speed_averaged(site: &Site, params: &Sim3dParams) -> Result<SpeedAveraged
     let lo = (mean - 4.0 * sd).max(0.25 * mean);
     let speeds = speed_grid(lo, mean + 4.0 * sd, SPEED_GRID_NODES)?;
     let (low, dx, bins) = small_amplitude_loop();
-    let mut p = params.clone();
-    p.model.wear_coefficient *= p.model.wear_calibration;
+    let p = params.calibrated();
     let (dt, run_in) = (p.model.time_step, p.model.run_in);
     let grid = SpeedGrid::compute(&p, &speeds, existing.mean(), &low, dx, &bins, dt, run_in)?;
     let models = [Transfer::ThreeD, Transfer::Eq19, Transfer::Eq18].map(|transfer| SpeedAveraged {
@@ -765,13 +766,7 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
         &["model", "Gr(sd)", "at (mm)", "Gr(2 sd)", "at (mm)", "ratio"],
         &rows,
     );
-    println!(
-        "speed grid {:.1}-{:.1} km/h ({} speeds dropped); the doubled spread has {:.1e} of its mass beyond it (g held at the end values)",
-        averaged.grid_m_s.0 * 3.6,
-        averaged.grid_m_s.1 * 3.6,
-        averaged.dropped.len(),
-        averaged.mass_outside_2sd
-    );
+    println!("{}", averaged.grid_summary());
     Ok(())
 }
 

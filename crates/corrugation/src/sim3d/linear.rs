@@ -239,10 +239,6 @@ pub fn small_amplitude_growth(
         let c = 2 * w + LOW;
         let o = &st.contacts[c];
         let power = o.tread.power_long + o.tread.power_lat;
-        // Energy per metre Ẇ/V over the width 2b̄ (the 3D wear's pass-mean width).
-        steady_depth[w] = m.wear_coefficient * power / veh.speed / (m.rail_density * 2.0 * b_mean);
-        sens[w] = load_sensitivity(&veh, &st, c);
-        load[w] = o.normal;
         // The transfers divide by the steady load and power: a low wheel off its rail
         // or without frictional power has no small-amplitude wear to linearise.
         if !(o.normal > 0.0 && power > 0.0) {
@@ -251,6 +247,10 @@ pub fn small_amplitude_growth(
                 veh.speed
             )));
         }
+        // Energy per metre Ẇ/V over the width 2b̄ (the 3D wear's pass-mean width).
+        steady_depth[w] = m.wear_coefficient * power / veh.speed / (m.rail_density * 2.0 * b_mean);
+        sens[w] = load_sensitivity(&veh, &st, c);
+        load[w] = o.normal;
     }
     let wheelsets: Vec<WheelsetVertical> = (0..2)
         .map(|w| WheelsetVertical::new(&veh, &st, w, rail.clone()))

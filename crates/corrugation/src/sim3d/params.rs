@@ -317,6 +317,16 @@ impl Sim3dParams {
         p
     }
 
+    /// The same parameters with the calibration folded into the wear coefficient
+    /// (factor then 1): for the small-amplitude transfer, which reads the wear
+    /// coefficient alone (the Monte Carlo applies `MonteCarlo::wear_calibration`).
+    pub fn calibrated(&self) -> Self {
+        let mut p = self.clone();
+        p.model.wear_coefficient *= p.model.wear_calibration;
+        p.model.wear_calibration = 1.0;
+        p
+    }
+
     /// From a site's raw sections; a missing section is named in the error.
     pub fn from_raw(raw: &RawSite) -> Result<Self> {
         let need = |what: &str| Error::param(what, "missing section (needed by simulate-3d)");
@@ -639,6 +649,18 @@ mod tests {
         assert_eq!(p.suspension.kx, 31.39e6);
         assert!((p.curve.cant - 0.0562).abs() < 1e-12);
         assert_eq!(p.model.sets, 6);
+    }
+
+    #[test]
+    fn calibration_is_folded_in_once() {
+        let p = Sim3dParams::case_study().with_wear_calibration(0.5);
+        let c = p.calibrated();
+        assert_eq!(c.model.wear_coefficient, 0.5 * p.model.wear_coefficient);
+        assert_eq!(c.model.wear_calibration, 1.0);
+        assert_eq!(
+            c.calibrated().model.wear_coefficient,
+            c.model.wear_coefficient
+        );
     }
 
     #[test]

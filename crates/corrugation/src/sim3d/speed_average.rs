@@ -71,7 +71,7 @@ pub struct SpeedGrid {
     pub runs: Vec<SmallAmplitudeGrowth>,
     /// Speeds asked for but dropped because the model found no steady curving state
     /// there (e.g. hard flange contact far above the balance speed), with the reason.
-    /// The grid keeps the contiguous run of good speeds around the middle one.
+    /// The grid keeps the contiguous run of good speeds around the anchor.
     pub dropped: Vec<(f64, String)>,
 }
 
@@ -353,8 +353,7 @@ mod tests {
             .iter()
             .map(|&(k, _)| ((zn[k].norm() / z0[k].norm()).ln() / per_set).exp_m1())
             .collect();
-        let mut pw = p.clone();
-        pw.model.wear_coefficient *= p.model.wear_calibration;
+        let pw = p.calibrated();
         let mut speeds: Vec<f64> = sets[0].speeds_kmh.iter().map(|v| v / 3.6).collect();
         speeds.sort_by(f64::total_cmp);
         let mean = speeds.iter().sum::<f64>() / speeds.len() as f64;
