@@ -308,11 +308,16 @@ pub fn set_growth_spectrum(r: &SetResult, wheelset_passes_per_pass: f64) -> Vec<
             slope(&x, &y)
         })
         .collect();
-    (0..nb)
+    three_bin_mean(&raw)
+}
+
+/// Each bin averaged with its two neighbours (one-sided at the ends).
+pub fn three_bin_mean(x: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    (0..n)
         .map(|b| {
-            let lo = b.saturating_sub(1);
-            let hi = (b + 1).min(nb - 1);
-            raw[lo..=hi].iter().sum::<f64>() / (hi - lo + 1) as f64
+            let (lo, hi) = (b.saturating_sub(1), (b + 1).min(n - 1));
+            x[lo..=hi].iter().sum::<f64>() / (hi - lo + 1) as f64
         })
         .collect()
 }
@@ -337,8 +342,9 @@ pub enum Estimator {
     /// wavelength. With both rails rough, the high rail's roughness wears the low rail
     /// at each wavelength with a phase unrelated to the low rail's own: that adds to
     /// each bin's growth a term of zero mean that changes sign from bin to bin (rms
-    /// 10 % of the peak growth at the case-study site, where the Monte Carlo with a
-    /// flat high rail follows the linear model to 1.4 % rms), and the single fastest
+    /// 11 % of the peak growth at the case-study site, where the Monte Carlo with a
+    /// flat high rail follows the linear model to 1.5 % rms; example
+    /// `estimator_bias`), and the single fastest
     /// bin is the largest of ~200 such draws, biased up by ~2.5 rms. Averaging over
     /// ~25 neighbouring bins cuts it by ~3. The windows are clipped at the band's
     /// ends (one-sided there), and they average the 3-bin means of
