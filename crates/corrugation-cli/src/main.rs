@@ -48,6 +48,10 @@ enum Command {
     GenerateReceptances(cmd::generate_receptances::Args),
     /// Tune the 2D model (Kb, Kc, ω, ζ; Table 1) to field data.
     Tune(cmd::tune::Args),
+    /// Screen a network: many sites × speed strategies, ranked (resumable).
+    Screen(cmd::screen::Args),
+    /// Write a seeded synthetic network (for tests and benchmarks).
+    GenerateNetwork(cmd::generate_network::Args),
 }
 
 fn main() {
@@ -68,6 +72,8 @@ fn main() {
         Command::Wavelength(a) => cmd::wavelength::run(a),
         Command::GenerateReceptances(a) => cmd::generate_receptances::run(a),
         Command::Tune(a) => cmd::tune::run(a),
+        Command::Screen(a) => cmd::screen::run(a),
+        Command::GenerateNetwork(a) => cmd::generate_network::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

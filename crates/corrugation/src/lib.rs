@@ -18,6 +18,7 @@ pub mod io;
 pub mod plot;
 pub mod reference;
 pub mod roots;
+pub mod screen;
 pub mod sim2d;
 pub mod sim3d;
 pub mod site;

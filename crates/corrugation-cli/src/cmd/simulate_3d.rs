@@ -13,8 +13,8 @@ use corrugation::sim3d::geometry::{profile_geometry, ProfileGeometry};
 use corrugation::sim3d::integrate::RailProfiles;
 use corrugation::sim3d::linear::{small_amplitude_growth, SmallAmplitudeGrowth};
 use corrugation::sim3d::montecarlo::{
-    aggregate_with, band_bins, run_monte_carlo_resumable, windowed_spectrum, Estimator, MonteCarlo,
-    MonteCarloResult, SetResult, SetState, DOMINANT_BAND_M,
+    aggregate_with, run_monte_carlo_resumable, windowed_spectrum, Estimator, MonteCarlo,
+    MonteCarloResult, SetResult, SetState,
 };
 use corrugation::sim3d::speed_average::{speed_grid, AveragedGrowth, SpeedGrid, Transfer};
 use corrugation::sim3d::test_profile::{prepare_section, seeded_profile};
@@ -425,9 +425,8 @@ pub fn small_amplitude(site: &Site, params: &Sim3dParams) -> Result<[SmallAmplit
 /// The small-amplitude test loop: 6 m of 1 µm rms, 20-500 mm roughness at 1 mm
 /// (linear: the Hertz penetration is ≈ 70 µm), and its 50-300 mm bins.
 fn small_amplitude_loop() -> (Vec<f64>, f64, Vec<(usize, f64)>) {
-    let (n, dx) = (6000, 1e-3);
-    let low = seeded_profile(n, dx, 1e-6, 11).heights_m;
-    (low, dx, band_bins(n, dx, DOMINANT_BAND_M))
+    let l = corrugation::sim3d::linear::small_amplitude_loop();
+    (l.heights_m, l.spacing_m, l.bins)
 }
 
 /// Speeds of the speed-averaged grid: over mean ± 4 sd of the doubled spread (the

@@ -80,6 +80,35 @@ impl SmallAmplitudeGrowth {
     }
 }
 
+/// The small-amplitude test loop: a periodic low-rail profile and the bins on which
+/// the growth is read.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SmallAmplitudeLoop {
+    pub heights_m: Vec<f64>,
+    pub spacing_m: f64,
+    /// (FFT bin, wavelength) pairs of the 50-300 mm band.
+    pub bins: Vec<(usize, f64)>,
+}
+
+impl SmallAmplitudeLoop {
+    /// The wavelengths of the bins (m).
+    pub fn wavelengths(&self) -> Vec<f64> {
+        self.bins.iter().map(|b| b.1).collect()
+    }
+}
+
+/// 6 m of 1 µm rms, 20-500 mm roughness at 1 mm (linear: the Hertz penetration is
+/// ≈ 70 µm), seeded, and its 50-300 mm bins: the loop of `simulate-3d
+/// --small-amplitude` and of the physically based screening model.
+pub fn small_amplitude_loop() -> SmallAmplitudeLoop {
+    let (n, dx) = (6000, 1e-3);
+    SmallAmplitudeLoop {
+        heights_m: super::test_profile::seeded_profile(n, dx, 1e-6, 11).heights_m,
+        spacing_m: dx,
+        bins: super::montecarlo::band_bins(n, dx, super::montecarlo::DOMINANT_BAND_M),
+    }
+}
+
 /// Frictional power of a contact at its steady creepages with the load scaled by s.
 fn tread_power(veh: &Vehicle, st: &SteadyCurving, c: usize, scale: f64) -> f64 {
     let o = &st.contacts[c];

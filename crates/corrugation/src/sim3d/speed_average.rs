@@ -47,7 +47,7 @@ fn nearest(xs: &[f64], x: f64) -> usize {
 
 /// The contiguous run of `true` around `anchor`, if it holds the anchor and at
 /// least one neighbour.
-fn settled_span(ok: &[bool], anchor: usize) -> Option<(usize, usize)> {
+pub fn settled_span(ok: &[bool], anchor: usize) -> Option<(usize, usize)> {
     if !ok.get(anchor).copied().unwrap_or(false) {
         return None;
     }
@@ -97,6 +97,45 @@ pub fn speed_grid(lo: f64, hi: f64, n: usize) -> Result<Vec<f64>> {
     Ok((0..n)
         .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
         .collect())
+}
+
+/// g(v) of node values `g(i)` at ascending `speeds`, linear between nodes and held at
+/// the end values outside them.
+fn interpolate(speeds: &[f64], g: impl Fn(usize) -> f64, v: f64) -> f64 {
+    let last = speeds.len() - 1;
+    if v <= speeds[0] {
+        return g(0);
+    }
+    if v >= speeds[last] {
+        return g(last);
+    }
+    let i = speeds.partition_point(|&x| x <= v) - 1;
+    let u = (v - speeds[i]) / (speeds[i + 1] - speeds[i]);
+    g(i) + u * (g(i + 1) - g(i))
+}
+
+/// E_V[g(V, λ_k)] for every bin k, with g given at ascending `speeds` (one spectrum
+/// per speed), linear between them and held beyond; the nodes are the quadrature's
+/// kinks, so the piecewise-linear integrand is integrated to the rule's accuracy.
+pub fn average_piecewise_linear(
+    speeds: &[f64],
+    spectra: &[&[f64]],
+    dist: &SpeedDistribution,
+) -> Vec<f64> {
+    let kinks: Vec<Feature> = speeds
+        .iter()
+        .map(|&at| Feature { at, width: 0.0 })
+        .collect();
+    let bins = spectra.first().map_or(0, |s| s.len());
+    (0..bins)
+        .map(|k| dist.expect(|v| interpolate(speeds, |i| spectra[i][k], v), &kinks))
+        .collect()
+}
+
+/// Probability of `dist` outside [lo, hi] (m/s).
+pub fn mass_outside(dist: &SpeedDistribution, lo: f64, hi: f64) -> f64 {
+    let kinks = [lo, hi].map(|at| Feature { at, width: 0.0 });
+    dist.expect(|v| if (lo..=hi).contains(&v) { 0.0 } else { 1.0 }, &kinks)
 }
 
 impl SpeedGrid {
@@ -166,12 +205,8 @@ impl SpeedGrid {
 
     /// Probability mass of `dist` outside the grid (there g is held at the end values).
     pub fn mass_outside(&self, dist: &SpeedDistribution) -> f64 {
-        let (lo, hi) = (
-            self.speeds_m_s[0],
-            self.speeds_m_s[self.speeds_m_s.len() - 1],
-        );
-        let kinks = [lo, hi].map(|at| Feature { at, width: 0.0 });
-        dist.expect(|v| if (lo..=hi).contains(&v) { 0.0 } else { 1.0 }, &kinks)
+        let s = &self.speeds_m_s;
+        mass_outside(dist, s[0], s[s.len() - 1])
     }
 
     fn spectrum(run: &SmallAmplitudeGrowth, t: Transfer) -> &[f64] {
@@ -184,30 +219,13 @@ impl SpeedGrid {
 
     /// g(V, λ_k) interpolated linearly in V, held at the end values outside the grid.
     pub fn at(&self, t: Transfer, k: usize, v: f64) -> f64 {
-        let s = &self.speeds_m_s;
-        let g = |i: usize| Self::spectrum(&self.runs[i], t)[k];
-        let last = s.len() - 1;
-        if v <= s[0] {
-            return g(0);
-        }
-        if v >= s[last] {
-            return g(last);
-        }
-        let i = s.partition_point(|&x| x <= v) - 1;
-        let u = (v - s[i]) / (s[i + 1] - s[i]);
-        g(i) + u * (g(i + 1) - g(i))
+        interpolate(&self.speeds_m_s, |i| Self::spectrum(&self.runs[i], t)[k], v)
     }
 
     /// G(λ) = E_V[g(V, λ)] over `dist` and its maximum.
     pub fn average(&self, dist: &SpeedDistribution, t: Transfer) -> AveragedGrowth {
-        let kinks: Vec<Feature> = self
-            .speeds_m_s
-            .iter()
-            .map(|&at| Feature { at, width: 0.0 })
-            .collect();
-        let growth: Vec<f64> = (0..self.wavelengths_m.len())
-            .map(|k| dist.expect(|v| self.at(t, k, v), &kinks))
-            .collect();
+        let spectra: Vec<&[f64]> = self.runs.iter().map(|r| Self::spectrum(r, t)).collect();
+        let growth = average_piecewise_linear(&self.speeds_m_s, &spectra, dist);
         let i = SmallAmplitudeGrowth::peak(&growth);
         AveragedGrowth {
             wavelengths_m: self.wavelengths_m.clone(),

@@ -1,0 +1,214 @@
+//! The screening's tables and figures as data: the ranked results CSV, the errors
+//! CSV, the JSON summary and the summary charts.
+
+use super::{ScreenReport, SiteFailure, SiteResult};
+use crate::plot::{Chart, Series};
+
+/// Columns of `results.csv` (the first seven are the interface contract).
+pub const RESULT_COLUMNS: [&str; 12] = [
+    "site_id",
+    "strategy",
+    "growth_rate",
+    "dominant_wavelength_m",
+    "grind_interval_years",
+    "time_to_limit_years",
+    "model",
+    "rank",
+    "grind_interval_factor",
+    "ground_m_per_year",
+    "annual_cost",
+    "note",
+];
+
+/// Sites ranked by their baseline growth rate, fastest first (ties keep network
+/// order): the order of `results.csv`.
+pub fn ranked(report: &ScreenReport) -> Vec<&SiteResult> {
+    let mut sites: Vec<&SiteResult> = report.results.iter().collect();
+    sites.sort_by(|a, b| baseline_gr(b).total_cmp(&baseline_gr(a)));
+    sites
+}
+
+fn baseline_gr(s: &SiteResult) -> f64 {
+    s.strategies
+        .first()
+        .map_or(f64::NEG_INFINITY, |r| r.growth_rate)
+}
+
+/// A CSV field: numbers in their shortest exact form, `inf` for a limit never
+/// reached, text quoted when it needs it.
+fn field_f64(v: Option<f64>, none: &str) -> String {
+    v.map_or(none.to_string(), |x| format!("{x}"))
+}
+
+fn quote(t: &str) -> String {
+    if t.contains([',', '"', '\n']) {
+        format!("\"{}\"", t.replace('"', "\"\""))
+    } else {
+        t.to_string()
+    }
+}
+
+/// `results.csv`: one row per site and strategy, sites ranked.
+pub fn results_csv(report: &ScreenReport) -> String {
+    let mut s = RESULT_COLUMNS.join(",");
+    s.push('\n');
+    for (rank, site) in ranked(report).into_iter().enumerate() {
+        for r in &site.strategies {
+            let row = [
+                quote(&site.site_id),
+                quote(&r.strategy),
+                format!("{}", r.growth_rate),
+                format!("{}", r.dominant_wavelength_m),
+                field_f64(r.grind_interval_years, "inf"),
+                field_f64(r.time_to_limit_years, "inf"),
+                site.model.name().to_string(),
+                (rank + 1).to_string(),
+                field_f64(r.grind_interval_factor, ""),
+                format!("{}", r.ground_m_per_year),
+                field_f64(r.annual_cost, ""),
+                quote(&r.note),
+            ];
+            s.push_str(&row.join(","));
+            s.push('\n');
+        }
+    }
+    s
+}
+
+/// `errors.csv`: the sites that could not be screened.
+pub fn errors_csv(failures: &[SiteFailure]) -> String {
+    let mut s = String::from("site_id,line,message\n");
+    for f in failures {
+        // One line per failure: multi-line messages (a TOML error's excerpt) folded.
+        let message = f.message.split_whitespace().collect::<Vec<_>>().join(" ");
+        s.push_str(&format!(
+            "{},{},{}\n",
+            quote(&f.site_id),
+            f.line,
+            quote(&message)
+        ));
+    }
+    s
+}
+
+/// The run as one JSON object: ranked sites with their strategies, failures, counts.
+pub fn json(report: &ScreenReport) -> serde_json::Value {
+    let sites: Vec<serde_json::Value> = ranked(report)
+        .into_iter()
+        .enumerate()
+        .map(|(i, s)| {
+            serde_json::json!({
+                "rank": i + 1,
+                "site_id": s.site_id,
+                "model": s.model.name(),
+                "field_growth_rate": s.field_growth_rate,
+                "strategies": s.strategies,
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "sites": sites,
+        "failures": report.failures,
+        "sites_screened": report.results.len(),
+        "sites_failed": report.failures.len(),
+        "sites_computed": report.computed,
+        "sites_reused": report.reused,
+        "physical_nodes_computed": report.nodes_computed,
+    })
+}
+
+/// Histogram of the baseline Gr over the sites (a step line of counts per bin).
+pub fn growth_distribution_chart(report: &ScreenReport) -> Chart {
+    let grs: Vec<f64> = report
+        .results
+        .iter()
+        .map(baseline_gr)
+        .filter(|g| g.is_finite())
+        .collect();
+    let (lo, hi) = grs
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &g| {
+            (a.min(g), b.max(g))
+        });
+    let bins = 20usize;
+    let width = if hi > lo {
+        (hi - lo) / bins as f64
+    } else {
+        1e-7
+    };
+    let mut counts = vec![0usize; bins];
+    for g in &grs {
+        let i = (((g - lo) / width) as usize).min(bins - 1);
+        counts[i] += 1;
+    }
+    let mut pts = Vec::new();
+    for (i, c) in counts.iter().enumerate() {
+        let x0 = lo + i as f64 * width;
+        pts.push((x0 * 1e6, *c as f64));
+        pts.push(((x0 + width) * 1e6, *c as f64));
+    }
+    Chart {
+        title: format!("Growth rate over {} sites (baseline)", grs.len()),
+        x_label: "growth rate Gr (1e-6 per wheelset pass)".into(),
+        y_label: "sites".into(),
+        series: vec![Series::line("sites per bin", pts)],
+        ..Chart::default()
+    }
+}
+
+/// The fastest-growing sites (up to 20): baseline Gr and each strategy's, by rank.
+pub fn top_sites_chart(report: &ScreenReport) -> Chart {
+    let top: Vec<&SiteResult> = ranked(report).into_iter().take(20).collect();
+    let names: Vec<String> = top
+        .first()
+        .map(|s| s.strategies.iter().map(|r| r.strategy.clone()).collect())
+        .unwrap_or_default();
+    let series = names
+        .iter()
+        .enumerate()
+        .map(|(k, name)| {
+            let pts = top
+                .iter()
+                .enumerate()
+                .filter_map(|(i, s)| {
+                    s.strategies
+                        .get(k)
+                        .map(|r| ((i + 1) as f64, r.growth_rate * 1e6))
+                })
+                .collect();
+            Series::points(name.clone(), pts)
+        })
+        .collect();
+    Chart {
+        title: "Fastest-growing sites (site ids by rank in results.csv)".into(),
+        x_label: "rank".into(),
+        y_label: "growth rate Gr (1e-6 per wheelset pass)".into(),
+        series,
+        ..Chart::default()
+    }
+}
+
+/// Benefit of speed control per site: the best strategy's grind-interval factor
+/// against the site's baseline growth rate.
+pub fn benefit_chart(report: &ScreenReport) -> Chart {
+    let pts = report
+        .results
+        .iter()
+        .filter_map(|s| {
+            let best = s
+                .strategies
+                .iter()
+                .skip(1)
+                .filter_map(|r| r.grind_interval_factor)
+                .fold(f64::NEG_INFINITY, f64::max);
+            best.is_finite().then(|| (baseline_gr(s) * 1e6, best))
+        })
+        .collect();
+    Chart {
+        title: "Benefit of speed control per site".into(),
+        x_label: "baseline growth rate Gr (1e-6 per wheelset pass)".into(),
+        y_label: "best grind-interval factor (strategy / baseline)".into(),
+        series: vec![Series::points("site", pts)],
+        ..Chart::default()
+    }
+}

@@ -1,0 +1,114 @@
+//! Where finished sites go: one JSON file per site, written atomically, so that an
+//! interrupted screening resumes with the sites it finished.
+
+use super::SiteResult;
+use crate::error::{Error, Result};
+use std::path::{Path, PathBuf};
+
+/// A store of finished sites.
+pub trait ResultStore: Sync {
+    /// The stored result of `site_id` if its fingerprint is `fingerprint` (a result
+    /// of other inputs is not reused).
+    fn load(&self, site_id: &str, fingerprint: &str) -> Option<SiteResult>;
+    /// Stores a finished site.
+    fn save(&self, result: &SiteResult) -> Result<()>;
+}
+
+/// Keeps nothing (every run computes every site).
+pub struct NoStore;
+
+impl ResultStore for NoStore {
+    fn load(&self, _: &str, _: &str) -> Option<SiteResult> {
+        None
+    }
+    fn save(&self, _: &SiteResult) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// One file a site in a folder: `dir/<safe id>-<hash>.json`.
+pub struct FolderStore {
+    dir: PathBuf,
+}
+
+impl FolderStore {
+    /// A store in `dir` (created).
+    pub fn new(dir: &Path) -> Result<Self> {
+        crate::io::create_dir(dir)?;
+        Ok(FolderStore {
+            dir: dir.to_path_buf(),
+        })
+    }
+
+    /// The file of a site: its id with anything but letters, digits, `-` and `_`
+    /// replaced, plus a hash of the exact id (two ids that sanitise alike stay apart).
+    pub fn path(&self, site_id: &str) -> PathBuf {
+        let safe: String = site_id
+            .chars()
+            .take(64)
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        let hash = super::config_hash(site_id.as_bytes());
+        self.dir.join(format!("{safe}-{:08x}.json", hash as u32))
+    }
+}
+
+impl ResultStore for FolderStore {
+    fn load(&self, site_id: &str, fingerprint: &str) -> Option<SiteResult> {
+        let text = std::fs::read_to_string(self.path(site_id)).ok()?;
+        let r: SiteResult = serde_json::from_str(&text).ok()?;
+        (r.site_id == site_id && r.fingerprint == fingerprint).then_some(r)
+    }
+
+    fn save(&self, result: &SiteResult) -> Result<()> {
+        let text = serde_json::to_string(result).map_err(|e| Error::Numerical(e.to_string()))?;
+        crate::io::atomic_write(&self.path(&result.site_id), text.as_bytes())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::screen::{ModelKind, StrategyResult};
+
+    fn result(id: &str, fp: &str) -> SiteResult {
+        SiteResult {
+            site_id: id.into(),
+            model: ModelKind::Analytic,
+            fingerprint: fp.into(),
+            field_growth_rate: None,
+            strategies: vec![StrategyResult {
+                strategy: "baseline".into(),
+                growth_rate: 8.634831028313972e-6,
+                dominant_wavelength_m: 0.1 / 3.0,
+                grind_interval_years: None,
+                time_to_limit_years: Some(0.0),
+                grind_interval_factor: None,
+                ground_m_per_year: 0.0,
+                annual_cost: None,
+                note: String::new(),
+            }],
+        }
+    }
+
+    #[test]
+    fn stores_round_trip_and_check_the_fingerprint() {
+        let dir = std::env::temp_dir().join(format!("corr-store-{}", std::process::id()));
+        let s = FolderStore::new(&dir).unwrap();
+        let r = result("curve 7/a", "abc");
+        s.save(&r).unwrap();
+        assert_eq!(s.load("curve 7/a", "abc"), Some(r));
+        assert_eq!(s.load("curve 7/a", "other inputs"), None);
+        assert_eq!(s.load("curve 7_a", "abc"), None);
+        assert_ne!(s.path("curve 7/a"), s.path("curve 7_a"));
+        std::fs::write(s.path("x"), "{trunc").unwrap();
+        assert_eq!(s.load("x", "abc"), None);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
