@@ -170,7 +170,7 @@ pub enum Progress {
 #[derive(Debug, Clone)]
 enum SiteModel {
     Analytic(GrowthModel),
-    Physical(PhysicalModel),
+    Physical(Box<PhysicalModel>),
 }
 
 /// A site ready to be evaluated: its distribution, model and amplitude now.
@@ -241,7 +241,7 @@ fn prepare(
                 raw.rail_modes = r.rail_modes.clone().or(raw.rail_modes);
                 raw.model_3d = r.model_3d.clone().or(raw.model_3d);
             }
-            SiteModel::Physical(PhysicalModel::new(&raw, settings.node_step_kmh)?)
+            SiteModel::Physical(Box::new(PhysicalModel::new(&raw, settings.node_step_kmh)?))
         }
     };
     let field = match &row.campaign {

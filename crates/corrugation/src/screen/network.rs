@@ -392,7 +392,7 @@ mod tests {
             .to_string();
         assert!(e.contains("n.csv:1") && e.contains("cant_mm"), "{e}");
         let e = Network::from_csv_str(
-            &format!("{}", HEADER.replace("site_file", "site_file,colour")),
+            &HEADER.replace("site_file", "site_file,colour"),
             Path::new("n.csv"),
         )
         .unwrap_err()
