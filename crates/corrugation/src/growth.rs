@@ -288,6 +288,9 @@ pub struct GrowthRate {
 }
 
 #[cfg(test)]
+mod peak_tests;
+
+#[cfg(test)]
 mod tests {
     use super::*;
     use crate::speed::quadrature::adaptive_integrate;
