@@ -16,6 +16,8 @@ use crate::speed::{Feature, SpeedDistribution};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
+mod scan;
+
 /// One mode of the combined wheel/rail system (Table 1, Eq. 24).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mode {
@@ -165,77 +167,138 @@ impl GrowthModel {
     /// Gr = max_λ G(λ) over [λ_min, λ_max] (Eq. 3), with the dominant wavelength and
     /// its frequency at the mean speed.
     ///
-    /// A coarse log-spaced scan plus, for each mode, its single-speed optimum at the
-    /// mean speed λᵢ = 2πV̄/(ωᵢ√(1+2ζᵢ)) and λᵢ(1 ± δᵢ), δᵢ = 2·max(ζᵢ, σ/V̄) (the
-    /// peak's relative width), locates the maximum; it is then refined as the root
-    /// of dE[ln|H|]/d ln λ by Brent's method to 1e-9 in ln λ. The quadrature's
-    /// partition moves continuously with λ, so the slope is smooth and the root
-    /// well defined.
+    /// E[ln|H|] is sampled (coarse rule) on the grid of [`scan::grid`], dense enough
+    /// that every local maximum of G appears as a local maximum of the samples. Each
+    /// sampled maximum that could be the global one is refined at full accuracy by
+    /// [`GrowthModel::climb`]; the best is Gr. If it lies on an end of the range,
+    /// `peak_at_range_edge` says so: the true maximum is then outside the range.
     pub fn growth_rate(
         &self,
         dist: &SpeedDistribution,
         range: WavelengthRange,
     ) -> Result<GrowthRate> {
-        let mean = dist.mean();
-        let cv = dist.sd() / mean;
-        let (lmin, lmax) = (range.min_m, range.max_m);
-        let mut grid = range.log_grid(SCAN_POINTS);
-        for m in &self.modes {
-            let l = 2.0 * PI * mean / m.peak_excitation();
-            let delta = 2.0 * m.zeta.max(cv);
-            for x in [l, l / (1.0 + delta), l * (1.0 + delta)] {
-                if x > lmin && x < lmax {
-                    grid.push(x);
-                }
-            }
-        }
-        grid.sort_by(f64::total_cmp);
-        // Rank with the coarse rule, then refine every local maximum that could be
-        // the global one (within 1 % of the best coarse value, far above its error).
-        let coarse: Vec<f64> = grid
+        let nodes = scan::grid(self, dist, range.min_m.ln(), range.max_m.ln());
+        let coarse: Vec<f64> = nodes
             .iter()
-            .map(|&l| self.expected_log_growth_with(dist, l, Accuracy::Coarse))
+            .map(|&u| self.expected_log_growth_with(dist, u.exp(), Accuracy::Coarse))
             .collect();
         let top = coarse.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        if !top.is_finite() {
+        let bottom = coarse.iter().copied().fold(f64::INFINITY, f64::min);
+        if !(top.is_finite() && bottom.is_finite()) {
             return Err(Error::Numerical("growth spectrum is not finite".into()));
         }
-        let mut best: Option<(f64, f64)> = None;
-        for i in 0..grid.len() {
+        // A sampled maximum lies within a third of a peak's extremum separation of the
+        // peak, so its value is well above half the peak's height over the spectrum's
+        // minimum; a quarter of the spectrum's total variation is ample margin (the
+        // coarse rule's 1e-4 relative error is far smaller).
+        let threshold = top - CANDIDATE_FRACTION * (top - bottom);
+        let mut best: Option<Peak> = None;
+        for i in 0..nodes.len() {
             let left = i == 0 || coarse[i] >= coarse[i - 1];
-            let right = i == grid.len() - 1 || coarse[i] >= coarse[i + 1];
-            if !(left && right && coarse[i] >= top - 0.01 * top.abs()) {
+            let right = i == nodes.len() - 1 || coarse[i] >= coarse[i + 1];
+            if !(left && right && coarse[i] >= threshold) {
                 continue;
             }
-            let l = if i == 0 || i == grid.len() - 1 {
-                grid[i]
-            } else {
-                self.refine_peak(dist, grid[i - 1].ln(), grid[i + 1].ln(), grid[i])
-            };
-            let e = self.expected_log_growth(dist, l);
-            if best.is_none_or(|(_, be)| e > be) {
-                best = Some((l, e));
+            let peak = self.climb(dist, &nodes, i);
+            if best.is_none_or(|b| peak.log_growth > b.log_growth) {
+                best = Some(peak);
             }
         }
-        let (wavelength, e) =
+        let mut peak =
             best.ok_or_else(|| Error::Numerical("no maximum of the growth spectrum".into()))?;
+        let mut wavelength = peak.ln_wavelength.exp();
+        if peak.at_range_edge {
+            // The end itself, not its round trip through ln and exp.
+            wavelength = if peak.ln_wavelength == nodes[0] {
+                range.min_m
+            } else {
+                range.max_m
+            };
+            peak.log_growth = self.expected_log_growth(dist, wavelength);
+        }
         Ok(GrowthRate {
-            growth_rate: e.exp_m1(),
+            growth_rate: peak.log_growth.exp_m1(),
             dominant_wavelength_m: wavelength,
-            dominant_frequency_hz: mean / wavelength,
+            dominant_frequency_hz: dist.mean() / wavelength,
+            peak_at_range_edge: peak.at_range_edge,
         })
     }
 
-    /// Root of the slope in ln λ inside the bracket [a, b] around the scan maximum.
-    /// Without a sign change (a maximum the coarse rule misplaced) it keeps `guess`.
-    fn refine_peak(&self, dist: &SpeedDistribution, a: f64, b: f64, guess: f64) -> f64 {
+    /// The local maximum of E[ln|H|] next to scan node `i` (a local maximum of the
+    /// coarse samples), at full accuracy.
+    ///
+    /// Fast path: the slope dE/d ln λ is positive at the left and negative at the right
+    /// neighbour, and its root (Brent, 1e-9 in ln λ) is the peak; the grid puts at
+    /// most one extremum between the neighbours. Otherwise (the coarse samples
+    /// misplaced the maximum, or it is on an end of the range) E itself is maximised
+    /// on the bracket by Brent's method; if the maximum is at an end of the bracket
+    /// where E still rises outwards, the bracket moves one node that way and the
+    /// search repeats, until the peak is inside or the range ends.
+    fn climb(&self, dist: &SpeedDistribution, nodes: &[f64], i: usize) -> Peak {
+        let e = |u: f64| self.expected_log_growth(dist, u.exp());
         let slope = |u: f64| self.log_growth_slope(dist, u.exp());
-        crate::roots::brent(slope, a, b, 1e-9).map_or(guess, f64::exp)
+        let last = nodes.len() - 1;
+        let (mut lo, mut hi) = (i.saturating_sub(1), (i + 1).min(last));
+        // −1 once the search moved left, +1 right: it never turns back.
+        let mut moved = 0i8;
+        loop {
+            let (a, c) = (nodes[lo], nodes[hi]);
+            let (slope_a, slope_c) = (slope(a), slope(c));
+            if slope_a > 0.0 && slope_c < 0.0 {
+                if let Some(u) = crate::roots::brent(slope, a, c, 1e-9) {
+                    return Peak::inside(u, e(u));
+                }
+            }
+            let (u, neg) = crate::roots::minimize(|u| -e(u), a, c, 1e-10);
+            let (inner, ea, ec) = (-neg, e(a), e(c));
+            if ea >= inner && slope_a <= 0.0 && moved <= 0 {
+                if lo == 0 {
+                    return Peak::on_edge(a, ea);
+                }
+                moved = -1;
+                (lo, hi) = (lo - 1, lo + 1);
+            } else if ec >= inner && slope_c >= 0.0 && moved >= 0 {
+                if hi == last {
+                    return Peak::on_edge(c, ec);
+                }
+                moved = 1;
+                (lo, hi) = (hi - 1, hi + 1);
+            } else {
+                return Peak::inside(u, inner);
+            }
+        }
     }
 }
 
-/// Points of the coarse scan in [`GrowthModel::growth_rate`].
-const SCAN_POINTS: usize = 8;
+/// Sampled maxima below `top − CANDIDATE_FRACTION·(top − bottom)` are not refined
+/// (see [`GrowthModel::growth_rate`]).
+const CANDIDATE_FRACTION: f64 = 0.25;
+
+/// A refined local maximum of E[ln|H|].
+#[derive(Debug, Clone, Copy)]
+struct Peak {
+    ln_wavelength: f64,
+    log_growth: f64,
+    at_range_edge: bool,
+}
+
+impl Peak {
+    fn inside(ln_wavelength: f64, log_growth: f64) -> Self {
+        Peak {
+            ln_wavelength,
+            log_growth,
+            at_range_edge: false,
+        }
+    }
+
+    fn on_edge(ln_wavelength: f64, log_growth: f64) -> Self {
+        Peak {
+            ln_wavelength,
+            log_growth,
+            at_range_edge: true,
+        }
+    }
+}
 
 /// Wavelength range of the search (m).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -285,6 +348,9 @@ pub struct GrowthRate {
     pub dominant_wavelength_m: f64,
     /// Frequency of the dominant wavelength at the mean speed.
     pub dominant_frequency_hz: f64,
+    /// The maximum lies on an end of the wavelength range, so the true maximum of
+    /// G(λ) is outside it (and Gr is only the largest value inside).
+    pub peak_at_range_edge: bool,
 }
 
 #[cfg(test)]

@@ -7,11 +7,11 @@
 use super::*;
 use crate::speed::Empirical;
 
-/// Samples of the dense reference scan. Its step in ln λ is ln(100)/4999 ≈ 9.2e-4 on
-/// the default range, far below the narrowest peak of any test here (full width at
-/// half maximum ≥ 3.46 ζ ≥ 0.017 for ζ ≥ 0.005), so every local maximum shows up in
-/// the samples.
-const DENSE_POINTS: usize = 5000;
+/// Samples of the dense reference scan. Its step in ln λ is ln(100)/1999 ≈ 2.3e-3 on
+/// the default range, a quarter of the narrowest distance between a maximum and a
+/// minimum of G in any test here (2ζ ≥ 0.01 for ζ ≥ 0.005; a speed spread only widens
+/// it), so every local maximum shows up in the samples.
+const DENSE_POINTS: usize = 2000;
 
 /// (λ, G) of the maximum of G over `range`, by brute force (see the module doc).
 fn dense_maximum(m: &GrowthModel, d: &SpeedDistribution, range: WavelengthRange) -> (f64, f64) {
@@ -191,4 +191,103 @@ fn uniform_and_constant_mixture_gr_is_the_maximum() {
     ])
     .unwrap();
     assert_is_maximum(&two_modes(), &d, WavelengthRange::default());
+}
+
+/// Table 1 with the natural frequency at 1 Hz (2π rad/s): the peak is near 13.5 m.
+fn one_hz_mode() -> GrowthModel {
+    GrowthModel::new(2.4e-6, vec![Mode::new(0, 0.785, 2.0 * PI, 0.014).unwrap()]).unwrap()
+}
+
+#[test]
+fn peak_beyond_the_range_is_reported_on_the_edge() {
+    // Issue 12: "a mode at 1 Hz gives 2.41e-6 at 1000 mm with no word".
+    let (m, d) = (one_hz_mode(), normal_kmh(54.7, 4.6));
+    let range = WavelengthRange::default();
+    let gr = m.growth_rate(&d, range).unwrap();
+    assert!(gr.peak_at_range_edge, "{gr:?}");
+    assert_eq!(gr.dominant_wavelength_m, range.max_m);
+    // On the edge, Gr is G there: the largest value inside the range (dense reference).
+    let (l, g) = dense_maximum(&m, &d, range);
+    assert!((l / range.max_m - 1.0).abs() < 1e-15, "{l}");
+    assert!((gr.growth_rate / g - 1.0).abs() < 1e-12);
+    // With the range widened the true peak is found, inside.
+    let wide = WavelengthRange::new(0.01, 100.0).unwrap();
+    let gr = assert_is_maximum(&m, &d, wide);
+    assert!(!gr.peak_at_range_edge);
+    // ω divided by 850/(2π) = 135.3: the case-study peak (8.635e-6 at 100.1 mm) keeps
+    // its value and moves to 135.3 × 100.1 mm (Ω/ω depends on V/(λω) only).
+    let cs = table1().growth_rate(&d, range).unwrap();
+    assert!((gr.growth_rate / cs.growth_rate - 1.0).abs() < 1e-6, "{gr:?} vs {cs:?}");
+    let scale = 850.0 / (2.0 * PI);
+    assert!((gr.dominant_wavelength_m / (scale * cs.dominant_wavelength_m) - 1.0).abs() < 1e-6);
+}
+
+#[test]
+fn peak_below_the_range_is_reported_on_the_lower_edge() {
+    // The case-study peak (100.1 mm) with the range starting at 110 mm: G falls with λ
+    // from the lower end into the trough, and the upper end (1 m) is far lower.
+    let (m, d) = (table1(), normal_kmh(54.7, 4.6));
+    let range = WavelengthRange::new(0.11, 1.0).unwrap();
+    let gr = m.growth_rate(&d, range).unwrap();
+    assert!(gr.peak_at_range_edge && gr.dominant_wavelength_m == 0.11, "{gr:?}");
+    let (_, g) = dense_maximum(&m, &d, range);
+    assert!((gr.growth_rate / g - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn case_study_peak_is_inside_and_unchanged() {
+    // The case-study Gr (8.635e-6 per pass at 100.1 mm) is not on an edge.
+    let gr = assert_is_maximum(&table1(), &normal_kmh(54.7, 4.6), WavelengthRange::default());
+    assert!(!gr.peak_at_range_edge);
+    assert!((gr.growth_rate / 8.635e-6 - 1.0).abs() < 1e-4, "{gr:?}");
+}
+
+/// A random site: 2–5 normal components and 1–4 modes over the ranges of real sites.
+fn random_site() -> impl proptest::strategy::Strategy<Value = (GrowthModel, SpeedDistribution)> {
+    use proptest::prelude::*;
+    let component = (0.05f64..1.0, 20.0f64..120.0, 0.01f64..0.15);
+    let mode = (0.05f64..1.5, 300.0f64..3000.0, 0.005f64..0.1);
+    (
+        proptest::collection::vec(component, 2..=5),
+        proptest::collection::vec(mode, 1..=4),
+        1e-7f64..1e-5,
+    )
+        .prop_map(|(components, modes, kb)| {
+            let d = SpeedDistribution::mixture(
+                components
+                    .into_iter()
+                    .map(|(w, mean, cv)| (w, normal_kmh(mean, cv * mean)))
+                    .collect(),
+            )
+            .unwrap();
+            let modes = modes
+                .into_iter()
+                .enumerate()
+                .map(|(i, (kc, omega, zeta))| Mode::new(i, kc, omega, zeta).unwrap())
+                .collect();
+            (GrowthModel::new(kb, modes).unwrap(), d)
+        })
+}
+
+proptest::proptest! {
+    // 24 cases: each dense reference costs 2000 full evaluations of up to five leaves
+    // (≈ 0.05 s), so the test runs in a few seconds in release.
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+
+    /// Gr equals the dense-scan maximum to 1e-6 relative for random mixtures and modes
+    /// (ζ ≥ 0.005 keeps every peak wider than the reference's step, see DENSE_POINTS).
+    #[test]
+    fn random_mixtures_match_the_dense_scan((m, d) in random_site()) {
+        let range = WavelengthRange::default();
+        let gr = m.growth_rate(&d, range).unwrap();
+        let (l, g) = dense_maximum(&m, &d, range);
+        proptest::prop_assert!(
+            (gr.growth_rate / g - 1.0).abs() < 1e-6,
+            "Gr {:.6e} at {:.4} mm, dense {:.6e} at {:.4} mm", gr.growth_rate,
+            1e3 * gr.dominant_wavelength_m, g, 1e3 * l
+        );
+        // The edge flag says whether the dense maximum is on an end.
+        let on_end = l <= range.min_m * (1.0 + 1e-9) || l >= range.max_m * (1.0 - 1e-9);
+        proptest::prop_assert_eq!(gr.peak_at_range_edge, on_end);
+    }
 }
