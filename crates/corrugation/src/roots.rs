@@ -170,7 +170,10 @@ mod tests {
     fn minimize_finds_known_minima_and_monotone_ends() {
         // Smooth minimum: (x − 0.3)² + 1 on [−1, 2]; x to √ε-level, f exact.
         let (x, fx) = minimize(|x| (x - 0.3) * (x - 0.3) + 1.0, -1.0, 2.0, 1e-12);
-        assert!((x - 0.3).abs() < 1e-7 && (fx - 1.0).abs() < 1e-14, "{x} {fx}");
+        assert!(
+            (x - 0.3).abs() < 1e-7 && (fx - 1.0).abs() < 1e-14,
+            "{x} {fx}"
+        );
         // Non-parabolic: cosh(x − 1) − x/4 has its minimum at asinh(1/4) + 1.
         let (x, _) = minimize(|x: f64| (x - 1.0).cosh() - 0.25 * x, -3.0, 4.0, 1e-12);
         assert!((x - (0.25f64.asinh() + 1.0)).abs() < 1e-7, "{x}");

@@ -1,7 +1,7 @@
 //! `compliance`: growth rate against driver compliance (Section 6.2, Fig. 15).
 
 use super::control::TargetArg;
-use super::growth::RangeArg;
+use super::growth::{warn_if_on_range_edge, RangeArg};
 use crate::common::{print_json, print_table, sci, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::control::compliance_curve;
@@ -38,13 +38,11 @@ pub fn run(args: Args) -> Result<()> {
     let model = site.model()?;
     let baseline = site.speed()?;
     let controlled = args.target.controlled(baseline)?;
-    let points = compliance_curve(
-        model,
-        baseline,
-        &controlled,
-        args.steps,
-        args.range.range()?,
-    )?;
+    let range = args.range.range()?;
+    let points = compliance_curve(model, baseline, &controlled, args.steps, range)?;
+    for (c, g) in &points {
+        warn_if_on_range_edge(&format!("compliance {:.0} %: ", 100.0 * c), g, range);
+    }
     if let Some(stem) = &args.plot {
         chart(&points)
             .write(stem)
@@ -53,9 +51,12 @@ pub fn run(args: Args) -> Result<()> {
     if args.output.json {
         let pts: Vec<_> = points
             .iter()
-            .map(|(c, g)| json!({"compliance": c, "growth_rate": g.growth_rate, "dominant_wavelength_m": g.dominant_wavelength_m}))
+            .map(|(c, g)| json!({"compliance": c, "growth_rate": g.growth_rate, "dominant_wavelength_m": g.dominant_wavelength_m, "peak_at_range_edge": g.peak_at_range_edge}))
             .collect();
-        return print_json(&json!({"site": site.name, "points": pts}));
+        let on_edge = points.iter().any(|(_, g)| g.peak_at_range_edge);
+        return print_json(
+            &json!({"site": site.name, "points": pts, "peak_at_range_edge": on_edge}),
+        );
     }
     let rows: Vec<Vec<String>> = points
         .iter()

@@ -1,7 +1,7 @@
 //! `control`: growth under a changed speed distribution (Section 5): grind interval,
 //! cost saving, time to the limiting amplitude.
 
-use super::growth::RangeArg;
+use super::growth::{warn_if_on_range_edge, RangeArg};
 use crate::common::{print_json, print_table, sci, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::control::{
@@ -71,16 +71,22 @@ pub fn run(args: Args) -> Result<()> {
         initial: args.initial_amplitude_um * 1e-6,
         limit: args.limit_amplitude_um * 1e-6,
     };
+    let range = args.range.range()?;
     let study = control_study(
         model,
         baseline,
         &controlled,
-        args.range.range()?,
+        range,
         amplitudes,
         site.wheelset_passes_per_year,
     )?;
+    warn_if_on_range_edge("baseline: ", &study.baseline.rate, range);
+    warn_if_on_range_edge("controlled: ", &study.controlled.rate, range);
     if args.output.json {
         let mut v = serde_json::to_value(study)?;
+        v["peak_at_range_edge"] = (study.baseline.rate.peak_at_range_edge
+            || study.controlled.rate.peak_at_range_edge)
+            .into();
         v["site"] = site.name.clone().into();
         v["compliance"] = args.compliance.into();
         return print_json(&v);

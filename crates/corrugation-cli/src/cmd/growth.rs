@@ -3,7 +3,7 @@
 use crate::common::{print_json, print_table, sci, write_text, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::control::spread_scaled;
-use corrugation::growth::{GrowthModel, WavelengthRange};
+use corrugation::growth::{GrowthModel, GrowthRate, WavelengthRange};
 use corrugation::plot::{Chart, Series};
 use corrugation::speed::SpeedDistribution;
 use corrugation::units::ms_to_kmh;
@@ -59,6 +59,7 @@ pub fn run(args: Args) -> Result<()> {
     let dist = site.speed()?;
     let range = args.range.range()?;
     let gr = model.growth_rate(dist, range)?;
+    warn_if_on_range_edge("", &gr, range);
     if let Some(path) = &args.spectrum_csv {
         let mut text = String::from("wavelength_m,growth_per_pass\n");
         for (l, g) in spectrum(model, dist, range, args.points) {
@@ -78,6 +79,7 @@ pub fn run(args: Args) -> Result<()> {
             "growth_rate": gr.growth_rate,
             "dominant_wavelength_m": gr.dominant_wavelength_m,
             "dominant_frequency_hz": gr.dominant_frequency_hz,
+            "peak_at_range_edge": gr.peak_at_range_edge,
             "mean_speed_kmh": ms_to_kmh(dist.mean()),
             "sd_speed_kmh": ms_to_kmh(dist.sd()),
             "annual_rate": site.wheelset_passes_per_year.map(|n| gr.growth_rate * n),
@@ -101,6 +103,25 @@ pub fn run(args: Args) -> Result<()> {
         ],
     );
     Ok(())
+}
+
+/// A warning on stderr when the maximum of G(λ) lies on an end of the searched range
+/// (the true maximum is then outside it); `what` names the distribution if several.
+pub fn warn_if_on_range_edge(what: &str, gr: &GrowthRate, range: WavelengthRange) {
+    if !gr.peak_at_range_edge {
+        return;
+    }
+    let (end, option) = if gr.dominant_wavelength_m <= range.min_m {
+        ("lower", "--min-wavelength-mm")
+    } else {
+        ("upper", "--max-wavelength-mm")
+    };
+    eprintln!(
+        "warning: {what}the maximum of G(λ) lies on the {end} end of the wavelength range \
+         ({} mm): the true maximum is outside the range and Gr is only the largest value \
+         inside it; widen {option}",
+        sci(1e3 * gr.dominant_wavelength_m)
+    );
 }
 
 /// (λ, G(λ)) on a log grid.

@@ -217,7 +217,10 @@ fn peak_beyond_the_range_is_reported_on_the_edge() {
     // ω divided by 850/(2π) = 135.3: the case-study peak (8.635e-6 at 100.1 mm) keeps
     // its value and moves to 135.3 × 100.1 mm (Ω/ω depends on V/(λω) only).
     let cs = table1().growth_rate(&d, range).unwrap();
-    assert!((gr.growth_rate / cs.growth_rate - 1.0).abs() < 1e-6, "{gr:?} vs {cs:?}");
+    assert!(
+        (gr.growth_rate / cs.growth_rate - 1.0).abs() < 1e-6,
+        "{gr:?} vs {cs:?}"
+    );
     let scale = 850.0 / (2.0 * PI);
     assert!((gr.dominant_wavelength_m / (scale * cs.dominant_wavelength_m) - 1.0).abs() < 1e-6);
 }
@@ -229,7 +232,10 @@ fn peak_below_the_range_is_reported_on_the_lower_edge() {
     let (m, d) = (table1(), normal_kmh(54.7, 4.6));
     let range = WavelengthRange::new(0.11, 1.0).unwrap();
     let gr = m.growth_rate(&d, range).unwrap();
-    assert!(gr.peak_at_range_edge && gr.dominant_wavelength_m == 0.11, "{gr:?}");
+    assert!(
+        gr.peak_at_range_edge && gr.dominant_wavelength_m == 0.11,
+        "{gr:?}"
+    );
     let (_, g) = dense_maximum(&m, &d, range);
     assert!((gr.growth_rate / g - 1.0).abs() < 1e-12);
 }
@@ -237,7 +243,11 @@ fn peak_below_the_range_is_reported_on_the_lower_edge() {
 #[test]
 fn case_study_peak_is_inside_and_unchanged() {
     // The case-study Gr (8.635e-6 per pass at 100.1 mm) is not on an edge.
-    let gr = assert_is_maximum(&table1(), &normal_kmh(54.7, 4.6), WavelengthRange::default());
+    let gr = assert_is_maximum(
+        &table1(),
+        &normal_kmh(54.7, 4.6),
+        WavelengthRange::default(),
+    );
     assert!(!gr.peak_at_range_edge);
     assert!((gr.growth_rate / 8.635e-6 - 1.0).abs() < 1e-4, "{gr:?}");
 }

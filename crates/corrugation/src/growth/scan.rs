@@ -190,8 +190,7 @@ mod tests {
     fn case_study_grid_resolves_the_peak_and_stays_small() {
         // Table 1 under N(54.7, 4.6) km/h: the peak is at about 98 mm, its extrema
         // ≈ 2.6 · 4.6/54.7 = 0.22 apart in ln λ; the step there must be ≤ a third.
-        let m = GrowthModel::new(2.4e-6, vec![Mode::new(0, 0.785, 850.0, 0.014).unwrap()])
-            .unwrap();
+        let m = GrowthModel::new(2.4e-6, vec![Mode::new(0, 0.785, 850.0, 0.014).unwrap()]).unwrap();
         let d = SpeedDistribution::normal(54.7 / 3.6, 4.6 / 3.6).unwrap();
         let g = grid(&m, &d, 0.01f64.ln(), 1f64.ln());
         assert_eq!(g[0], 0.01f64.ln());
@@ -204,22 +203,21 @@ mod tests {
         // The speed whose optimum excitation Ω* = ω√(1+2ζ) falls on the step's start.
         let v = near[0].exp() * m.modes[0].peak_excitation() / (2.0 * PI);
         let allowed = 2.614 * (4.6 / 3.6) / v / 3.0;
-        assert!(near[1] - near[0] <= allowed * (1.0 + 1e-9), "{near:?} vs {allowed}");
+        assert!(
+            near[1] - near[0] <= allowed * (1.0 + 1e-9),
+            "{near:?} vs {allowed}"
+        );
         assert!(g.len() < 40, "{} nodes", g.len());
     }
 
     #[test]
     fn point_mass_grid_resolves_the_resonance_width() {
         // Constant speed, ζ = 0.002: extrema 0.004 apart → step ≤ 0.0013 at the peak.
-        let m = GrowthModel::new(2.4e-6, vec![Mode::new(0, 0.785, 850.0, 0.002).unwrap()])
-            .unwrap();
+        let m = GrowthModel::new(2.4e-6, vec![Mode::new(0, 0.785, 850.0, 0.002).unwrap()]).unwrap();
         let d = SpeedDistribution::constant(15.0).unwrap();
         let g = grid(&m, &d, 0.01f64.ln(), 1f64.ln());
         let peak = (2.0 * PI * 15.0 / m.modes[0].peak_excitation()).ln();
-        let near = g
-            .windows(2)
-            .find(|w| w[0] <= peak && w[1] > peak)
-            .unwrap();
+        let near = g.windows(2).find(|w| w[0] <= peak && w[1] > peak).unwrap();
         assert!(near[1] - near[0] <= 0.004 / 3.0 * 1.0001, "{near:?}");
     }
 }
