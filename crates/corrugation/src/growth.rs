@@ -199,7 +199,7 @@ impl GrowthModel {
             if !(left && right && coarse[i] >= threshold) {
                 continue;
             }
-            let peak = self.climb(dist, &nodes, i);
+            let peak = self.climb(dist, &nodes, i, vertex(&nodes, &coarse, i));
             if best.is_none_or(|b| peak.log_growth > b.log_growth) {
                 best = Some(peak);
             }
@@ -228,17 +228,28 @@ impl GrowthModel {
     /// coarse samples), at full accuracy.
     ///
     /// Fast path: the slope dE/d ln λ is positive at the left and negative at the right
-    /// neighbour, and its root (Brent, 1e-9 in ln λ) is the peak; the grid puts at
-    /// most one extremum between the neighbours. Otherwise (the coarse samples
+    /// end of a bracket, and its root (Brent, 1e-9 in ln λ) is the peak; the grid puts
+    /// at most one extremum between the neighbours of node `i`. The bracket is first
+    /// a narrow one around `guess` (the vertex of the parabola through the samples,
+    /// which saves Brent iterations), then the neighbours. Otherwise (the coarse samples
     /// misplaced the maximum, or it is on an end of the range) E itself is maximised
     /// on the bracket by Brent's method; if the maximum is at an end of the bracket
     /// where E still rises outwards, the bracket moves one node that way and the
     /// search repeats, until the peak is inside or the range ends.
-    fn climb(&self, dist: &SpeedDistribution, nodes: &[f64], i: usize) -> Peak {
+    fn climb(&self, dist: &SpeedDistribution, nodes: &[f64], i: usize, guess: Option<f64>) -> Peak {
         let e = |u: f64| self.expected_log_growth(dist, u.exp());
         let slope = |u: f64| self.log_growth_slope(dist, u.exp());
         let last = nodes.len() - 1;
         let (mut lo, mut hi) = (i.saturating_sub(1), (i + 1).min(last));
+        if let Some(g) = guess {
+            let half = NARROW_BRACKET * (nodes[hi] - nodes[lo]);
+            let (a, c) = ((g - half).max(nodes[lo]), (g + half).min(nodes[hi]));
+            if slope(a) > 0.0 && slope(c) < 0.0 {
+                if let Some(u) = crate::roots::brent(slope, a, c, 1e-9) {
+                    return Peak::inside(u, e(u));
+                }
+            }
+        }
         // −1 once the search moved left, +1 right: it never turns back.
         let mut moved = 0i8;
         loop {
@@ -268,6 +279,28 @@ impl GrowthModel {
             }
         }
     }
+}
+
+/// Half-width of the narrow first bracket of [`GrowthModel::climb`] as a fraction of
+/// the two-step bracket: the parabola's vertex is off the peak by a few per cent of a
+/// step (the peak is asymmetric, the coarse samples carry 1e-4 relative error).
+const NARROW_BRACKET: f64 = 0.1;
+
+/// The vertex of the parabola through the samples at `i − 1`, `i`, `i + 1`, if `i`
+/// is an interior local maximum of the samples (then the vertex lies between).
+fn vertex(nodes: &[f64], values: &[f64], i: usize) -> Option<f64> {
+    if i == 0 || i + 1 >= nodes.len() {
+        return None;
+    }
+    let (x0, x1, x2) = (nodes[i - 1], nodes[i], nodes[i + 1]);
+    let (y0, y1, y2) = (values[i - 1], values[i], values[i + 1]);
+    let (d0, d2) = ((x1 - x0) * (y1 - y2), (x1 - x2) * (y1 - y0));
+    let denominator = d0 - d2;
+    if !(denominator.abs() > 0.0) {
+        return None;
+    }
+    let v = x1 - 0.5 * ((x1 - x0) * d0 - (x1 - x2) * d2) / denominator;
+    (v > x0 && v < x2).then_some(v)
 }
 
 /// Sampled maxima below `top − CANDIDATE_FRACTION·(top − bottom)` are not refined

@@ -301,3 +301,26 @@ proptest::proptest! {
         proptest::prop_assert_eq!(gr.peak_at_range_edge, on_end);
     }
 }
+
+#[test]
+fn refinement_started_off_the_peak_climbs_to_it() {
+    // The "no bracket" path (issue 12: refine_peak kept its guess): started at scan
+    // nodes whose neighbours do not bracket the peak, the refinement maximises G on
+    // the bracket, moves towards the rising side and ends on the true peak.
+    let (m, d) = (table1(), normal_kmh(54.7, 4.6));
+    let range = WavelengthRange::default();
+    let (l, g) = dense_maximum(&m, &d, range);
+    let nodes = scan::grid(&m, &d, range.min_m.ln(), range.max_m.ln());
+    let peak = nodes.partition_point(|&u| u < l.ln());
+    // Starts left of the peak (G rises to it from the range's start) and right of it
+    // before the trough that follows it.
+    for start in [peak.saturating_sub(3), peak.saturating_sub(2), peak + 1] {
+        let p = m.climb(&d, &nodes, start, None);
+        assert!(!p.at_range_edge);
+        assert!(
+            (p.log_growth.exp_m1() / g - 1.0).abs() < 1e-9
+                && (p.ln_wavelength - l.ln()).abs() < 1e-6,
+            "from node {start}: {p:?} vs {g:.9e} at {l}"
+        );
+    }
+}

@@ -25,6 +25,8 @@
 //! extremum of G, which the refinement then finds. Between bands the step grows with
 //! the distance to the nearest band (G is monotone there; the nodes are insurance for
 //! the second-order terms and for heavily damped modes, ζ ≥ ½, which have no trough).
+//! Next to a band the gap's nodes have the band's spacing, so that a band's edge is
+//! resolved from both sides.
 
 use super::GrowthModel;
 use crate::speed::SpeedDistribution;
@@ -32,17 +34,23 @@ use std::f64::consts::PI;
 
 /// Nodes per narrowest extremum separation inside a band (see the module doc).
 const NODES_PER_SEPARATION: f64 = 3.0;
-/// Half-width of a normal leaf's band in standard deviations: beyond 4σ lies 6e-5 of
-/// the mass, too little to make an extremum of its own; the graded nodes outside the
-/// band still sample that region.
-const NORMAL_BAND_SD: f64 = 4.0;
+/// Half-width of a normal leaf's band in standard deviations. The extrema of the
+/// smeared resonance lie within ±1.31σ of the speeds that excite it; beyond 3σ lies
+/// 0.3 % of the mass, too little to make an extremum of its own. The graded nodes
+/// outside the band still sample that region.
+const NORMAL_BAND_SD: f64 = 3.0;
 /// Distance between the extrema of the Gaussian-smeared resonance, in sd of ln V:
 /// 2 × 0.9241 × √2 (the Dawson function's extrema at ±0.9241).
 const SPREAD_SEPARATION_PER_SD: f64 = 2.614;
-/// Largest step anywhere (ln λ; a factor 1.65 in λ). Only broad features (heavily
-/// damped modes, ζ ≳ ½, whose kernel varies on a scale ≳ 1 in ln S) are sampled this
-/// coarsely.
-const MAX_STEP: f64 = 0.5;
+/// Outside a band the step grows by this multiple of the distance to the band (G is
+/// monotone there to first order, see the module doc): leaving a band the spacing
+/// grows fourfold per node, approaching one it shrinks fourfold, and a node never
+/// lands more than the band's own step inside it (so no band is stepped over).
+const GAP_GROWTH: f64 = 3.0;
+/// Largest step anywhere (ln λ; a factor e in λ), reached only between bands. A
+/// heavily damped mode (ζ ≥ ½, kernel features ≳ 1 wide in ln S) has its own band of
+/// steps ≤ ⅓.
+const MAX_STEP: f64 = 1.0;
 /// Upper bound on the number of nodes, so that a pathological site (ζ = 1e-6 under a
 /// wide speed log) costs bounded time; the step is floored at span / MAX_NODES.
 const MAX_NODES: usize = 20_000;
@@ -100,9 +108,10 @@ impl Band {
     /// The step at `u`: inside, or graded with the distance outside.
     fn step(&self, u: f64) -> f64 {
         if u < self.lo {
-            self.step_inside(self.lo) + (self.lo - u)
+            // Lands at distance d/(1 + GAP_GROWTH) − step before the band.
+            self.step_inside(self.lo) + GAP_GROWTH / (1.0 + GAP_GROWTH) * (self.lo - u)
         } else if u > self.hi {
-            self.step_inside(self.hi) + (u - self.hi)
+            self.step_inside(self.hi) + GAP_GROWTH * (u - self.hi)
         } else {
             self.step_inside(u)
         }
@@ -207,7 +216,7 @@ mod tests {
             near[1] - near[0] <= allowed * (1.0 + 1e-9),
             "{near:?} vs {allowed}"
         );
-        assert!(g.len() < 40, "{} nodes", g.len());
+        assert!(g.len() < 20, "{} nodes", g.len());
     }
 
     #[test]
