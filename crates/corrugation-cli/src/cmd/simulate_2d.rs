@@ -5,11 +5,20 @@
 //! `snapshots/profile_<wheelset passes>.csv` every K simulated passes,
 //! `peak_history.csv`, `summary.json`, figures `fig7a_profiles` and
 //! `fig7b_peak_growth` (SVG + PNG), and while running `checkpoint.bin` (written
-//! atomically every `--checkpoint-every-s` seconds and on Ctrl-C / SIGTERM; removed
-//! when the run completes). `--resume` continues from it with the same arguments and
-//! finishes with exactly the bits of an uninterrupted run.
+//! atomically 2 s after the start, then every `--checkpoint-every-s` seconds and
+//! every `--checkpoint-every-passes` passes, and on Ctrl-C / SIGTERM; checksummed;
+//! removed when the run completes). `--resume` continues from it with the same
+//! arguments and finishes with exactly the bits of an uninterrupted run.
+//!
+//! The folder is the command's: a new run removes the files listed above (and stale
+//! temporaries) before it starts, and refuses while a checkpoint is there unless
+//! `--resume` or `--overwrite` says what to do with it. Every input is checked before
+//! the folder is touched.
 
-use crate::common::{print_json, print_table, progress, sci, write_text, OutputArg, SiteArg};
+use crate::common::{
+    is_figure_of, print_json, print_table, progress, sci, write_text, CheckpointClock, OutputArg,
+    OwnedOutputs, SiteArg,
+};
 use anyhow::{bail, Context, Result};
 use corrugation::control::spread_scaled;
 use corrugation::growth::{GrowthModel, WavelengthRange};
@@ -23,7 +32,6 @@ use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-use std::time::{Duration, Instant};
 
 /// Contact model.
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -94,11 +102,18 @@ pub struct Args {
     #[arg(long)]
     pub detrend: bool,
     /// Continue from DIR/checkpoint.bin (same arguments as the interrupted run).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "overwrite")]
     pub resume: bool,
-    /// Seconds between checkpoints.
+    /// Start afresh although DIR holds the checkpoint of an unfinished run (it is
+    /// discarded).
+    #[arg(long)]
+    pub overwrite: bool,
+    /// Seconds between checkpoints (the first comes after 2 s, or this if shorter).
     #[arg(long, default_value_t = 30.0)]
     pub checkpoint_every_s: f64,
+    /// Also checkpoint every K simulated passes.
+    #[arg(long, value_name = "K")]
+    pub checkpoint_every_passes: Option<u64>,
     /// Stop as if interrupted after this many simulated passes (for testing).
     #[arg(long, hide = true)]
     pub stop_after: Option<u64>,
@@ -173,13 +188,28 @@ fn inputs(args: &Args) -> Result<Inputs> {
     })
 }
 
+/// The files `simulate-2d` writes in `--out DIR`.
+fn outputs(dir: &Path) -> OwnedOutputs {
+    OwnedOutputs {
+        dir: dir.to_path_buf(),
+        checkpoint: "checkpoint.bin",
+        owns: |name| {
+            ["profile_final.csv", "peak_history.csv", "summary.json"].contains(&name)
+                || is_figure_of(&["fig7a_profiles", "fig7b_peak_growth"], name)
+        },
+        sub: &[("snapshots", |name| {
+            name.starts_with("profile_") && name.ends_with(".csv")
+        })],
+    }
+}
+
 pub fn run(args: Args) -> Result<()> {
     let inp = inputs(&args)?;
-    corrugation::io::create_dir(&args.out)?;
-    let snap_dir = args.out.join("snapshots");
-    corrugation::io::create_dir(&snap_dir)?;
-    let checkpoint = args.out.join("checkpoint.bin");
+    let mut clock = CheckpointClock::new(args.checkpoint_every_s, args.checkpoint_every_passes)?;
+    let owned = outputs(&args.out);
+    let checkpoint = owned.checkpoint_path();
     let mut sim = if args.resume {
+        owned.prepare(true, false)?;
         let bytes = std::fs::read(&checkpoint)
             .with_context(|| format!("--resume: cannot read {}", checkpoint.display()))?;
         Simulation::resume(
@@ -191,13 +221,19 @@ pub fn run(args: Args) -> Result<()> {
         )
         .with_context(|| format!("--resume from {}", checkpoint.display()))?
     } else {
-        Simulation::new(
+        let sim = Simulation::new(
             &inp.model,
             &inp.profile,
             inp.speeds.clone(),
             inp.config.clone(),
-        )?
+        )
+        .with_context(|| format!("profile {}", args.profile.display()))?;
+        owned.prepare(false, args.overwrite)?;
+        sim
     };
+    let analytic = analytic_growth(&inp)?;
+    let snap_dir = args.out.join("snapshots");
+    corrugation::io::create_dir(&snap_dir)?;
     if sim.done() == 0 {
         write_snapshot(&snap_dir, &sim)?;
     }
@@ -213,8 +249,6 @@ pub fn run(args: Args) -> Result<()> {
         "simulate-2d",
     );
     bar.set_position(sim.done());
-    let every = Duration::from_secs_f64(args.checkpoint_every_s.max(0.0));
-    let mut last_checkpoint = Instant::now();
     let mut io_error: Option<anyhow::Error> = None;
     let stop_after = args.stop_after.unwrap_or(u64::MAX);
     let finished = sim.run(&|| stop.load(Ordering::SeqCst), &mut |s, snap| {
@@ -228,9 +262,8 @@ pub fn run(args: Args) -> Result<()> {
             if snap {
                 write_snapshot(&snap_dir, s)?;
             }
-            if last_checkpoint.elapsed() >= every {
+            if !s.finished() && clock.due(s.done()) {
                 write_bytes(&checkpoint, &s.checkpoint_bytes())?;
-                last_checkpoint = Instant::now();
             }
             Ok(())
         })();
@@ -252,12 +285,25 @@ pub fn run(args: Args) -> Result<()> {
             checkpoint.display()
         );
     }
-    finish(&args, &inp, &sim)?;
+    finish(&args, &inp, &sim, analytic)?;
     if checkpoint.exists() {
         std::fs::remove_file(&checkpoint)
             .with_context(|| format!("cannot remove {}", checkpoint.display()))?;
     }
-    Ok(())
+    owned.clear(false)
+}
+
+/// The analytic growth rate (Eq. 23) of a drawn-speed run, computed before the run
+/// so that it cannot fail after the passes.
+fn analytic_growth(inp: &Inputs) -> Result<Option<corrugation::growth::GrowthRate>> {
+    match &inp.speeds {
+        SpeedSource::Random { distribution, .. } => Ok(Some(
+            inp.model
+                .growth_rate(distribution, WavelengthRange::default())
+                .context("analytic growth rate of the site")?,
+        )),
+        SpeedSource::Log(_) => Ok(None),
+    }
 }
 
 fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
@@ -275,7 +321,12 @@ fn write_snapshot(dir: &Path, sim: &Simulation) -> Result<()> {
 }
 
 /// Outputs of a finished run.
-fn finish(args: &Args, inp: &Inputs, sim: &Simulation) -> Result<()> {
+fn finish(
+    args: &Args,
+    inp: &Inputs,
+    sim: &Simulation,
+    analytic: Option<corrugation::growth::GrowthRate>,
+) -> Result<()> {
     let out = sim.outcome()?;
     write_text(&args.out.join("profile_final.csv"), &sim.profile().to_csv())?;
     let mut hist = String::from("wheelset_passes,peak_wavelength_m,peak_um,dominant_um\n");
@@ -296,13 +347,6 @@ fn finish(args: &Args, inp: &Inputs, sim: &Simulation) -> Result<()> {
         ));
     }
     write_text(&args.out.join("peak_history.csv"), &hist)?;
-    let analytic = match &inp.speeds {
-        SpeedSource::Random { distribution, .. } => Some(
-            inp.model
-                .growth_rate(distribution, WavelengthRange::default())?,
-        ),
-        SpeedSource::Log(_) => None,
-    };
     let err = accel_error(
         &inp.model,
         &inp.speeds,
@@ -367,15 +411,15 @@ fn finish(args: &Args, inp: &Inputs, sim: &Simulation) -> Result<()> {
     Ok(())
 }
 
-/// Fig. 7a: the initial profile and profiles at intervals (from the snapshot files),
-/// offset vertically for legibility, over a 1 m excerpt after the analysis start.
+/// Fig. 7a: the initial profile and profiles at intervals (from this run's snapshot
+/// files, named by its own history, never by what else the folder holds), offset
+/// vertically for legibility, over a 1 m excerpt after the analysis start.
 fn profiles_chart(dir: &Path, sim: &Simulation, initial: &Profile) -> Result<Chart> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .with_context(|| format!("cannot list {}", dir.display()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
+    let files: Vec<PathBuf> = sim
+        .history()
+        .iter()
+        .map(|s| snapshot_path(dir, s.wheelset_passes))
         .collect();
-    files.sort();
     let pick: Vec<PathBuf> = if files.len() <= 5 {
         files
     } else {
@@ -386,7 +430,7 @@ fn profiles_chart(dir: &Path, sim: &Simulation, initial: &Profile) -> Result<Cha
     let x0 = sim.analysis_start_m();
     let mut series = Vec::new();
     for (i, f) in pick.iter().enumerate() {
-        let p = read_profile(f)?;
+        let p = read_profile(f).with_context(|| format!("snapshot {}", f.display()))?;
         let label = f
             .file_stem()
             .map(|s| {

@@ -1,20 +1,30 @@
 //! `simulate-3d`: the 3D bogie-curving model (Sections 2.2, 4.2, 5; Figs. 10-12).
 //! With no arguments: the paper's case (6 sets × 48 bogie passes at A = 1150 from a
 //! 24 m section of the profile).
+//!
+//! `--out DIR` is the command's folder: a new run removes the files it writes there
+//! (and stale temporaries) before it starts, and refuses while a checkpoint of an
+//! unfinished run is there unless `--resume` or `--overwrite` says what to do with it.
+//! The checkpoint (`checkpoint_3d.json`, checksummed) is written 2 s after the start,
+//! then every `--checkpoint-every-s`, after every finished set and on Ctrl-C, and
+//! removed when the run completes.
 
-use crate::common::{print_json, print_table, progress, sci, write_text, OutputArg, SiteArg};
+use crate::common::{
+    is_figure_of, print_json, print_table, progress, sci, write_text, CheckpointClock, OutputArg,
+    OwnedOutputs, SiteArg,
+};
 use anyhow::{bail, Context, Result};
 use corrugation::control::spread_scaled;
 use corrugation::growth::WavelengthRange;
-use corrugation::io::read_profile;
+use corrugation::io::{read_profile, read_profile_from};
 use corrugation::io::read_transverse_profile;
 use corrugation::plot::{Chart, Series};
 use corrugation::sim3d::geometry::{profile_geometry, ProfileGeometry};
 use corrugation::sim3d::integrate::RailProfiles;
 use corrugation::sim3d::linear::{small_amplitude_growth, SmallAmplitudeGrowth};
 use corrugation::sim3d::montecarlo::{
-    aggregate_with, run_monte_carlo_resumable, windowed_spectrum, Estimator, MonteCarlo,
-    MonteCarloResult, SetResult, SetState,
+    aggregate_with, band_bins, run_monte_carlo_resumable, validate_resume, windowed_spectrum,
+    Estimator, MonteCarlo, MonteCarloResult, SetResult, SetState, DOMINANT_BAND_M,
 };
 use corrugation::sim3d::speed_average::{speed_grid, AveragedGrowth, SpeedGrid, Transfer};
 use corrugation::sim3d::test_profile::{prepare_section, seeded_profile};
@@ -22,6 +32,7 @@ use corrugation::sim3d::vehicle::Vehicle;
 use corrugation::sim3d::Sim3dParams;
 use corrugation::site::Site;
 use serde_json::json;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -31,8 +42,9 @@ pub const TEST_PROFILE_SEED: u64 = 3;
 pub const TEST_PROFILE_RMS_M: f64 = 2e-6;
 /// Band kept of a measured profile (m), see `prepare_section`.
 pub const PROFILE_BAND_M: (f64, f64) = (0.02, 0.5);
-/// The example 3-month profile (synthetic, examples/README.md), relative to the workspace.
-pub const EXAMPLE_PROFILE: &str = "examples/profile_03_months.csv";
+/// The example 3-month profile (synthetic, examples/README.md), embedded in the
+/// library: the default does not depend on the folder the tool runs in.
+pub const EXAMPLE_PROFILE: &str = "profile_03_months.csv";
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -57,8 +69,8 @@ pub struct Args {
     #[arg(long)]
     pub dt_s: Option<f64>,
     /// Initial low-rail profile (CSV distance_m,height_um); the first
-    /// `model_3d.profile_length_m` are used. Default: examples/profile_03_months.csv
-    /// (synthetic 3-month profile), or a seeded test profile if it is not found.
+    /// `model_3d.profile_length_m` are used. Default: the synthetic 3-month example
+    /// profile (examples/profile_03_months.csv, embedded in the binary).
     #[arg(long, value_name = "FILE")]
     pub profile: Option<PathBuf>,
     /// Multiplies the wear coefficient (tuning; the case study derives it, see there).
@@ -80,8 +92,16 @@ pub struct Args {
     pub no_sleeper_passing: bool,
     /// Continue from DIR/checkpoint_3d.json (finished sets are not rerun, interrupted
     /// ones continue where they stopped).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "overwrite")]
     pub resume: bool,
+    /// Start afresh although DIR holds the checkpoint of an unfinished run (it is
+    /// discarded).
+    #[arg(long)]
+    pub overwrite: bool,
+    /// Seconds between checkpoints (the first comes after 2 s, or this if shorter;
+    /// one is also written after every finished set).
+    #[arg(long, default_value_t = 30.0)]
+    pub checkpoint_every_s: f64,
     /// Stop as if interrupted after this many bogie passes (for testing).
     #[arg(long, hide = true)]
     pub stop_after: Option<usize>,
@@ -130,29 +150,89 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
-/// Finished sets and unfinished set states of a checkpoint (none if it does not
-/// exist yet); refused if it belongs to a run with other options.
-fn read_checkpoint(path: &Path, fingerprint: &str) -> Result<(Vec<SetResult>, Vec<SetState>)> {
-    if !path.exists() {
-        return Ok((vec![], vec![]));
+/// The files `simulate-3d` writes in `--out DIR` (Monte Carlo and small-amplitude).
+fn outputs(dir: &Path) -> OwnedOutputs {
+    OwnedOutputs {
+        dir: dir.to_path_buf(),
+        checkpoint: CHECKPOINT,
+        owns: |name| {
+            ["profile_final_set0.csv", "sets_3d.json"].contains(&name)
+                || is_figure_of(
+                    &[
+                        "fig10_spectrum_3d",
+                        "fig11_growth_3d",
+                        "fig12_frictional_power",
+                        "small_amplitude_3d_vs_2d",
+                        "fig16_3d_contact_impedance_ratio",
+                        "fig14_linear_growth_sd_2sd",
+                    ],
+                    name,
+                )
+        },
+        sub: &[],
     }
+}
+
+/// Checkpoint file name in `--out DIR`.
+const CHECKPOINT: &str = "checkpoint_3d.json";
+
+/// Version of the checkpoint layout.
+const CHECKPOINT_FORMAT: u64 = 2;
+
+/// The checkpoint text: `{"checksum":"<FNV-1a of the payload text, 16 hex>","payload":P}`,
+/// P = {format, fingerprint, sets, in_progress}. The sum is over P's exact bytes, so
+/// the check does not depend on how a JSON parser reads numbers back.
+fn checkpoint_text(fingerprint: &str, sets: &[SetResult], states: &[&SetState]) -> Result<String> {
+    let payload = serde_json::to_string(&json!({
+        "format": CHECKPOINT_FORMAT,
+        "fingerprint": fingerprint,
+        "sets": sets,
+        "in_progress": states,
+    }))?;
+    Ok(format!(
+        "{{\"checksum\":\"{:016x}\",\"payload\":{payload}}}",
+        fnv1a(payload.as_bytes())
+    ))
+}
+
+/// Finished sets and unfinished set states of a checkpoint; refused if it is
+/// damaged (checksum), of another run (fingerprint) or does not fit this run
+/// (`validate_resume`).
+fn read_checkpoint(
+    path: &Path,
+    fingerprint: &str,
+    setup: &Setup,
+    dist: &corrugation::speed::SpeedDistribution,
+) -> Result<(Vec<SetResult>, Vec<SetState>)> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let v: serde_json::Value = serde_json::from_str(&text)
+    let corrupt = || anyhow::anyhow!("{}: checkpoint is corrupt (checksum mismatch or truncated); rerun with --overwrite", path.display());
+    let rest = text.strip_prefix("{\"checksum\":\"").ok_or_else(corrupt)?;
+    let (sum, rest) = rest.split_at_checked(16).ok_or_else(corrupt)?;
+    let payload = rest
+        .strip_prefix("\",\"payload\":")
+        .and_then(|p| p.strip_suffix('}'))
+        .ok_or_else(corrupt)?;
+    if format!("{:016x}", fnv1a(payload.as_bytes())) != sum {
+        return Err(corrupt());
+    }
+    let v: serde_json::Value = serde_json::from_str(payload)
         .with_context(|| format!("{}: invalid checkpoint", path.display()))?;
+    if v["format"] != json!(CHECKPOINT_FORMAT) {
+        bail!("{}: checkpoint of another format version", path.display());
+    }
     if v["fingerprint"] != json!(fingerprint) {
         bail!(
-            "{}: checkpoint is of a different run (other options); remove it or drop --resume",
+            "{}: checkpoint is of a different run (other options); resume with the same options or start afresh with --overwrite",
             path.display()
         );
     }
-    let done = serde_json::from_value(v["sets"].clone())
+    let done: Vec<SetResult> = serde_json::from_value(v["sets"].clone())
         .with_context(|| format!("{}: invalid checkpoint sets", path.display()))?;
-    let partial = match v.get("in_progress") {
-        Some(p) if !p.is_null() => serde_json::from_value(p.clone())
-            .with_context(|| format!("{}: invalid checkpoint set states", path.display()))?,
-        _ => vec![],
-    };
+    let partial: Vec<SetState> = serde_json::from_value(v["in_progress"].clone())
+        .with_context(|| format!("{}: invalid checkpoint set states", path.display()))?;
+    validate_resume(&setup.params, dist, &setup.initial, &setup.mc, &done, &partial)
+        .with_context(|| format!("{}: checkpoint does not fit this run", path.display()))?;
     Ok((done, partial))
 }
 
@@ -171,12 +251,14 @@ pub struct Setup {
 /// The initial rails: the profile's first `length` metres on the low rail and the same
 /// section shifted by half its length on the high rail (no high-rail measurement).
 pub fn initial_rails(profile: Option<&Path>, length: f64) -> Result<(RailProfiles, String)> {
-    let default = default_profile();
-    let profile = profile.or(default.as_deref());
-    let (spacing, low, source) = match profile {
-        Some(p) => {
-            let prof =
-                read_profile(p).with_context(|| format!("cannot read profile {}", p.display()))?;
+    let given = profile.map(|p| (p, None));
+    let (spacing, low, source) = match given.or_else(|| default_profile()) {
+        Some((p, embedded)) => {
+            let prof = match embedded {
+                Some(text) => read_profile_from(text.as_bytes(), p),
+                None => read_profile(p),
+            }
+            .with_context(|| format!("cannot read profile {}", p.display()))?;
             let n = ((length / prof.spacing_m).round() as usize).min(prof.heights_m.len());
             if (n as f64) * prof.spacing_m < 1.0 {
                 bail!("{}: profile shorter than 1 m", p.display());
@@ -202,6 +284,14 @@ pub fn initial_rails(profile: Option<&Path>, length: f64) -> Result<(RailProfile
             )
         }
     };
+    if band_bins(low.len(), spacing, DOMINANT_BAND_M).is_empty() {
+        bail!(
+            "{source}: no wavelength of the {:.0}-{:.0} mm growth band in {} samples at {spacing} m spacing",
+            DOMINANT_BAND_M.0 * 1e3,
+            DOMINANT_BAND_M.1 * 1e3,
+            low.len()
+        );
+    }
     let mut high = low.clone();
     high.rotate_left(low.len() / 2);
     Ok((
@@ -213,14 +303,10 @@ pub fn initial_rails(profile: Option<&Path>, length: f64) -> Result<(RailProfile
     ))
 }
 
-/// The example 3-month profile, looked up in ./examples then in the source tree's;
-/// `None` (→ seeded test profile) when neither exists.
-pub fn default_profile() -> Option<PathBuf> {
-    let here = PathBuf::from(EXAMPLE_PROFILE);
-    let tree = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(EXAMPLE_PROFILE);
-    [here, tree].into_iter().find(|p| p.is_file())
+/// The example 3-month profile embedded in the library: (name, text).
+pub fn default_profile() -> Option<(&'static Path, Option<&'static str>)> {
+    let text = corrugation::field::examples::file(EXAMPLE_PROFILE)?;
+    Some((Path::new("examples/profile_03_months.csv (embedded)"), Some(text)))
 }
 
 impl Setup {
@@ -252,6 +338,7 @@ impl Setup {
             bail!("--sd-scale must be ≥ 0");
         }
         mc.dt = mc.dt.min(1e-4);
+        spread_scaled(site.speed()?, a.sd_scale).context("--sd-scale")?;
         let (initial, profile_source) = initial_rails(a.profile.as_deref(), m.profile_length)?;
         let estimator = match a.estimator.as_str() {
             "fastest" => Estimator::FastestGrowth,
@@ -270,23 +357,24 @@ impl Setup {
         })
     }
 
-    /// Runs (or resumes) the Monte Carlo; checkpoint in `out` if given. Ctrl-C (or
-    /// `stop_after` passes, for tests) stops every set after its current pass and
-    /// writes the finished sets and the others' states; `--resume` continues them
-    /// with the bits of an uninterrupted run.
+    /// Runs (or resumes) the Monte Carlo; checkpoint in `out` if given (prepared by
+    /// `OwnedOutputs::prepare`). Ctrl-C (or `stop_after` passes, for tests) stops
+    /// every set after its current pass and writes the finished sets and the others'
+    /// states; `--resume` continues them with the bits of an uninterrupted run.
     pub fn run(
         &self,
         out: Option<&Path>,
         resume: bool,
         quiet: bool,
         stop_after: Option<usize>,
+        checkpoint_every_s: f64,
     ) -> Result<(Vec<SetResult>, MonteCarloResult)> {
         let dist = spread_scaled(self.site.speed()?, self.sd_scale)?;
         let fingerprint = self.fingerprint();
-        let checkpoint = out.map(|d| d.join("checkpoint_3d.json"));
+        let checkpoint = out.map(|d| d.join(CHECKPOINT));
         let (done, partial) = if resume {
             let path = checkpoint.as_ref().context("--resume needs --out DIR")?;
-            read_checkpoint(path, &fingerprint)?
+            read_checkpoint(path, &fingerprint, self, &dist)?
         } else {
             (vec![], vec![])
         };
@@ -294,7 +382,13 @@ impl Setup {
         let bar = progress(total, quiet, "3D bogie passes");
         let already = done.len() * self.mc.passes + partial.iter().map(|p| p.done).sum::<usize>();
         let counter = AtomicUsize::new(already);
-        let saved = Mutex::new(done.clone());
+        // What a checkpoint holds, under one lock (one writer at a time).
+        let saved = Mutex::new(Saved {
+            sets: done.clone(),
+            partial: partial.iter().map(|p| (p.set, p.clone())).collect(),
+            clock: CheckpointClock::new(checkpoint_every_s, None)?,
+            error: None,
+        });
         let interrupted = std::sync::Arc::new(AtomicBool::new(false));
         {
             let flag = interrupted.clone();
@@ -307,18 +401,26 @@ impl Setup {
                 }
             });
         }
+        let failed = AtomicBool::new(false);
         let stop_after = stop_after.unwrap_or(usize::MAX);
-        let should_stop =
-            || interrupted.load(Ordering::SeqCst) || counter.load(Ordering::SeqCst) >= stop_after;
-        let write = |sets: &[SetResult], states: &[SetState]| -> Result<()> {
-            if let Some(path) = &checkpoint {
-                let text = serde_json::to_string(
-                    &json!({"fingerprint": fingerprint, "sets": sets, "in_progress": states}),
-                )?;
-                corrugation::io::atomic_write(path, text.as_bytes())?;
-            }
-            Ok(())
+        let should_stop = || {
+            interrupted.load(Ordering::SeqCst)
+                || failed.load(Ordering::SeqCst)
+                || counter.load(Ordering::SeqCst) >= stop_after
         };
+        let write = |s: &mut Saved| {
+            let Some(path) = &checkpoint else { return };
+            let states: Vec<&SetState> = s.partial.values().collect();
+            let result = checkpoint_text(&fingerprint, &s.sets, &states).and_then(|text| {
+                corrugation::io::atomic_write(path, text.as_bytes())
+                    .with_context(|| format!("cannot write {}", path.display()))
+            });
+            if let Err(e) = result {
+                s.error.get_or_insert(e);
+                failed.store(true, Ordering::SeqCst);
+            }
+        };
+        let lock = || saved.lock().unwrap_or_else(|e| e.into_inner());
         let ticking = AtomicBool::new(true);
         let (sets, unfinished) = std::thread::scope(|sc| -> Result<_> {
             let ticker = sc.spawn(|| {
@@ -335,9 +437,18 @@ impl Setup {
                 (done, partial),
                 &counter,
                 |r| {
-                    let mut s = saved.lock().unwrap_or_else(|e| e.into_inner());
-                    s.push(r.clone());
-                    let _ = write(&s, &[]);
+                    let mut s = lock();
+                    s.sets.push(r.clone());
+                    s.partial.remove(&r.set);
+                    write(&mut s);
+                },
+                |state| {
+                    let mut s = lock();
+                    s.partial.insert(state.set, state.clone());
+                    let passes = counter.load(Ordering::SeqCst) as u64;
+                    if s.clock.due(passes) {
+                        write(&mut s);
+                    }
                 },
                 should_stop,
             );
@@ -346,11 +457,16 @@ impl Setup {
             Ok(res?)
         })?;
         bar.finish_and_clear();
+        if let Some(e) = lock().error.take() {
+            return Err(e);
+        }
         if !unfinished.is_empty() {
             let passes = counter.load(Ordering::SeqCst);
             match &checkpoint {
                 Some(path) => {
-                    write(&sets, &unfinished)?;
+                    let text = checkpoint_text(&fingerprint, &sets, &unfinished.iter().collect::<Vec<_>>())?;
+                    corrugation::io::atomic_write(path, text.as_bytes())
+                        .with_context(|| format!("cannot write {}", path.display()))?;
                     bail!(
                         "interrupted after {passes} of {total} bogie passes; checkpoint written to {} — rerun with the same arguments and --resume",
                         path.display()
@@ -391,6 +507,14 @@ impl Setup {
             self.site.source
         )
     }
+}
+
+/// The checkpoint's contents while the sets run.
+struct Saved {
+    sets: Vec<SetResult>,
+    partial: BTreeMap<usize, SetState>,
+    clock: CheckpointClock,
+    error: Option<anyhow::Error>,
 }
 
 /// Peak friction of the "decoupled" small-amplitude case: small enough that the
@@ -633,10 +757,15 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
         }
         params.model.time_step = dt;
     }
+    if a.resume {
+        bail!("--resume continues a Monte Carlo run, not --small-amplitude");
+    }
+    if let Some(dir) = &a.out {
+        outputs(dir).prepare(false, a.overwrite)?;
+    }
     let r = small_amplitude(&site, &params)?;
     let averaged = speed_averaged(&site, &params)?;
     if let Some(dir) = &a.out {
-        corrugation::io::create_dir(dir)?;
         small_amplitude_chart(&r).write(&dir.join("small_amplitude_3d_vs_2d"))?;
         impedance_ratio_chart(&r[0]).write(&dir.join("fig16_3d_contact_impedance_ratio"))?;
         speed_averaged_chart(&averaged.models).write(&dir.join("fig14_linear_growth_sd_2sd"))?;
@@ -774,16 +903,32 @@ pub fn run(a: Args) -> Result<()> {
         return run_small_amplitude(&a);
     }
     let setup = Setup::from_args(&a)?;
-    if let Some(d) = &a.out {
-        corrugation::io::create_dir(d)?;
+    CheckpointClock::new(a.checkpoint_every_s, None)?;
+    let owned = a.out.as_deref().map(outputs);
+    match &owned {
+        Some(o) => o.prepare(a.resume, a.overwrite)?,
+        None if a.resume => bail!("--resume needs --out DIR"),
+        None => {}
     }
     let quiet = a.output.quiet || a.output.json;
     let t0 = std::time::Instant::now();
-    let (sets, agg) = setup.run(a.out.as_deref(), a.resume, quiet, a.stop_after)?;
+    let (sets, agg) = setup.run(
+        a.out.as_deref(),
+        a.resume,
+        quiet,
+        a.stop_after,
+        a.checkpoint_every_s,
+    )?;
     let seconds = t0.elapsed().as_secs_f64();
     let analytic = analytic_rate(&setup.site, setup.sd_scale);
-    if let Some(dir) = &a.out {
+    if let (Some(dir), Some(owned)) = (&a.out, &owned) {
         write_outputs(dir, &setup, &sets, &agg, analytic)?;
+        let checkpoint = owned.checkpoint_path();
+        if checkpoint.exists() {
+            std::fs::remove_file(&checkpoint)
+                .with_context(|| format!("cannot remove {}", checkpoint.display()))?;
+        }
+        owned.clear(false)?;
     }
     let passes = setup.mc.passes as f64;
     let wheelset_passes = passes * agg.wheelset_passes_per_bogie_pass;

@@ -19,8 +19,10 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Writes `bytes` to `path` through a temporary file in the same directory and a
-/// rename, so that readers never see a half-written file.
+/// rename, so that readers never see a half-written file. Missing parent folders are
+/// created (`--spectrum-csv out/g.csv` works on a fresh clone).
 pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
+    create_parent(path)?;
     let tmp = temporary_sibling(path);
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
@@ -59,6 +61,14 @@ pub fn commit_temporary(tmp: &Path, path: &Path) -> Result<()> {
 /// Creates `dir` and its parents.
 pub fn create_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))
+}
+
+/// Creates the folder that will hold `path` (nothing for a bare file name).
+pub fn create_parent(path: &Path) -> Result<()> {
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => create_dir(dir),
+        _ => Ok(()),
+    }
 }
 
 /// A CSV reader for the project's data files: header row, `#` comments, trimmed.
@@ -162,7 +172,12 @@ mod tests {
         atomic_write(&p, b"two").unwrap();
         assert_eq!(std::fs::read(&p).unwrap(), b"two");
         assert!(!temporary_sibling(&p).exists());
-        assert!(atomic_write(&dir.join("missing/x.csv"), b"x").is_err());
+        // A missing parent folder is created.
+        atomic_write(&dir.join("missing/deeper/x.csv"), b"x").unwrap();
+        assert_eq!(std::fs::read(dir.join("missing/deeper/x.csv")).unwrap(), b"x");
+        // A parent that is a file cannot be created: an error naming the path.
+        let e = atomic_write(&p.join("x.csv"), b"x").unwrap_err().to_string();
+        assert!(e.contains("a.csv"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

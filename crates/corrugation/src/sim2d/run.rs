@@ -179,6 +179,21 @@ impl Simulation {
             fingerprint,
         };
         sim.take_snapshot();
+        // Checked before any pass: a band that holds no wavelength of the analysed
+        // record would only fail at the end of the run.
+        if sim.history[0].spectrum.wavelengths_m.is_empty() {
+            let length_m = (n - lead_in) as f64 * profile.spacing_m;
+            return Err(Error::param(
+                "band",
+                format!(
+                    "{}-{} mm holds no wavelength of the analysed profile ({length_m} m at {} m spacing: its wavelengths are {length_m} m / k, k = 1..{})",
+                    sim.config.band_m.0 * 1e3,
+                    sim.config.band_m.1 * 1e3,
+                    profile.spacing_m,
+                    (n - lead_in) / 2
+                ),
+            ));
+        }
         Ok(sim)
     }
 
@@ -353,11 +368,16 @@ impl Simulation {
             put_f64s(&mut b, &s.spectrum.wavelengths_m);
             put_f64s(&mut b, &s.spectrum.amplitudes_m);
         }
+        let sum = checksum(&b);
+        put_u64(&mut b, sum);
         b
     }
 
     /// Continues a run from a checkpoint written by the same inputs (the fingerprint
-    /// of model, profile, speeds and configuration must match).
+    /// of model, profile, speeds and configuration must match). The checksum, then
+    /// the structure are checked: the pass count within the run, the state and every
+    /// snapshot of the sizes of this run, the snapshots exactly those the schedule
+    /// takes up to that pass, the first equal to this run's initial one.
     pub fn resume(
         model: &GrowthModel,
         profile: &Profile,
@@ -367,21 +387,38 @@ impl Simulation {
     ) -> Result<Self> {
         let mut sim = Simulation::new(model, profile, speeds, config)?;
         let bad = |m: &str| Error::param("resume", format!("checkpoint {m}"));
-        let mut r = Reader { b: bytes, at: 0 };
-        if r.take(CHECKPOINT_MAGIC.len())
-            .ok_or_else(|| bad("is truncated"))?
-            != CHECKPOINT_MAGIC
-        {
+        if bytes.len() < CHECKPOINT_MAGIC.len() + 8 || !bytes.starts_with(&CHECKPOINT_MAGIC[..8]) {
             return Err(bad("is not a simulate-2d checkpoint"));
         }
-        let fp = r.u64().ok_or_else(|| bad("is truncated"))?;
+        if !bytes.starts_with(CHECKPOINT_MAGIC) {
+            return Err(bad("is of another format version"));
+        }
+        let (body, sum) = bytes.split_at(bytes.len() - 8);
+        if checksum(body).to_le_bytes() != sum {
+            return Err(bad("is corrupt (checksum mismatch)"));
+        }
+        let mut r = Reader {
+            b: body,
+            at: CHECKPOINT_MAGIC.len(),
+        };
+        let truncated = || bad("is truncated");
+        let fp = r.u64().ok_or_else(truncated)?;
         if fp != sim.fingerprint {
             return Err(bad(
                 "was written with other inputs (site, profile, speeds, passes, accel, seed, snapshot interval or contact)",
             ));
         }
-        let done = r.u64().ok_or_else(|| bad("is truncated"))?;
-        let values = r.f64s().ok_or_else(|| bad("is truncated"))?;
+        let done = r.u64().ok_or_else(truncated)?;
+        if done > sim.config.passes {
+            return Err(bad(&format!(
+                "says {done} passes done, more than the run's {}",
+                sim.config.passes
+            )));
+        }
+        let values = r.f64s().ok_or_else(truncated)?;
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(bad("holds a non-finite profile value"));
+        }
         match &mut sim.state {
             State::Heights(z) if values.len() == z.len() => z.copy_from_slice(&values),
             State::Spectrum(s) if values.len() == 2 * s.bins.len() => {
@@ -389,14 +426,35 @@ impl Simulation {
                     *c = num_complex::Complex64::new(v[0], v[1]);
                 }
             }
-            _ => return Err(bad("has a state of the wrong size")),
+            _ => return Err(bad("has a profile state of the wrong size")),
         }
-        let count = r.u64().ok_or_else(|| bad("is truncated"))?;
-        let mut history = Vec::new();
-        for _ in 0..count {
-            let simulated_passes = r.u64().ok_or_else(|| bad("is truncated"))?;
-            let wavelengths_m = r.f64s().ok_or_else(|| bad("is truncated"))?;
-            let amplitudes_m = r.f64s().ok_or_else(|| bad("is truncated"))?;
+        let expected = sim.snapshot_schedule(done);
+        let count = r.u64().ok_or_else(truncated)?;
+        if count != expected.len() as u64 {
+            return Err(bad(&format!(
+                "holds {count} snapshots, the run takes {} up to pass {done}",
+                expected.len()
+            )));
+        }
+        let initial = sim.history[0].clone();
+        let mut history = Vec::with_capacity(expected.len());
+        for &passes in &expected {
+            let simulated_passes = r.u64().ok_or_else(truncated)?;
+            let wavelengths_m = r.f64s().ok_or_else(truncated)?;
+            let amplitudes_m = r.f64s().ok_or_else(truncated)?;
+            if simulated_passes != passes {
+                return Err(bad(&format!(
+                    "has a snapshot at pass {simulated_passes} where the run takes one at pass {passes}"
+                )));
+            }
+            if wavelengths_m != initial.spectrum.wavelengths_m
+                || amplitudes_m.len() != wavelengths_m.len()
+                || amplitudes_m.iter().any(|a| !(a.is_finite() && *a >= 0.0))
+            {
+                return Err(bad(&format!(
+                    "has a snapshot spectrum (pass {passes}) that is not of this run's band"
+                )));
+            }
             history.push(Snapshot {
                 simulated_passes,
                 wheelset_passes: simulated_passes as f64 * sim.config.accel,
@@ -406,17 +464,38 @@ impl Simulation {
                 },
             });
         }
-        if done > sim.config.passes || history.is_empty() {
-            return Err(bad("is inconsistent"));
+        if history[0] != initial {
+            return Err(bad("has an initial snapshot that is not this run's"));
+        }
+        if r.at != body.len() {
+            return Err(bad("has trailing bytes"));
         }
         sim.done = done;
         sim.history = history;
         Ok(sim)
     }
+
+    /// The simulated-pass counts at which snapshots exist once `done` passes are done:
+    /// the start, every `snapshot_every`, and the last pass.
+    fn snapshot_schedule(&self, done: u64) -> Vec<u64> {
+        let every = self.config.snapshot_every;
+        let mut at: Vec<u64> = (0..=done / every).map(|k| k * every).collect();
+        if done == self.config.passes && at.last() != Some(&done) {
+            at.push(done);
+        }
+        at
+    }
 }
 
-/// Leading bytes of a checkpoint file (format version 1).
-const CHECKPOINT_MAGIC: &[u8] = b"CORR2DCK\x01";
+/// FNV-1a (64 bit) of the checkpoint bytes: every step h ← (h ⊕ byte)·p is a bijection
+/// of h, so a change of any single byte always changes the sum.
+fn checksum(bytes: &[u8]) -> u64 {
+    fnv(0xcbf2_9ce4_8422_2325, bytes)
+}
+
+/// Leading bytes of a checkpoint file (format version 2: version 1 with a trailing
+/// checksum).
+const CHECKPOINT_MAGIC: &[u8] = b"CORR2DCK\x02";
 
 fn put_u64(b: &mut Vec<u8>, v: u64) {
     b.extend_from_slice(&v.to_le_bytes());

@@ -481,17 +481,110 @@ pub fn run_monte_carlo<F: Fn(&SetResult) + Sync>(
         (done, vec![]),
         progress,
         on_set,
+        |_| {},
         || false,
     )?;
     Ok(sets)
 }
 
+/// Checks finished sets and set states restored from a checkpoint against the run
+/// they are to continue, so that a damaged or hand-edited checkpoint is an error,
+/// never a panic or a silently different result: set indices within the run and not
+/// repeated; each set's speeds exactly the ones its seed draws; passes done within
+/// the run; one log-amplitude row per pass done plus the initial one, each of the
+/// band's bin count; profiles and power traces of the run's sample count; the warm
+/// start of the vehicle's state size after a pass (none before); all values finite.
+pub fn validate_resume(
+    params: &Sim3dParams,
+    dist: &SpeedDistribution,
+    initial: &RailProfiles,
+    mc: &MonteCarlo,
+    done: &[SetResult],
+    partial: &[SetState],
+) -> Result<()> {
+    let bad = |set: usize, what: String| Err(Error::param("resume", format!("set {set}: {what}")));
+    let n = initial.len();
+    let bins = band_bins(n, initial.spacing, DOMINANT_BAND_M).len();
+    let finite = |x: &[f64]| x.iter().all(|v| v.is_finite());
+    let rows_ok = |rows: &[Vec<f64>]| rows.iter().all(|r| r.len() == bins && finite(r));
+    let mut seen = vec![false; mc.sets];
+    let mut claim = |set: usize| -> Result<()> {
+        match seen.get_mut(set) {
+            None => bad(set, format!("outside the run's {} sets", mc.sets)),
+            Some(true) => bad(set, "appears twice".into()),
+            Some(s) => {
+                *s = true;
+                Ok(())
+            }
+        }
+    };
+    for r in done {
+        claim(r.set)?;
+        let seeded = SetState::new(dist, initial, mc, r.set).speeds_m_s;
+        let speeds_kmh: Vec<f64> = seeded.iter().map(|v| v * 3.6).collect();
+        if r.speeds_kmh != speeds_kmh {
+            return bad(r.set, "speeds are not those of the run's seed".into());
+        }
+        if r.log_amplitude.len() != mc.passes + 1 || !rows_ok(&r.log_amplitude) {
+            return bad(r.set, format!("growth history is not {} rows of {bins} finite bins", mc.passes + 1));
+        }
+        for x in [&r.final_low, &r.final_high, &r.power_lat_trace, &r.power_long_trace] {
+            if x.len() != n || !finite(x) {
+                return bad(r.set, format!("a profile or trace is not {n} finite samples"));
+            }
+        }
+        if ![r.energy_lat, r.energy_long, r.rms_power_lat, r.rms_power_long, r.steady_wear_low_m]
+            .iter()
+            .all(|v| v.is_finite())
+        {
+            return bad(r.set, "a non-finite energy, power or wear".into());
+        }
+    }
+    let mut p = params.clone();
+    p.model.wear_coefficient *= mc.wear_calibration;
+    for s in partial {
+        claim(s.set)?;
+        if s.speeds_m_s != SetState::new(dist, initial, mc, s.set).speeds_m_s {
+            return bad(s.set, "speeds are not those of the run's seed".into());
+        }
+        if s.done > mc.passes {
+            return bad(s.set, format!("{} passes done, more than the run's {}", s.done, mc.passes));
+        }
+        if s.log_amplitude.len() != s.done + 1 || !rows_ok(&s.log_amplitude) {
+            return bad(s.set, format!("growth history is not {} rows of {bins} finite bins", s.done + 1));
+        }
+        if s.rails_low.len() != n || s.rails_high.len() != n || !finite(&s.rails_low) || !finite(&s.rails_high) {
+            return bad(s.set, format!("a rail profile is not {n} finite samples"));
+        }
+        let traces = if s.done == 0 { 0 } else { n };
+        if s.power_lat_trace.len() != traces || s.power_long_trace.len() != traces {
+            return bad(s.set, format!("a power trace is not {traces} samples"));
+        }
+        let warm = match s.done {
+            0 => 0,
+            d => Vehicle::new(&p, s.speeds_m_s[d - 1])?.state_len(),
+        };
+        if s.warm.as_ref().map_or(0, |w| w.len()) != warm
+            || !s.warm.as_deref().is_none_or(finite)
+            || ![s.energy_lat, s.energy_long, s.wear_low_sum_m].iter().all(|v| v.is_finite())
+        {
+            return bad(s.set, "the vehicle state or an energy is not of this run".into());
+        }
+    }
+    Ok(())
+}
+
 /// As [`run_monte_carlo`], resumable: starts from finished sets and sets part-way
-/// through (`resume`), checks `stop` after every pass, and returns the finished sets
-/// (in set order) and the unfinished ones' states. A resumed run gives the bits of
-/// an uninterrupted one.
+/// through (`resume`, checked by [`validate_resume`]), checks `stop` after every
+/// pass, shows each set's state after every pass to `on_pass` (for periodic
+/// checkpoints), and returns the finished sets (in set order) and the unfinished
+/// ones' states. A resumed run gives the bits of an uninterrupted one.
 #[allow(clippy::too_many_arguments)]
-pub fn run_monte_carlo_resumable<F: Fn(&SetResult) + Sync, S: Fn() -> bool + Sync>(
+pub fn run_monte_carlo_resumable<
+    F: Fn(&SetResult) + Sync,
+    P: Fn(&SetState) + Sync,
+    S: Fn() -> bool + Sync,
+>(
     params: &Sim3dParams,
     dist: &SpeedDistribution,
     initial: &RailProfiles,
@@ -499,10 +592,12 @@ pub fn run_monte_carlo_resumable<F: Fn(&SetResult) + Sync, S: Fn() -> bool + Syn
     resume: (Vec<SetResult>, Vec<SetState>),
     progress: &AtomicUsize,
     on_set: F,
+    on_pass: P,
     stop: S,
 ) -> Result<(Vec<SetResult>, Vec<SetState>)> {
     use rayon::prelude::*;
     let (done, partial) = resume;
+    validate_resume(params, dist, initial, mc, &done, &partial)?;
     let todo: Vec<SetState> = (0..mc.sets)
         .filter(|s| !done.iter().any(|d| d.set == *s))
         .map(|s| {
@@ -519,6 +614,9 @@ pub fn run_monte_carlo_resumable<F: Fn(&SetResult) + Sync, S: Fn() -> bool + Syn
             while !state.finished() && !stop() {
                 state.step(params, mc, initial.spacing)?;
                 progress.fetch_add(1, Ordering::Relaxed);
+                if !state.finished() {
+                    on_pass(&state);
+                }
             }
             if state.finished() {
                 let r = state.result();
