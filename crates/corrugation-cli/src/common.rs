@@ -129,9 +129,8 @@ pub struct OwnedOutputs {
 
 /// Figure stems written as `.svg` and `.png`: whether `name` is one of them.
 pub fn is_figure_of(stems: &[&str], name: &str) -> bool {
-    name.rsplit_once('.').is_some_and(|(stem, ext)| {
-        (ext == "svg" || ext == "png") && stems.contains(&stem)
-    })
+    name.rsplit_once('.')
+        .is_some_and(|(stem, ext)| (ext == "svg" || ext == "png") && stems.contains(&stem))
 }
 
 /// The file name a temporary `.NAME.tmp.EXT` (see `io::temporary_sibling`) stands for.

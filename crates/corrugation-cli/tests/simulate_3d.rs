@@ -38,10 +38,21 @@ fn site_with(d: &std::path::Path, from: &str, to: &str) -> PathBuf {
 }
 
 #[test]
-fn json_contract_and_resume() {
-    let d = dir("resume");
+fn json_contract_and_an_owned_output_folder() {
+    let d = dir("contract");
     let out = d.join("out");
     let o = out.to_str().unwrap();
+    // A reused folder: another mode's figure and a half-written checkpoint of an
+    // earlier run are removed; a file the command does not write is kept.
+    std::fs::create_dir_all(&out).unwrap();
+    let stale = [
+        out.join("fig16_3d_contact_impedance_ratio.png"),
+        out.join(".checkpoint_3d.tmp.json"),
+    ];
+    for s in &stale {
+        std::fs::write(s, "old").unwrap();
+    }
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
     let args = [
         "--sets", "2", "--passes", "2", "--accel", "200", "--out", o, "--json",
     ];
@@ -58,19 +69,48 @@ fn json_contract_and_resume() {
     assert!((0.0..=1.0).contains(&share));
     let l = first["dominant_wavelength_m"].as_f64().unwrap();
     assert!((0.05..=0.3).contains(&l), "outside the searched band: {l}");
-    assert!(out.join("checkpoint_3d.json").is_file());
-    // Both sets are in the checkpoint: resuming reruns nothing and must give the same
-    // bits (the aggregate is computed from the stored sets).
+    for s in &stale {
+        assert!(!s.exists(), "{} left behind", s.display());
+    }
+    assert!(out.join("notes.txt").exists());
+    assert!(out.join("fig11_growth_3d.png").exists());
+    // A finished run leaves no checkpoint, so there is nothing to resume.
+    assert!(!out.join("checkpoint_3d.json").exists());
     let mut resumed = args.to_vec();
     resumed.push("--resume");
-    let second = json(&run(&resumed));
-    assert_eq!(first["growth_rate"], second["growth_rate"]);
-    assert_eq!(first["set_growth_rates"], second["set_growth_rates"]);
-    // Other options with the same checkpoint: refused, not mixed.
-    let mut other = resumed.clone();
-    other[5] = "300";
-    let e = failure(&other);
-    assert!(e.contains("different run"), "{e}");
+    let e = failure(&resumed);
+    assert!(e.contains("no checkpoint"), "{e}");
+}
+
+#[test]
+fn the_default_profile_does_not_depend_on_the_folder() {
+    // A folder with its own examples/profile_03_months.csv (here unreadable) must
+    // not change the default, which is the embedded example profile.
+    let d = dir("cwd");
+    std::fs::create_dir_all(d.join("examples")).unwrap();
+    std::fs::write(d.join("examples/profile_03_months.csv"), "not,a\nprofile\n").unwrap();
+    let args = ["--sets", "1", "--passes", "2", "--accel", "200", "--json"];
+    let o = Command::new(env!("CARGO_BIN_EXE_corrugation"))
+        .current_dir(&d)
+        .arg("simulate-3d")
+        .args(args)
+        .output()
+        .unwrap();
+    let default = json(&o);
+    let tree = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/profile_03_months.csv"
+    );
+    let mut given = args.to_vec();
+    given.extend(["--profile", tree]);
+    let explicit = json(&run(&given));
+    assert_eq!(default["growth_rate"], explicit["growth_rate"]);
+    assert_eq!(default["set_growth_rates"], explicit["set_growth_rates"]);
+    assert!(
+        default["profile"].as_str().unwrap().contains("embedded"),
+        "{}",
+        default["profile"]
+    );
 }
 
 #[test]
@@ -259,10 +299,8 @@ fn interrupted_mid_set_resumes_with_the_same_bits() {
     let ck: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(b.join("checkpoint_3d.json")).unwrap())
             .unwrap();
-    assert!(
-        ck["in_progress"].as_array().is_some_and(|p| !p.is_empty()),
-        "{ck}"
-    );
+    let states = &ck["payload"]["in_progress"];
+    assert!(states.as_array().is_some_and(|p| !p.is_empty()));
     let mut resumed = args(&b);
     resumed.push("--resume".into());
     let rest = json(&argv(&resumed));

@@ -16,8 +16,8 @@ use crate::common::{
 use anyhow::{bail, Context, Result};
 use corrugation::control::spread_scaled;
 use corrugation::growth::WavelengthRange;
-use corrugation::io::{read_profile, read_profile_from};
 use corrugation::io::read_transverse_profile;
+use corrugation::io::{read_profile, read_profile_from};
 use corrugation::plot::{Chart, Series};
 use corrugation::sim3d::geometry::{profile_geometry, ProfileGeometry};
 use corrugation::sim3d::integrate::RailProfiles;
@@ -206,7 +206,12 @@ fn read_checkpoint(
 ) -> Result<(Vec<SetResult>, Vec<SetState>)> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let corrupt = || anyhow::anyhow!("{}: checkpoint is corrupt (checksum mismatch or truncated); rerun with --overwrite", path.display());
+    let corrupt = || {
+        anyhow::anyhow!(
+            "{}: checkpoint is corrupt (checksum mismatch or truncated); rerun with --overwrite",
+            path.display()
+        )
+    };
     let rest = text.strip_prefix("{\"checksum\":\"").ok_or_else(corrupt)?;
     let (sum, rest) = rest.split_at_checked(16).ok_or_else(corrupt)?;
     let payload = rest
@@ -231,8 +236,15 @@ fn read_checkpoint(
         .with_context(|| format!("{}: invalid checkpoint sets", path.display()))?;
     let partial: Vec<SetState> = serde_json::from_value(v["in_progress"].clone())
         .with_context(|| format!("{}: invalid checkpoint set states", path.display()))?;
-    validate_resume(&setup.params, dist, &setup.initial, &setup.mc, &done, &partial)
-        .with_context(|| format!("{}: checkpoint does not fit this run", path.display()))?;
+    validate_resume(
+        &setup.params,
+        dist,
+        &setup.initial,
+        &setup.mc,
+        &done,
+        &partial,
+    )
+    .with_context(|| format!("{}: checkpoint does not fit this run", path.display()))?;
     Ok((done, partial))
 }
 
@@ -251,8 +263,11 @@ pub struct Setup {
 /// The initial rails: the profile's first `length` metres on the low rail and the same
 /// section shifted by half its length on the high rail (no high-rail measurement).
 pub fn initial_rails(profile: Option<&Path>, length: f64) -> Result<(RailProfiles, String)> {
-    let given = profile.map(|p| (p, None));
-    let (spacing, low, source) = match given.or_else(|| default_profile()) {
+    let chosen = match profile {
+        Some(p) => Some((p, None)),
+        None => default_profile(),
+    };
+    let (spacing, low, source) = match chosen {
         Some((p, embedded)) => {
             let prof = match embedded {
                 Some(text) => read_profile_from(text.as_bytes(), p),
@@ -306,7 +321,10 @@ pub fn initial_rails(profile: Option<&Path>, length: f64) -> Result<(RailProfile
 /// The example 3-month profile embedded in the library: (name, text).
 pub fn default_profile() -> Option<(&'static Path, Option<&'static str>)> {
     let text = corrugation::field::examples::file(EXAMPLE_PROFILE)?;
-    Some((Path::new("examples/profile_03_months.csv (embedded)"), Some(text)))
+    Some((
+        Path::new("examples/profile_03_months.csv (embedded)"),
+        Some(text),
+    ))
 }
 
 impl Setup {
@@ -464,7 +482,11 @@ impl Setup {
             let passes = counter.load(Ordering::SeqCst);
             match &checkpoint {
                 Some(path) => {
-                    let text = checkpoint_text(&fingerprint, &sets, &unfinished.iter().collect::<Vec<_>>())?;
+                    let text = checkpoint_text(
+                        &fingerprint,
+                        &sets,
+                        &unfinished.iter().collect::<Vec<_>>(),
+                    )?;
                     corrugation::io::atomic_write(path, text.as_bytes())
                         .with_context(|| format!("cannot write {}", path.display()))?;
                     bail!(

@@ -174,9 +174,14 @@ mod tests {
         assert!(!temporary_sibling(&p).exists());
         // A missing parent folder is created.
         atomic_write(&dir.join("missing/deeper/x.csv"), b"x").unwrap();
-        assert_eq!(std::fs::read(dir.join("missing/deeper/x.csv")).unwrap(), b"x");
+        assert_eq!(
+            std::fs::read(dir.join("missing/deeper/x.csv")).unwrap(),
+            b"x"
+        );
         // A parent that is a file cannot be created: an error naming the path.
-        let e = atomic_write(&p.join("x.csv"), b"x").unwrap_err().to_string();
+        let e = atomic_write(&p.join("x.csv"), b"x")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("a.csv"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
     }

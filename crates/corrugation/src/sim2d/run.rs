@@ -489,7 +489,7 @@ impl Simulation {
 
 /// FNV-1a (64 bit) of the checkpoint bytes: every step h ← (h ⊕ byte)·p is a bijection
 /// of h, so a change of any single byte always changes the sum.
-fn checksum(bytes: &[u8]) -> u64 {
+pub(crate) fn checksum(bytes: &[u8]) -> u64 {
     fnv(0xcbf2_9ce4_8422_2325, bytes)
 }
 

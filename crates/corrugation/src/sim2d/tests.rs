@@ -465,3 +465,98 @@ fn bad_configuration_is_rejected() {
     assert!(Simulation::new(&m, &p, speeds.clone(), c).is_err());
     assert!(Simulation::resume(&m, &p, speeds, config(10, Method::TimeDomain), b"junk").is_err());
 }
+
+/// Checkpoint body bytes with a valid checksum appended: a structural edit then has
+/// to be caught by the structural check.
+fn sealed(mut body: Vec<u8>) -> Vec<u8> {
+    let sum = super::run::checksum(&body);
+    body.extend_from_slice(&sum.to_le_bytes());
+    body
+}
+
+#[test]
+fn damaged_or_edited_checkpoints_are_refused() {
+    let m = table1();
+    let p = sinusoid(200, 0.002, 0.1, 1e-6);
+    let speeds = SpeedSource::Random {
+        distribution: case_study_normal(),
+        seed: 2,
+    };
+    for method in [Method::TimeDomain, Method::Periodic] {
+        let mut cfg = config(20, method);
+        cfg.snapshot_every = 3;
+        let mut sim = Simulation::new(&m, &p, speeds.clone(), cfg.clone()).unwrap();
+        let count = std::cell::Cell::new(0);
+        sim.run(&|| count.get() >= 10, &mut |_, _| {
+            count.set(count.get() + 1)
+        });
+        let bytes = sim.checkpoint_bytes();
+        let resume = |b: &[u8]| Simulation::resume(&m, &p, speeds.clone(), cfg.clone(), b);
+        assert_eq!(resume(&bytes).unwrap().done(), 10);
+        // Every single flipped bit of every byte is caught (FNV-1a: a bijection per
+        // step, so one changed byte always changes the sum).
+        for i in 0..bytes.len() {
+            for bit in [0x01u8, 0x80] {
+                let mut b = bytes.clone();
+                b[i] ^= bit;
+                assert!(resume(&b).is_err(), "byte {i} bit {bit:#x} accepted");
+            }
+        }
+        assert!(resume(&bytes[..bytes.len() - 1]).is_err());
+        // Structural edits with a valid checksum. Layout: magic (9), fingerprint (8),
+        // done (8), profile values (count, values), snapshots (count, each: passes,
+        // wavelengths, amplitudes).
+        let body = &bytes[..bytes.len() - 8];
+        let with_done = |done: u64| {
+            let mut b = body.to_vec();
+            b[17..25].copy_from_slice(&done.to_le_bytes());
+            sealed(b)
+        };
+        let msg = |b: &[u8]| resume(b).unwrap_err().to_string();
+        assert_eq!(resume(&with_done(10)).unwrap().done(), 10);
+        assert!(
+            msg(&with_done(99)).contains("more than"),
+            "{}",
+            msg(&with_done(99))
+        );
+        // 12 passes take 5 snapshots (0, 3, 6, 9, 12), the checkpoint holds 4.
+        assert!(msg(&with_done(12)).contains("snapshots"));
+        // Empty profile values.
+        let n = u64::from_le_bytes(body[25..33].try_into().unwrap()) as usize;
+        let mut empty = body[..25].to_vec();
+        empty.extend_from_slice(&0u64.to_le_bytes());
+        empty.extend_from_slice(&body[33 + 8 * n..]);
+        assert!(msg(&sealed(empty)).contains("wrong size"));
+        // No snapshots at all.
+        let mut none = body[..33 + 8 * n].to_vec();
+        none.extend_from_slice(&0u64.to_le_bytes());
+        assert!(msg(&sealed(none)).contains("snapshots"));
+        // The last amplitude made negative; a non-finite profile value.
+        let mut neg = body.to_vec();
+        let at = neg.len() - 8;
+        neg[at..].copy_from_slice(&(-1.0f64).to_bits().to_le_bytes());
+        assert!(msg(&sealed(neg)).contains("band"));
+        let mut nan = body.to_vec();
+        nan[33..41].copy_from_slice(&f64::NAN.to_bits().to_le_bytes());
+        assert!(msg(&sealed(nan)).contains("non-finite"));
+        // Trailing bytes.
+        let mut long = body.to_vec();
+        long.push(0);
+        assert!(msg(&sealed(long)).contains("trailing"));
+    }
+}
+
+#[test]
+fn a_band_without_a_wavelength_of_the_profile_is_refused_before_the_run() {
+    let m = table1();
+    // 64 samples at 1 m: wavelengths 64 m / k ≥ 2 m, none in 30-300 mm.
+    let p = sinusoid(64, 1.0, 8.0, 1e-6);
+    let speeds = SpeedSource::Random {
+        distribution: case_study_normal(),
+        seed: 0,
+    };
+    let e = Simulation::new(&m, &p, speeds, config(10, Method::TimeDomain))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("band") && e.contains("no wavelength"), "{e}");
+}

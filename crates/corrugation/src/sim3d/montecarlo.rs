@@ -526,16 +526,36 @@ pub fn validate_resume(
             return bad(r.set, "speeds are not those of the run's seed".into());
         }
         if r.log_amplitude.len() != mc.passes + 1 || !rows_ok(&r.log_amplitude) {
-            return bad(r.set, format!("growth history is not {} rows of {bins} finite bins", mc.passes + 1));
+            return bad(
+                r.set,
+                format!(
+                    "growth history is not {} rows of {bins} finite bins",
+                    mc.passes + 1
+                ),
+            );
         }
-        for x in [&r.final_low, &r.final_high, &r.power_lat_trace, &r.power_long_trace] {
+        for x in [
+            &r.final_low,
+            &r.final_high,
+            &r.power_lat_trace,
+            &r.power_long_trace,
+        ] {
             if x.len() != n || !finite(x) {
-                return bad(r.set, format!("a profile or trace is not {n} finite samples"));
+                return bad(
+                    r.set,
+                    format!("a profile or trace is not {n} finite samples"),
+                );
             }
         }
-        if ![r.energy_lat, r.energy_long, r.rms_power_lat, r.rms_power_long, r.steady_wear_low_m]
-            .iter()
-            .all(|v| v.is_finite())
+        if ![
+            r.energy_lat,
+            r.energy_long,
+            r.rms_power_lat,
+            r.rms_power_long,
+            r.steady_wear_low_m,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
         {
             return bad(r.set, "a non-finite energy, power or wear".into());
         }
@@ -548,12 +568,25 @@ pub fn validate_resume(
             return bad(s.set, "speeds are not those of the run's seed".into());
         }
         if s.done > mc.passes {
-            return bad(s.set, format!("{} passes done, more than the run's {}", s.done, mc.passes));
+            return bad(
+                s.set,
+                format!("{} passes done, more than the run's {}", s.done, mc.passes),
+            );
         }
         if s.log_amplitude.len() != s.done + 1 || !rows_ok(&s.log_amplitude) {
-            return bad(s.set, format!("growth history is not {} rows of {bins} finite bins", s.done + 1));
+            return bad(
+                s.set,
+                format!(
+                    "growth history is not {} rows of {bins} finite bins",
+                    s.done + 1
+                ),
+            );
         }
-        if s.rails_low.len() != n || s.rails_high.len() != n || !finite(&s.rails_low) || !finite(&s.rails_high) {
+        if s.rails_low.len() != n
+            || s.rails_high.len() != n
+            || !finite(&s.rails_low)
+            || !finite(&s.rails_high)
+        {
             return bad(s.set, format!("a rail profile is not {n} finite samples"));
         }
         let traces = if s.done == 0 { 0 } else { n };
@@ -566,9 +599,14 @@ pub fn validate_resume(
         };
         if s.warm.as_ref().map_or(0, |w| w.len()) != warm
             || !s.warm.as_deref().is_none_or(finite)
-            || ![s.energy_lat, s.energy_long, s.wear_low_sum_m].iter().all(|v| v.is_finite())
+            || ![s.energy_lat, s.energy_long, s.wear_low_sum_m]
+                .iter()
+                .all(|v| v.is_finite())
         {
-            return bad(s.set, "the vehicle state or an energy is not of this run".into());
+            return bad(
+                s.set,
+                "the vehicle state or an energy is not of this run".into(),
+            );
         }
     }
     Ok(())
