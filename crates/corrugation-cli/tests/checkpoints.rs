@@ -57,9 +57,15 @@ fn splitmix(state: &mut u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// Runs `args` to completion through `kills` kill -9s, each after a delay drawn
-/// uniformly from 10–90 % of `full` (the uninterrupted run's wall time), every next
-/// attempt resuming from the checkpoint when one is there. Returns how many
+fn modified(path: &Path) -> Option<std::time::SystemTime> {
+    std::fs::metadata(path).and_then(|m| m.modified()).ok()
+}
+
+/// Runs `args` to completion through `kills` kill -9s. Each attempt resumes from the
+/// checkpoint when one is there, and is killed at a seeded random moment after it has
+/// written a checkpoint of its own: a delay drawn uniformly from 0–40 % of `full`
+/// (the uninterrupted run's wall time), so that the kill falls anywhere in a pass or
+/// a checkpoint write and always leaves progress to resume. Returns how many
 /// attempts resumed.
 fn run_through_kills(
     args: &[String],
@@ -81,15 +87,23 @@ fn run_through_kills(
             assert!(cmd.status().unwrap().success(), "last attempt failed");
             return resumed;
         }
-        let u = 0.1 + 0.8 * (splitmix(&mut rng) >> 11) as f64 / (1u64 << 53) as f64;
-        let deadline = Instant::now() + full.mul_f64(u);
+        let u = (splitmix(&mut rng) >> 11) as f64 / (1u64 << 53) as f64;
+        let before = modified(checkpoint);
         let mut child = cmd.spawn().unwrap();
-        while Instant::now() < deadline {
+        let mut deadline: Option<Instant> = None;
+        loop {
             if let Some(status) = child.try_wait().unwrap() {
                 assert!(status.success(), "attempt {attempt} failed");
                 return resumed; // finished before its kill moment
             }
-            std::thread::sleep(Duration::from_millis(5));
+            match deadline {
+                None if modified(checkpoint).is_some_and(|m| Some(m) != before) => {
+                    deadline = Some(Instant::now() + full.mul_f64(0.4 * u));
+                }
+                Some(t) if Instant::now() >= t => break,
+                _ => {}
+            }
+            std::thread::sleep(Duration::from_millis(2));
         }
         child.kill().unwrap(); // SIGKILL on unix
         child.wait().unwrap();
@@ -162,7 +176,7 @@ fn kill_9_at_random_moments_of_a_2d_run_resumes_to_the_same_bits() {
     let args = args_2d(&p, &part, &["--checkpoint-every-passes", "50"]);
     let resumed = run_through_kills(&args, &part.join("checkpoint.bin"), took, 3, 12);
     eprintln!("2D run of {took:?}: {resumed} attempts resumed after kill -9");
-    assert!(resumed >= 1, "no kill landed after a checkpoint");
+    assert!(resumed >= 1, "every attempt finished before its kill");
     let (a, b) = (contents(&full), contents(&part));
     assert_eq!(names(&a), names(&b));
     for (x, y) in a.iter().zip(&b) {
@@ -198,6 +212,7 @@ fn kill_9_at_random_moments_of_a_3d_run_resumes_to_the_same_bits() {
     let part = d.join("part");
     let resumed = run_through_kills(&args(&part), &part.join("checkpoint_3d.json"), took, 2, 7);
     eprintln!("3D run of {took:?}: {resumed} attempts resumed after kill -9");
+    assert!(resumed >= 1, "every attempt finished before its kill");
     let (a, b) = (contents(&full), contents(&part));
     assert_eq!(names(&a), names(&b));
     for (x, y) in a.iter().zip(&b) {
