@@ -122,10 +122,13 @@ pub struct OwnedOutputs {
     /// without `--overwrite`.
     pub checkpoint: &'static str,
     /// Whether a file name in `dir` (not a temporary) is one the command writes.
-    pub owns: fn(&str) -> bool,
+    pub owns: OwnsName,
     /// Sub-folders of `dir` and which of their file names the command writes.
-    pub sub: &'static [(&'static str, fn(&str) -> bool)],
+    pub sub: &'static [(&'static str, OwnsName)],
 }
+
+/// Whether a file name is one a command writes.
+pub type OwnsName = fn(&str) -> bool;
 
 /// Figure stems written as `.svg` and `.png`: whether `name` is one of them.
 pub fn is_figure_of(stems: &[&str], name: &str) -> bool {

@@ -261,6 +261,9 @@ fn the_first_2d_checkpoint_comes_within_seconds() {
     assert!(e.contains("interrupted after"), "{e}");
 }
 
+/// A hand edit of a set state in a checkpoint.
+type Edit = fn(&mut serde_json::Value);
+
 /// Replaces the checkpoint's payload and writes a valid checksum (FNV-1a of the
 /// payload text), so that the structural check, not the checksum, must catch it.
 fn reseal_3d(payload: &serde_json::Value) -> String {
@@ -332,7 +335,7 @@ fn a_3d_checkpoint_is_validated_and_never_discarded_silently() {
     assert!(payload["in_progress"]
         .as_array()
         .is_some_and(|p| !p.is_empty()));
-    let edits: [(&str, fn(&mut serde_json::Value)); 4] = [
+    let edits: [(&str, Edit); 4] = [
         ("done = 0, rails_low truncated", |s| {
             s["done"] = 0.into();
             s["rails_low"].as_array_mut().unwrap().truncate(10);
