@@ -1,8 +1,33 @@
 //! Options and output helpers shared by the commands.
 
 use anyhow::{Context, Result};
+use corrugation::io::DataRoot;
 use corrugation::site::Site;
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+/// The confinement of files named inside site and campaign files (`--data-root`),
+/// set once by `main` before a command runs.
+static DATA_ROOT: OnceLock<DataRoot> = OnceLock::new();
+
+/// Sets the data root of this process (first call wins).
+pub fn set_data_root(root: DataRoot) {
+    let _ = DATA_ROOT.set(root);
+}
+
+/// The data root of this process (unconfined unless `--data-root` was given).
+pub fn data_root() -> &'static DataRoot {
+    DATA_ROOT.get_or_init(DataRoot::unconfined)
+}
+
+/// Loads a site file under the process's data root and prints its notes on stderr.
+pub fn load_site(path: &Path) -> Result<Site> {
+    let site = Site::from_file_in(path, data_root())?;
+    for note in &site.notes {
+        eprintln!("note: {note}");
+    }
+    Ok(site)
+}
 
 /// `--site FILE` (default: the embedded case-study site).
 #[derive(clap::Args, Debug, Clone)]
@@ -16,7 +41,7 @@ impl SiteArg {
     pub fn load(&self) -> Result<Site> {
         match &self.site {
             Some(p) => {
-                Site::from_file(p).with_context(|| format!("cannot load site file {}", p.display()))
+                load_site(p).with_context(|| format!("cannot load site file {}", p.display()))
             }
             None => Ok(Site::case_study()),
         }
@@ -34,10 +59,112 @@ pub struct OutputArg {
     pub quiet: bool,
 }
 
-/// Prints `value` as pretty JSON.
+/// Prints `value` as pretty JSON, unless it holds a `null` where a number belongs.
 pub fn print_json(value: &serde_json::Value) -> Result<()> {
+    if let Some(path) = first_null(value, "") {
+        anyhow::bail!(
+            "internal error: `{path}` is not a finite number (NaN or infinite); \
+             refusing to print it as JSON null. Please report the command and its inputs."
+        );
+    }
     println!("{}", serde_json::to_string_pretty(value)?);
     Ok(())
+}
+
+/// Keys whose value is legitimately absent (`null`) in some runs: optional results
+/// (no traffic given, no confidence interval with two measurements, no analytic
+/// reference for a replayed log). Everywhere else serde_json's `null` stands for a
+/// NaN or an infinity, which a command must reject or compute, never print.
+const OPTIONAL_KEYS: &[&str] = &[
+    "annual_rate",
+    "ci95",
+    "growth_rate_fft_ci95",
+    "growth_rate_third_octave_ci95",
+    "analytic_growth_rate",
+    "analytic_growth_at_dominant_wavelength",
+    "years_to_limit",
+    "passes_to_limit",
+    "annual_factor",
+    "log_slope_se",
+    "sd",
+];
+
+/// Path (`a.b[2].c`) of the first `null` outside [`OPTIONAL_KEYS`].
+fn first_null(value: &serde_json::Value, path: &str) -> Option<String> {
+    use serde_json::Value;
+    match value {
+        Value::Null => Some(if path.is_empty() { "(value)".into() } else { path.into() }),
+        Value::Array(items) => items
+            .iter()
+            .enumerate()
+            .find_map(|(i, v)| first_null(v, &format!("{path}[{i}]"))),
+        Value::Object(map) => map.iter().find_map(|(k, v)| {
+            let key = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+            if v.is_null() && OPTIONAL_KEYS.contains(&k.as_str()) {
+                None
+            } else {
+                first_null(v, &key)
+            }
+        }),
+        _ => None,
+    }
+}
+
+/// Parses a whole number within `[MIN, MAX]`: integer text exactly, or any float
+/// syntax (`2.65e5`, `1e3`) that denotes a whole number (below 2^53, where an f64
+/// still holds every integer). The messages are the tool's own (`--points 0`,
+/// `--points 1e9`, `--passes -5`), not the argument parser's.
+pub fn count_u64<const MIN: u64, const MAX: u64>(text: &str) -> Result<u64, String> {
+    let t = text.trim();
+    let value = match t.parse::<u64>() {
+        Ok(v) => v,
+        Err(_) => {
+            let v: f64 = t
+                .parse()
+                .map_err(|_| format!("\"{}\" is not a number", corrugation::error::excerpt(t)))?;
+            if !(v.is_finite() && v >= 0.0 && v.fract() == 0.0) {
+                return Err(format!(
+                    "must be a whole number in [{MIN}, {MAX}], got {}",
+                    corrugation::error::excerpt(t)
+                ));
+            }
+            if v >= 9_007_199_254_740_992.0 {
+                return Err(format!("must be at most {MAX}, got {}", corrugation::error::excerpt(t)));
+            }
+            v as u64
+        }
+    };
+    if !(MIN..=MAX).contains(&value) {
+        return Err(format!("must be in [{MIN}, {MAX}], got {value}"));
+    }
+    Ok(value)
+}
+
+/// [`count_u64`] for `usize` options.
+pub fn count_usize<const MIN: u64, const MAX: u64>(text: &str) -> Result<usize, String> {
+    count_u64::<MIN, MAX>(text).and_then(|v| usize::try_from(v).map_err(|e| e.to_string()))
+}
+
+/// Lets every numeric option take values that start with `-` (`--eta -6.25e-4`,
+/// `--sd-scale -1`, `--xi -inf`): clap's own negative-number test does not know the
+/// exponent form, and the range checks with their messages belong to the tool.
+pub fn numeric_args_take_hyphens(cmd: clap::Command) -> clap::Command {
+    use std::any::TypeId;
+    let numeric = [
+        TypeId::of::<f64>(),
+        TypeId::of::<u64>(),
+        TypeId::of::<usize>(),
+        TypeId::of::<u32>(),
+        TypeId::of::<i64>(),
+    ];
+    cmd.mut_subcommands(numeric_args_take_hyphens).mut_args(move |a| {
+        let id = a.get_value_parser().type_id();
+        if a.get_action().takes_values() && numeric.iter().any(|t| id == *t) {
+            a.allow_hyphen_values(true)
+        } else {
+            a
+        }
+    })
 }
 
 /// A plain text table with a header and right-aligned columns but the first.
@@ -253,5 +380,34 @@ impl CheckpointClock {
             return true;
         }
         false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn non_finite_numbers_never_reach_json() {
+        // serde_json turns NaN and ±inf into null: the guard finds it by its path.
+        let v = json!({"a": 1.0, "b": [1.0, f64::NAN], "c": {"d": f64::INFINITY}});
+        assert_eq!(first_null(&v, "").as_deref(), Some("b[1]"));
+        assert!(print_json(&v).is_err());
+        let v = json!({"c": {"d": f64::INFINITY}});
+        assert_eq!(first_null(&v, "").as_deref(), Some("c.d"));
+        // Optional results may be absent.
+        let v = json!({"growth_rate": 1e-6, "annual_rate": null, "ci95": null});
+        assert_eq!(first_null(&v, ""), None);
+    }
+
+    #[test]
+    fn counts_accept_float_syntax_within_bounds() {
+        assert_eq!(count_u64::<1, 1_000_000>("2.65e5"), Ok(265_000));
+        assert_eq!(count_u64::<0, { u64::MAX }>("18446744073709551615"), Ok(u64::MAX));
+        assert_eq!(count_usize::<2, 100>(" 40 "), Ok(40));
+        for bad in ["0", "1e9", "-5", "2.5", "nan", "inf", "x", "1e300"] {
+            assert!(count_u64::<1, 1_000_000>(bad).is_err(), "{bad}");
+        }
     }
 }

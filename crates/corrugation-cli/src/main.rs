@@ -4,12 +4,18 @@
 mod cmd;
 mod common;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
+use std::path::PathBuf;
 
 /// Wear-type rail corrugation growth under pass-speed distributions.
 #[derive(Parser)]
 #[command(name = "corrugation", version, about, long_about = None)]
 struct Cli {
+    /// Confine every file named inside site and campaign files (speed logs, profiles)
+    /// to DIR: absolute names and names that resolve outside DIR (`..`, symbolic
+    /// links) are refused. For batch runs on files from others.
+    #[arg(long, value_name = "DIR", global = true)]
+    data_root: Option<PathBuf>,
     #[command(subcommand)]
     command: Command,
 }
@@ -55,7 +61,17 @@ enum Command {
 }
 
 fn main() {
-    let cli = Cli::parse();
+    let matches = common::numeric_args_take_hyphens(Cli::command()).get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    if let Some(dir) = &cli.data_root {
+        match corrugation::io::DataRoot::confined(dir) {
+            Ok(root) => common::set_data_root(root),
+            Err(e) => {
+                eprintln!("error: --data-root: {e}");
+                std::process::exit(2);
+            }
+        }
+    }
     let result = match cli.command {
         Command::CaseStudy(a) => cmd::case_study::run(a),
         Command::Growth(a) => cmd::growth::run(a),

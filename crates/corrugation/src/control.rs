@@ -128,6 +128,12 @@ pub fn passes_to_limit(gr: f64, initial: f64, limit: f64) -> Result<f64> {
     require_positive("initial_amplitude", initial)?;
     require_positive("limit_amplitude", limit)?;
     require_positive("growth_rate", gr)?;
+    if limit <= initial {
+        return Err(crate::error::Error::param(
+            "limit_amplitude",
+            "must exceed the initial amplitude (the time to grow down to it is negative)",
+        ));
+    }
     Ok((limit / initial).ln() / gr.ln_1p())
 }
 

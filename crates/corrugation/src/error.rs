@@ -65,7 +65,7 @@ pub fn require_positive(key: &str, value: f64) -> Result<f64> {
     } else {
         Err(Error::param(
             key,
-            format!("must be finite and > 0, got {value}"),
+            format!("must be finite and > 0, got {}", short(value)),
         ))
     }
 }
@@ -75,7 +75,10 @@ pub fn require_finite(key: &str, value: f64) -> Result<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(Error::param(key, format!("must be finite, got {value}")))
+        Err(Error::param(
+            key,
+            format!("must be finite, got {}", short(value)),
+        ))
     }
 }
 
@@ -86,7 +89,87 @@ pub fn require_in_range(key: &str, value: f64, lo: f64, hi: f64) -> Result<f64> 
     } else {
         Err(Error::param(
             key,
-            format!("must be in [{lo}, {hi}], got {value}"),
+            format!(
+                "must be in [{}, {}], got {}",
+                short(lo),
+                short(hi),
+                short(value)
+            ),
         ))
+    }
+}
+
+/// A number for a message: at most 5 significant digits, exponent form outside
+/// [1e-4, 1e6) (Rust's `{}` prints 1e300 with 301 digits).
+pub fn short(v: f64) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return format!("{v}");
+    }
+    let exp = v.abs().log10().floor();
+    if (-4.0..6.0).contains(&exp) {
+        let decimals = (4.0 - exp).max(0.0) as usize;
+        let s = format!("{v:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        let s = format!("{v:.4e}");
+        match s.split_once('e') {
+            Some((m, e)) if m.contains('.') => {
+                format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
+            }
+            _ => s,
+        }
+    }
+}
+
+/// At most `EXCERPT_CHARS` characters of file content for a message, with control
+/// characters escaped: an error must not echo a whole line of an arbitrary file.
+pub fn excerpt(text: &str) -> String {
+    let mut out: String = text
+        .chars()
+        .take(EXCERPT_CHARS)
+        .flat_map(|c| {
+            if c.is_control() {
+                c.escape_default().collect::<Vec<_>>()
+            } else {
+                vec![c]
+            }
+        })
+        .collect();
+    if text.chars().count() > EXCERPT_CHARS {
+        out.push('…');
+    }
+    out
+}
+
+/// Longest excerpt of file content quoted in an error message.
+pub const EXCERPT_CHARS: usize = 24;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn short_numbers_have_few_digits() {
+        assert_eq!(short(1e300), "1e300");
+        assert_eq!(short(-6.25e-4), "-0.000625");
+        assert_eq!(short(0.1 + 0.2), "0.3");
+        assert_eq!(short(123456.0), "123456");
+        assert_eq!(short(1234567.0), "1.2346e6");
+        assert_eq!(short(62.784), "62.784");
+        assert_eq!(short(1e-300), "1e-300");
+        assert_eq!(short(f64::NAN), "NaN");
+        assert!(short(f64::MAX).len() < 12);
+    }
+
+    #[test]
+    fn excerpts_are_short_and_escaped() {
+        let e = excerpt("root:x:0:0:root:/root:/bin/bash\tmore");
+        assert!(e.chars().count() <= EXCERPT_CHARS + 1 && e.ends_with('…'), "{e}");
+        assert_eq!(excerpt("a\u{1b}[31m"), "a\\u{1b}[31m");
+        assert_eq!(excerpt("60"), "60");
     }
 }

@@ -4,15 +4,31 @@
 //! raw values into typed, SI models and names the offending key on error
 //! (`speed.sd_kmh`, `model.modes[0].damping_ratio`, …).
 
-use crate::error::{require_positive, Error, Result};
+use crate::error::{require_in_range, require_positive, short, Error, Result};
 use crate::growth::{GrowthModel, Mode};
-use crate::speed::{Empirical, SpeedDistribution};
+use crate::io::DataRoot;
+use crate::speed::{Empirical, SpeedDistribution, MAX_MIXTURE_DEPTH};
 use crate::units::kmh_to_ms;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// The embedded case-study site (Table 1, Section 3 of the paper).
 pub const CASE_STUDY_SITE_TOML: &str = include_str!("../data/case_study_site.toml");
+
+/// Plausible pass speeds (km/h): `mean_kmh`, `speed_kmh`, `max_kmh` and every row of
+/// a speed log. Below, a pass is a standstill (and 1e-300 km/h underflows the
+/// excitation frequency); above, no railway vehicle runs (and 1e308 overflows V²).
+pub const SPEED_RANGE_KMH: (f64, f64) = (0.01, 1000.0);
+/// Plausible `sd_kmh` (km/h): a spread wider than any speed is a unit error.
+pub const SD_RANGE_KMH: (f64, f64) = (1e-6, 500.0);
+/// Plausible `min_kmh` of a uniform distribution (km/h; may be ≤ 0: truncated).
+pub const MIN_SPEED_RANGE_KMH: (f64, f64) = (-1000.0, 1000.0);
+/// Plausible `natural_frequency_rad_s` (rad/s): 0.0016 Hz to 160 kHz.
+pub const NATURAL_FREQUENCY_RANGE_RAD_S: (f64, f64) = (1e-2, 1e6);
+/// Plausible `traffic.wheelset_passes_per_year`.
+pub const PASSES_PER_YEAR_RANGE: (f64, f64) = (1.0, 1e9);
+/// Plausible mixture `weight` (relative; normalised to sum to one).
+pub const WEIGHT_RANGE: (f64, f64) = (1e-12, 1e12);
 
 /// Raw `[speed]` table (also used for mixture components).
 #[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
@@ -96,6 +112,9 @@ pub struct Site {
     pub wheelset_passes_per_year: Option<f64>,
     pub speed: Option<SpeedDistribution>,
     pub model: Option<GrowthModel>,
+    /// Things the user should know that are not errors (e.g. renormalised mixture
+    /// weights); the CLI prints them on stderr.
+    pub notes: Vec<String>,
 }
 
 impl Site {
@@ -111,22 +130,29 @@ impl Site {
 
     /// Reads and validates a site file.
     pub fn from_file(path: &Path) -> Result<Self> {
+        Self::from_file_in(path, &DataRoot::unconfined())
+    }
+
+    /// [`Site::from_file`] with every file the site names confined to `root`.
+    pub fn from_file_in(path: &Path, root: &DataRoot) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
         let base = path.parent().unwrap_or(Path::new("."));
-        Self::from_toml_str(&text, &path.display().to_string(), base)
+        let source = path.display().to_string();
+        Self::from_raw_in(parse_raw(&text, &source)?, &source, base, root)
     }
 
     /// Parses `text`; `source` names it in errors, `base` resolves relative paths.
     pub fn from_toml_str(text: &str, source: &str, base: &Path) -> Result<Self> {
-        let raw: RawSite = toml::from_str(text).map_err(|e| Error::Parse {
-            file: source.to_string(),
-            message: e.to_string().trim_end().to_string(),
-        })?;
-        Self::from_raw(raw, source, base)
+        Self::from_raw(parse_raw(text, source)?, source, base)
     }
 
     /// Validates a raw site.
     pub fn from_raw(raw: RawSite, source: &str, base: &Path) -> Result<Self> {
+        Self::from_raw_in(raw, source, base, &DataRoot::unconfined())
+    }
+
+    /// Validates a raw site, resolving the files it names under `root`.
+    pub fn from_raw_in(raw: RawSite, source: &str, base: &Path, root: &DataRoot) -> Result<Self> {
         let in_file = |e: Error| match e {
             Error::InvalidParameter { key, message } => Error::Parse {
                 file: source.to_string(),
@@ -136,16 +162,33 @@ impl Site {
         };
         let wheelset_passes_per_year = match &raw.traffic {
             Some(t) => Some(
-                require_positive(
+                require_in_range(
                     "traffic.wheelset_passes_per_year",
                     t.wheelset_passes_per_year,
+                    PASSES_PER_YEAR_RANGE.0,
+                    PASSES_PER_YEAR_RANGE.1,
                 )
                 .map_err(in_file)?,
             ),
             None => None,
         };
+        let mut notes = Vec::new();
         let speed = match &raw.speed {
-            Some(s) => Some(speed_from_raw(s, "speed", base).map_err(in_file)?),
+            Some(s) => {
+                if s.weight.is_some() {
+                    return Err(in_file(Error::param(
+                        "speed.weight",
+                        "only a mixture component has a weight",
+                    )));
+                }
+                let mut ctx = SpeedContext {
+                    base,
+                    root,
+                    source,
+                    notes: &mut notes,
+                };
+                Some(speed_in(s, "speed", 0, &mut ctx).map_err(in_file)?)
+            }
             None => None,
         };
         let model = match &raw.model {
@@ -160,6 +203,7 @@ impl Site {
             wheelset_passes_per_year,
             speed,
             model,
+            notes,
         })
     }
 
@@ -192,14 +236,81 @@ impl Site {
     }
 }
 
+/// The raw site of TOML `text`; errors name `source` and the line.
+fn parse_raw(text: &str, source: &str) -> Result<RawSite> {
+    toml::from_str(text).map_err(|e| {
+        let err = crate::io::toml_error(source, text, &e);
+        if e.message().contains("recursion") {
+            match err {
+                Error::Data {
+                    file,
+                    line,
+                    message,
+                } => Error::Data {
+                    file,
+                    line,
+                    message: format!(
+                        "{message} (mixtures may nest at most {MAX_MIXTURE_DEPTH} levels)"
+                    ),
+                },
+                Error::Parse { file, message } => Error::Parse {
+                    file,
+                    message: format!(
+                        "{message} (mixtures may nest at most {MAX_MIXTURE_DEPTH} levels)"
+                    ),
+                },
+                other => other,
+            }
+        } else {
+            err
+        }
+    })
+}
+
 fn model_from_raw(m: &RawModel) -> Result<GrowthModel> {
     let modes = m
         .modes
         .iter()
         .enumerate()
-        .map(|(i, r)| Mode::new(i, r.kc, r.natural_frequency_rad_s, r.damping_ratio))
+        .map(|(i, r)| {
+            require_in_range(
+                &format!("model.modes[{i}].natural_frequency_rad_s"),
+                r.natural_frequency_rad_s,
+                NATURAL_FREQUENCY_RANGE_RAD_S.0,
+                NATURAL_FREQUENCY_RANGE_RAD_S.1,
+            )?;
+            Mode::new(i, r.kc, r.natural_frequency_rad_s, r.damping_ratio)
+        })
         .collect::<Result<Vec<_>>>()?;
     GrowthModel::new(m.kb, modes)
+}
+
+/// What the validation of a speed table needs besides the table.
+struct SpeedContext<'a> {
+    /// Folder of the site file (relative file names).
+    base: &'a Path,
+    root: &'a DataRoot,
+    /// The site file, for errors.
+    source: &'a str,
+    notes: &'a mut Vec<String>,
+}
+
+/// Checks `v` against a plausibility range, naming `key`.
+fn plausible(key: &str, v: f64, (lo, hi): (f64, f64)) -> Result<f64> {
+    crate::error::require_finite(key, v)?;
+    if (lo..=hi).contains(&v) {
+        Ok(v)
+    } else {
+        Err(Error::param(
+            key,
+            format!(
+                "{} is outside the plausible range [{}, {}]",
+                short(v),
+                short(lo),
+                short(hi)
+            ),
+        ))
+    }
 }
 
 /// Keys each distribution takes, besides `distribution` (and `weight` in a mixture).
@@ -216,6 +327,23 @@ fn allowed_keys(distribution: &str) -> Option<&'static [&'static str]> {
 
 /// Validates a raw speed table at `key` (e.g. `speed.components[1]`).
 pub fn speed_from_raw(s: &RawSpeed, key: &str, base: &Path) -> Result<SpeedDistribution> {
+    let mut notes = Vec::new();
+    let mut ctx = SpeedContext {
+        base,
+        root: &DataRoot::unconfined(),
+        source: "site file",
+        notes: &mut notes,
+    };
+    speed_in(s, key, 0, &mut ctx)
+}
+
+/// [`speed_from_raw`] at mixture nesting `depth`.
+fn speed_in(
+    s: &RawSpeed,
+    key: &str,
+    depth: usize,
+    ctx: &mut SpeedContext,
+) -> Result<SpeedDistribution> {
     let allowed = allowed_keys(&s.distribution).ok_or_else(|| {
         Error::param(
             format!("{key}.distribution"),
@@ -257,6 +385,8 @@ pub fn speed_from_raw(s: &RawSpeed, key: &str, base: &Path) -> Result<SpeedDistr
             let sd = need("sd_kmh", s.sd_kmh)?;
             require_positive(&format!("{key}.sd_kmh"), sd)?;
             require_positive(&format!("{key}.mean_kmh"), mean)?;
+            plausible(&format!("{key}.sd_kmh"), sd, SD_RANGE_KMH)?;
+            plausible(&format!("{key}.mean_kmh"), mean, SPEED_RANGE_KMH)?;
             SpeedDistribution::normal(kmh_to_ms(mean), kmh_to_ms(sd))
                 .map_err(|e| rename(e, format!("{key}.mean_kmh")))
         }
@@ -270,11 +400,14 @@ pub fn speed_from_raw(s: &RawSpeed, key: &str, base: &Path) -> Result<SpeedDistr
                 ));
             }
             require_positive(&format!("{key}.max_kmh"), max)?;
+            plausible(&format!("{key}.max_kmh"), max, SPEED_RANGE_KMH)?;
+            plausible(&format!("{key}.min_kmh"), min, MIN_SPEED_RANGE_KMH)?;
             SpeedDistribution::uniform(kmh_to_ms(min), kmh_to_ms(max))
         }
         "constant" => {
             let v = need("speed_kmh", s.speed_kmh)?;
             require_positive(&format!("{key}.speed_kmh"), v)?;
+            plausible(&format!("{key}.speed_kmh"), v, SPEED_RANGE_KMH)?;
             SpeedDistribution::constant(kmh_to_ms(v))
         }
         "empirical" => {
@@ -282,11 +415,9 @@ pub fn speed_from_raw(s: &RawSpeed, key: &str, base: &Path) -> Result<SpeedDistr
                 .file
                 .as_ref()
                 .ok_or_else(|| Error::param(format!("{key}.file"), "missing"))?;
-            let path: PathBuf = if Path::new(file).is_absolute() {
-                PathBuf::from(file)
-            } else {
-                base.join(file)
-            };
+            let path: PathBuf = ctx
+                .root
+                .resolve(file, ctx.base, ctx.source, &format!("{key}.file"))?;
             let speeds = crate::io::read_speed_log(&path)?;
             let ms: Vec<f64> = speeds.iter().map(|&v| kmh_to_ms(v)).collect();
             Ok(SpeedDistribution::Empirical(Empirical::from_speeds(&ms)?))
@@ -302,6 +433,12 @@ pub fn speed_from_raw(s: &RawSpeed, key: &str, base: &Path) -> Result<SpeedDistr
                     "needs at least one component",
                 ));
             }
+            if depth >= MAX_MIXTURE_DEPTH {
+                return Err(Error::param(
+                    format!("{key}.components"),
+                    format!("mixtures may nest at most {MAX_MIXTURE_DEPTH} levels"),
+                ));
+            }
             let mut parts = Vec::with_capacity(comps.len());
             for (i, c) in comps.iter().enumerate() {
                 let ck = format!("{key}.components[{i}]");
@@ -309,7 +446,18 @@ pub fn speed_from_raw(s: &RawSpeed, key: &str, base: &Path) -> Result<SpeedDistr
                     .weight
                     .ok_or_else(|| Error::param(format!("{ck}.weight"), "missing"))?;
                 require_positive(&format!("{ck}.weight"), w)?;
-                parts.push((w, speed_from_raw(c, &ck, base)?));
+                plausible(&format!("{ck}.weight"), w, WEIGHT_RANGE)?;
+                parts.push((w, speed_in(c, &ck, depth + 1, ctx)?));
+            }
+            let total: f64 = parts.iter().map(|(w, _)| w).sum();
+            // Weights written as fractions that sum to one within rounding of the
+            // decimal text (1e-9) are not worth a note.
+            if (total - 1.0).abs() > 1e-9 {
+                ctx.notes.push(format!(
+                    "{}: the weights of `{key}.components` sum to {}; normalised to sum to 1",
+                    ctx.source,
+                    short(total)
+                ));
             }
             SpeedDistribution::mixture(parts)
         }

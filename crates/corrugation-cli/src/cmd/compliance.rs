@@ -17,7 +17,7 @@ pub struct Args {
     #[command(flatten)]
     pub target: TargetArg,
     /// Number of compliance values from 0 to 1.
-    #[arg(long, default_value_t = 11)]
+    #[arg(long, default_value_t = 11, value_parser = crate::common::count_usize::<2, 10_000>)]
     pub steps: usize,
     /// Write the figure (FILE.svg, FILE.png).
     #[arg(long, value_name = "FILE")]

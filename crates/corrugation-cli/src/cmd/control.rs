@@ -7,7 +7,6 @@ use anyhow::{Context, Result};
 use corrugation::control::{
     compliance_mixture, control_study, spread_scaled, ControlStudy, GrindAmplitudes,
 };
-use corrugation::site::Site;
 use corrugation::speed::SpeedDistribution;
 use std::path::PathBuf;
 
@@ -28,7 +27,7 @@ impl TargetArg {
     pub fn controlled(&self, baseline: &SpeedDistribution) -> Result<SpeedDistribution> {
         match &self.target_site {
             Some(p) => {
-                let s = Site::from_file(p)
+                let s = crate::common::load_site(p)
                     .with_context(|| format!("cannot load target site {}", p.display()))?;
                 Ok(s.speed()
                     .with_context(|| format!("target site {}", p.display()))?
@@ -61,6 +60,14 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
+    corrugation::error::require_positive("--initial-amplitude-um", args.initial_amplitude_um)?;
+    corrugation::error::require_positive("--limit-amplitude-um", args.limit_amplitude_um)?;
+    anyhow::ensure!(
+        args.limit_amplitude_um > args.initial_amplitude_um,
+        "--limit-amplitude-um {} must exceed --initial-amplitude-um {}: a grind interval is the time to grow from the one to the other",
+        corrugation::error::short(args.limit_amplitude_um),
+        corrugation::error::short(args.initial_amplitude_um)
+    );
     let site = args.site.load()?;
     let model = site.model()?;
     let baseline = site.speed()?;

@@ -76,7 +76,7 @@ pub struct Args {
     #[arg(long, default_value_t = 15.0, allow_negative_numbers = true)]
     pub speed_m_s: f64,
     /// FASTSIM grid: N strips × N elements.
-    #[arg(long, default_value_t = 40)]
+    #[arg(long, default_value_t = 40, value_parser = crate::common::count_usize::<2, 2_000>)]
     pub grid: usize,
     /// Parameter set of Polach's law.
     #[arg(long, value_enum, default_value = "dry")]
@@ -193,11 +193,14 @@ pub fn run(args: Args) -> Result<()> {
             "longitudinal_power_w": f.power.longitudinal_w,
             "lateral_power_w": f.power.lateral_w,
             "spin_power_w": f.power.spin_w,
-            "patch_power_w": f.patch_power_w,
             "fx_over_mu_fn": f.fx_n / limit,
             "fy_over_mu_fn": f.fy_n / limit,
             "kalker": {"c11": k.c11, "c22": k.c22, "c23": k.c23, "c33_simplified": k.c33_simplified},
         });
+        // Only FASTSIM integrates the power density over the patch: absent, not null.
+        if let Some(p) = f.patch_power_w {
+            v["patch_power_w"] = json!(p);
+        }
         if args.law == LawArg::Fastsim {
             v["bound"] = json!(format!("{:?}", args.bound).to_lowercase());
             v["grid"] = json!(args.grid);

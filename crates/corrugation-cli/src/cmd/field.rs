@@ -38,7 +38,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let site = args.site.load()?;
-    let campaign = Campaign::from_file(&args.campaign)
+    let campaign = Campaign::from_file_in(&args.campaign, crate::common::data_root())
         .with_context(|| format!("cannot read campaign {}", args.campaign.display()))?;
     let measurements = load_campaign(&campaign)?;
     let options = FieldOptions {

@@ -14,10 +14,10 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
     /// Seed of the profiles (default: the committed examples' seed).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::common::count_u64::<0, { u64::MAX }>)]
     pub profile_seed: Option<u64>,
     /// Seed of the speed log (default: the committed examples' seed).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::common::count_u64::<0, { u64::MAX }>)]
     pub speed_seed: Option<u64>,
 }
 

@@ -42,7 +42,7 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     pub spectrum_csv: Option<PathBuf>,
     /// Points of the written spectrum (log-spaced).
-    #[arg(long, default_value_t = 400)]
+    #[arg(long, default_value_t = 400, value_parser = crate::common::count_usize::<2, 100_000>)]
     pub points: usize,
     /// Write the figure of G(λ) for the existing and the controlled distribution
     /// (FILE.svg and FILE.png).

@@ -60,7 +60,7 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     pub profile: PathBuf,
     /// Wheelset passes to simulate (with --accel A, N/A simulated passes, rounded up).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::common::count_u64::<1, 1_000_000_000_000>)]
     pub passes: u64,
     /// Replay pass speeds from this log (`speed_kmh`), in file order, cycling.
     #[arg(long, value_name = "FILE")]
@@ -69,14 +69,14 @@ pub struct Args {
     #[arg(long, default_value_t = 1.0)]
     pub accel: f64,
     /// Seed of the pass speeds drawn from the site's distribution.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = crate::common::count_u64::<0, { u64::MAX }>)]
     pub seed: u64,
     /// Scale the spread of the site's speed distribution about its mean (Section 5).
     #[arg(long, default_value_t = 1.0)]
     pub sd_scale: f64,
     /// Snapshot (profile file and peak history) every K simulated passes
     /// (default: 20 snapshots over the run).
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", value_parser = crate::common::count_u64::<1, 1_000_000_000_000>)]
     pub snapshot_every: Option<u64>,
     #[arg(long, value_enum, default_value_t = Contact::Linear)]
     pub contact: Contact,
@@ -140,6 +140,24 @@ fn inputs(args: &Args) -> Result<Inputs> {
     if args.detrend {
         profile.heights_m = corrugation::field::filter::detrend(&profile.heights_m);
     }
+    // A flat profile has no amplitude to grow: its growth rate is 0/0.
+    let (lo, hi) = profile
+        .heights_m
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &h| (a.min(h), b.max(h)));
+    if !(hi > lo) {
+        bail!(
+            "profile {} is flat (every height equal{}): it has no roughness to grow, so its growth rate is undefined",
+            args.profile.display(),
+            if args.detrend { " after --detrend" } else { "" }
+        );
+    }
+    if !(args.checkpoint_every_s.is_finite() && args.checkpoint_every_s > 0.0) {
+        bail!(
+            "--checkpoint-every-s must be finite and > 0, got {}",
+            corrugation::error::short(args.checkpoint_every_s)
+        );
+    }
     let speeds = match &args.speed_log {
         Some(p) => {
             let kmh = read_speed_log(p)
@@ -155,7 +173,10 @@ fn inputs(args: &Args) -> Result<Inputs> {
         bail!("--passes must be ≥ 1");
     }
     if !(args.accel >= 1.0 && args.accel.is_finite()) {
-        bail!("--accel must be finite and ≥ 1 (each simulated pass stands for A wheelset passes), got {}", args.accel);
+        bail!(
+            "--accel must be finite and ≥ 1 (each simulated pass stands for A wheelset passes), got {}",
+            corrugation::error::short(args.accel)
+        );
     }
     let simulated = (args.passes as f64 / args.accel).ceil().max(1.0) as u64;
     let method = match (args.contact, args.path) {

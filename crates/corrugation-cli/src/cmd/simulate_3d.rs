@@ -51,16 +51,16 @@ pub struct Args {
     #[command(flatten)]
     pub site: SiteArg,
     /// Independent Monte Carlo sets (default: the site's `model_3d.sets`).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::common::count_usize::<1, 100_000>)]
     pub sets: Option<usize>,
     /// Bogie passes per set (default: `model_3d.bogie_passes_per_set`).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::common::count_usize::<2, 100_000_000>)]
     pub passes: Option<usize>,
     /// Accelerated wear factor (default: `model_3d.accelerated_wear_factor`).
     #[arg(long)]
     pub accel: Option<f64>,
     /// Seed of the pass speeds.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::common::count_u64::<0, { u64::MAX }>)]
     pub seed: u64,
     /// Scale of the speed distribution's spread about its mean (2 = Section 5).
     #[arg(long, default_value_t = 1.0)]
@@ -934,13 +934,20 @@ pub fn run(a: Args) -> Result<()> {
     }
     let quiet = a.output.quiet || a.output.json;
     let t0 = std::time::Instant::now();
-    let (sets, agg) = setup.run(
-        a.out.as_deref(),
-        a.resume,
-        quiet,
-        a.stop_after,
-        a.checkpoint_every_s,
-    )?;
+    let (sets, agg) = setup
+        .run(
+            a.out.as_deref(),
+            a.resume,
+            quiet,
+            a.stop_after,
+            a.checkpoint_every_s,
+        )
+        .with_context(|| {
+            format!(
+                "simulate-3d of site {} on the profile {}",
+                setup.site.source, setup.profile_source
+            )
+        })?;
     let seconds = t0.elapsed().as_secs_f64();
     let analytic = analytic_rate(&setup.site, setup.sd_scale);
     if let (Some(dir), Some(owned)) = (&a.out, &owned) {

@@ -23,12 +23,25 @@ pub struct Args {
     pub output: OutputArg,
 }
 
+/// Most histogram bins of the figure (far more than a figure can show).
+const MAX_BINS: u64 = 100_000;
+
 pub fn run(args: Args) -> Result<()> {
     let speeds = read_speed_log(&args.file)?;
     let stats =
         SpeedLogStats::of(&speeds).with_context(|| format!("speed log {}", args.file.display()))?;
     if let Some(stem) = &args.plot {
-        corrugation::error::require_positive("bin_kmh", args.bin_kmh)?;
+        corrugation::error::require_positive("--bin-kmh", args.bin_kmh)?;
+        // The histogram allocates one bin per width over the speed range.
+        let bins = (stats.max_kmh - stats.min_kmh) / args.bin_kmh;
+        anyhow::ensure!(
+            bins <= MAX_BINS as f64,
+            "--bin-kmh {} gives {} bins over {}–{} km/h; at most {MAX_BINS}",
+            corrugation::error::short(args.bin_kmh),
+            corrugation::error::short(bins.ceil()),
+            corrugation::error::short(stats.min_kmh),
+            corrugation::error::short(stats.max_kmh)
+        );
         chart(&stats, &speeds, args.bin_kmh)
             .write(stem)
             .with_context(|| format!("cannot write figure {}", stem.display()))?;

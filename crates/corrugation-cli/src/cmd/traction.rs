@@ -34,6 +34,15 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
+    use corrugation::error::{require_in_range, require_positive};
+    require_positive("--approach-distance-m", args.approach_distance_m)?;
+    require_in_range("--stopping-fraction", args.stopping_fraction, 0.0, 1.0)?;
+    // A station speed is ≥ 0 (0: stopping trains, half-normal) and below any train's.
+    require_in_range("--stopping-speed-kmh", args.stopping_speed_kmh, 0.0, 1000.0)?;
+    require_in_range("--express-speed-kmh", args.express_speed_kmh, 0.0, 1000.0)?;
+    if let Some(sd) = args.station_sd_kmh {
+        require_in_range("--station-sd-kmh", sd, 1e-6, 500.0)?;
+    }
     let site = args.site.load()?;
     let existing = site.speed()?;
     let controlled = args.target.controlled(existing)?;

@@ -66,7 +66,7 @@ pub fn field_data(analysis: &FieldAnalysis, modes: usize) -> Result<FieldData> {
 pub fn analyse(campaign: &Option<PathBuf>, site: &Site) -> Result<FieldAnalysis> {
     let measurements = match campaign {
         Some(p) => {
-            let c = Campaign::from_file(p)
+            let c = Campaign::from_file_in(p, crate::common::data_root())
                 .with_context(|| format!("cannot read campaign {}", p.display()))?;
             load_campaign(&c)?
         }
@@ -114,6 +114,7 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(p) = &args.receptance {
         let r = corrugation::io::read_receptance(p)
             .with_context(|| format!("cannot read receptance {}", p.display()))?;
+        corrugation::io::require_rows(&r, p, None)?;
         let fit = corrugation::fit::fit_receptance(&r, 5.min(r.len() / 3).max(1))?;
         for (i, m) in start.modes.iter().enumerate() {
             let nearest = fit

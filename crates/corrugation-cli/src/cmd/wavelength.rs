@@ -100,12 +100,19 @@ pub fn modal_set(vertical: bool, position: &str) -> Result<RailReceptance> {
     }))
 }
 
-fn load(path: &Option<PathBuf>, vertical: bool, position: &str) -> Result<RailReceptance> {
+fn load(
+    path: &Option<PathBuf>,
+    vertical: bool,
+    position: &str,
+    band_hz: (f64, f64),
+) -> Result<RailReceptance> {
     match path {
-        Some(p) => Ok(RailReceptance::Measured(
-            corrugation::io::read_receptance(p)
-                .with_context(|| format!("cannot read receptance {}", p.display()))?,
-        )),
+        Some(p) => {
+            let data = corrugation::io::read_receptance(p)
+                .with_context(|| format!("cannot read receptance {}", p.display()))?;
+            corrugation::io::require_rows(&data, p, Some(band_hz))?;
+            Ok(RailReceptance::Measured(data))
+        }
         None => modal_set(vertical, position),
     }
 }
@@ -117,10 +124,10 @@ pub fn predict(args: &Args, mean_speed_m_s: f64) -> Result<Prediction> {
         Some(k) => k,
         None => contact.hertz()?.stiffness_n_per_m,
     };
-    let vertical = load(&args.vertical_receptance, true, &args.position)?;
-    let lateral = load(&args.lateral_receptance, false, &args.position)?;
-    let coupling = VerticalCoupling::new(vertical, args.unsprung_mass_kg, stiffness)?;
-    if !(args.min_wavelength_mm > 0.0 && args.max_wavelength_mm > args.min_wavelength_mm) {
+    if !(args.min_wavelength_mm > 0.0
+        && args.max_wavelength_mm > args.min_wavelength_mm
+        && args.max_wavelength_mm.is_finite())
+    {
         anyhow::bail!(
             "invalid wavelength band: need 0 < --min-wavelength-mm < --max-wavelength-mm"
         );
@@ -129,6 +136,9 @@ pub fn predict(args: &Args, mean_speed_m_s: f64) -> Result<Prediction> {
         mean_speed_m_s / (args.max_wavelength_mm * 1e-3),
         mean_speed_m_s / (args.min_wavelength_mm * 1e-3),
     );
+    let vertical = load(&args.vertical_receptance, true, &args.position, band_hz)?;
+    let lateral = load(&args.lateral_receptance, false, &args.position, band_hz)?;
+    let coupling = VerticalCoupling::new(vertical, args.unsprung_mass_kg, stiffness)?;
     let dominant = coupling.dominant_frequency(band_hz.0, band_hz.1)?;
     let k0 = contact.lateral_creep_coefficient_n()?;
     let saturated = vermeulen_johnson_gradient(

@@ -230,6 +230,18 @@ pub fn analyse_campaign(
                     dominant_band.nominal_wavelength_m * 1e3
                 ),
             })?;
+        // A flat record (or one without roughness near the dominant wavelength) has
+        // no amplitude whose logarithm the growth fit could take.
+        if !(fft_peak.amplitude_m.is_finite() && fft_peak.amplitude_m > 0.0 && level.is_finite()) {
+            return Err(Error::Parse {
+                file: m.name.clone(),
+                message: format!(
+                    "no roughness at the dominant wavelength {} mm (amplitude {} um): the growth rate cannot be fitted",
+                    crate::error::short(dominant_wavelength_m * 1e3),
+                    crate::error::short(fft_peak.amplitude_m * 1e6)
+                ),
+            });
+        }
         results.push(MeasurementResult {
             name: m.name.clone(),
             wheelset_passes: m.wheelset_passes,

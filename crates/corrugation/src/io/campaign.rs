@@ -12,6 +12,7 @@
 //! always a typo); every file must exist. Errors name the campaign file and the line
 //! of the offending entry.
 
+use super::DataRoot;
 use crate::error::{Error, Result};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -68,8 +69,27 @@ impl Campaign {
     /// Reads a campaign file; relative profile paths are resolved against its
     /// directory and every profile file must exist.
     pub fn from_file(path: &Path) -> Result<Self> {
+        Self::from_file_in(path, &DataRoot::unconfined())
+    }
+
+    /// [`Campaign::from_file`] with every profile file confined to `root`.
+    pub fn from_file_in(path: &Path, root: &DataRoot) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        let c = Self::from_toml_str(&text, path)?;
+        let mut c = Self::from_toml_str(&text, path)?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        for m in &mut c.measurements {
+            m.file = root
+                .resolve(
+                    &m.file_as_written,
+                    base,
+                    &path.display().to_string(),
+                    "measurement.file",
+                )
+                .map_err(|e| match e {
+                    Error::Parse { message, .. } => Error::data(path, m.line, message),
+                    other => other,
+                })?;
+        }
         for m in &c.measurements {
             if !m.file.is_file() {
                 return Err(Error::data(
@@ -89,10 +109,8 @@ impl Campaign {
     /// Parses campaign text; `source` names it in errors and its directory resolves
     /// relative paths. Files are not opened.
     pub fn from_toml_str(text: &str, source: &Path) -> Result<Self> {
-        let raw: RawCampaign = toml::from_str(text).map_err(|e| Error::Parse {
-            file: source.display().to_string(),
-            message: e.to_string().trim_end().to_string(),
-        })?;
+        let raw: RawCampaign =
+            toml::from_str(text).map_err(|e| super::toml_error(&source.display().to_string(), text, &e))?;
         let base = source.parent().unwrap_or(Path::new("."));
         if raw.measurement.len() < 2 {
             return Err(Error::Parse {

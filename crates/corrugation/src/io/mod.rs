@@ -2,19 +2,23 @@
 //! every error, and atomic writes (a file is written whole or not at all).
 
 mod campaign;
+mod data_root;
 mod profile;
 mod receptance;
 mod speed_log;
 mod transverse;
 
 pub use campaign::{Campaign, Measurement};
+pub use data_root::DataRoot;
 
 pub use profile::{read_profile, read_profile_from, Profile, SPACING_TOLERANCE};
-pub use receptance::{read_receptance, read_receptance_from, receptance_csv};
+pub use receptance::{
+    read_receptance, read_receptance_from, receptance_csv, require_rows, MIN_RECEPTANCE_ROWS,
+};
 pub use speed_log::{read_speed_log, read_speed_log_from};
-pub use transverse::{read_transverse_profile, TransverseProfile};
+pub use transverse::{read_transverse_profile, read_transverse_profile_from, TransverseProfile};
 
-use crate::error::{Error, Result};
+use crate::error::{excerpt, short, Error, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -74,18 +78,28 @@ pub fn create_parent(path: &Path) -> Result<()> {
 /// A CSV reader for the project's data files: header row, `#` comments, trimmed.
 pub fn csv_reader(path: &Path) -> Result<csv::Reader<std::io::BufReader<std::fs::File>>> {
     let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    // A device or a pipe (`/dev/zero`) could stream forever.
+    let is_file = file.metadata().map(|m| m.is_file()).unwrap_or(false);
+    if !is_file {
+        return Err(Error::Parse {
+            file: path.display().to_string(),
+            message: "not a regular file".into(),
+        });
+    }
     Ok(csv_reader_from(std::io::BufReader::with_capacity(
         1 << 20,
         file,
     )))
 }
 
-/// The same CSV conventions over any reader (embedded data, tests).
+/// The same CSV conventions over any reader (embedded data, tests). Not flexible:
+/// a row with more or fewer fields than the header is an error (`60,7` in a
+/// one-column file is a broken row, not the value 60).
 pub fn csv_reader_from<R: std::io::Read>(reader: R) -> csv::Reader<R> {
     csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
-        .flexible(true)
+        .flexible(false)
         .from_reader(reader)
 }
 
@@ -110,8 +124,8 @@ pub fn column_index<R: std::io::Read>(
             path,
             1,
             format!(
-                "missing column `{column}` (header is `{}`)",
-                headers.iter().collect::<Vec<_>>().join(",")
+                "missing column `{column}` (header starts `{}`)",
+                excerpt(&headers.iter().collect::<Vec<_>>().join(","))
             ),
         )
     })
@@ -125,28 +139,101 @@ pub fn next_record<R: std::io::Read>(
     path: &Path,
 ) -> Result<bool> {
     rdr.read_record(record).map_err(|e| {
-        let line = e.position().map(|p| p.line()).unwrap_or(0);
-        Error::data(path, line, e.to_string())
+        let line = e.position().map(|p| p.line()).unwrap_or(1);
+        let message = match e.kind() {
+            csv::ErrorKind::UnequalLengths {
+                expected_len, len, ..
+            } => format!("row has {len} fields, the header has {expected_len}"),
+            csv::ErrorKind::Utf8 { .. } => "not valid UTF-8 text".to_string(),
+            _ => excerpt(&e.to_string()),
+        };
+        Error::data(path, line, message)
     })
+}
+
+/// Line of a record (1-based), for messages.
+pub fn line_of_record(record: &csv::StringRecord) -> u64 {
+    record.position().map(|p| p.line()).unwrap_or(1)
 }
 
 /// Parses a finite number in column `col` of a record, naming file and line on error.
 pub fn parse_field(record: &csv::StringRecord, col: usize, name: &str, path: &Path) -> Result<f64> {
-    let line = record.position().map(|p| p.line()).unwrap_or(0);
+    let line = line_of_record(record);
     let text = record
         .get(col)
         .ok_or_else(|| Error::data(path, line, format!("missing value of `{name}`")))?;
-    let v: f64 = text
-        .parse()
-        .map_err(|_| Error::data(path, line, format!("`{name}` is not a number: \"{text}\"")))?;
+    let v: f64 = text.parse().map_err(|_| {
+        Error::data(
+            path,
+            line,
+            format!("`{name}` is not a number: \"{}\"", excerpt(text)),
+        )
+    })?;
     if !v.is_finite() {
         return Err(Error::data(
             path,
             line,
-            format!("`{name}` is not finite: \"{text}\""),
+            format!("`{name}` is not finite: \"{}\"", excerpt(text)),
         ));
     }
     Ok(v)
+}
+
+/// [`parse_field`] and a plausibility range `[lo, hi]` (see the README, "Plausible
+/// ranges"): values outside it are typos or wrong units, and some would overflow
+/// the model's squares.
+pub fn parse_field_in(
+    record: &csv::StringRecord,
+    col: usize,
+    name: &str,
+    path: &Path,
+    (lo, hi): (f64, f64),
+) -> Result<f64> {
+    let v = parse_field(record, col, name, path)?;
+    if !(lo..=hi).contains(&v) {
+        return Err(Error::data(
+            path,
+            line_of_record(record),
+            format!(
+                "`{name}` = {} is outside the plausible range [{}, {}]",
+                short(v),
+                short(lo),
+                short(hi)
+            ),
+        ));
+    }
+    Ok(v)
+}
+
+/// A TOML syntax or schema error as `file:line: message`, without the toml crate's
+/// echo of the offending source line (which may be long or hold control characters).
+pub fn toml_error(file: &str, text: &str, e: &toml::de::Error) -> Error {
+    let message = excerpt_message(e.message());
+    match e.span() {
+        Some(span) => Error::Data {
+            file: file.to_string(),
+            line: text.as_bytes()[..span.start.min(text.len())]
+                .iter()
+                .filter(|&&b| b == b'\n')
+                .count() as u64
+                + 1,
+            message,
+        },
+        None => Error::Parse {
+            file: file.to_string(),
+            message,
+        },
+    }
+}
+
+/// A parser's message trimmed to one short line (it may quote the input).
+fn excerpt_message(message: &str) -> String {
+    let first = message.lines().next().unwrap_or("").trim();
+    if first.chars().count() > 200 {
+        format!("{}…", first.chars().take(200).collect::<String>())
+    } else {
+        first.to_string()
+    }
 }
 
 /// Writes `text` to a per-process temporary directory for reader tests.
@@ -162,6 +249,24 @@ pub(crate) fn test_file(tag: &str, name: &str, text: &str) -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ragged_rows_are_errors_naming_file_and_line() {
+        let p = test_file("io", "ragged.csv", "speed_kmh\n50\n60,7\n");
+        let e = read_speed_log(&p).unwrap_err().to_string();
+        assert!(e.contains("ragged.csv:3") && e.contains("2 fields"), "{e}");
+        let p = test_file("io", "short.csv", "distance_m,height_um\n0,1\n0.001\n");
+        let e = read_profile(&p).unwrap_err().to_string();
+        assert!(e.contains("short.csv:3") && e.contains("1 fields"), "{e}");
+    }
+
+    #[test]
+    fn header_echo_is_a_short_excerpt() {
+        let long = format!("root:x:0:0:{}\n1\n2\n", "y".repeat(200));
+        let p = test_file("io", "passwd", &long);
+        let e = read_speed_log(&p).unwrap_err().to_string();
+        assert!(e.contains("missing column") && e.len() < 160, "{e}");
+    }
 
     #[test]
     fn atomic_write_replaces_whole_file() {

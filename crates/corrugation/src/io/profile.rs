@@ -4,9 +4,15 @@
 //! encoders quantise position; a larger jitter means a dropped or duplicated sample,
 //! which would smear the spectrum). Streaming: one pass, values only.
 
-use super::{column_index, csv_reader, csv_reader_from, parse_field};
-use crate::error::{Error, Result};
+use super::{column_index, csv_reader, csv_reader_from, line_of_record, parse_field_in};
+use crate::error::{short, Error, Result};
 use std::path::Path;
+
+/// Plausible `height_um` (µm): ±1 m. Corrugation is tens of µm and a trolley's
+/// baseline offset some mm; 1e200 µm would overflow the squares of the spectrum.
+pub const HEIGHT_RANGE_UM: (f64, f64) = (-1e6, 1e6);
+/// Plausible `distance_m` (m): ±10,000 km.
+pub const DISTANCE_RANGE_M: (f64, f64) = (-1e7, 1e7);
 
 /// Relative tolerance on the sample spacing.
 pub const SPACING_TOLERANCE: f64 = 0.01;
@@ -82,9 +88,9 @@ fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<P
         if !super::next_record(&mut rdr, &mut record, path)? {
             break;
         }
-        let line = record.position().map(|p| p.line()).unwrap_or(0);
-        let d = parse_field(&record, dcol, "distance_m", path)?;
-        let h = parse_field(&record, hcol, "height_um", path)?;
+        let line = line_of_record(&record);
+        let d = parse_field_in(&record, dcol, "distance_m", path, DISTANCE_RANGE_M)?;
+        let h = parse_field_in(&record, hcol, "height_um", path, HEIGHT_RANGE_UM)?;
         if heights.is_empty() {
             first = d;
         } else {
@@ -92,7 +98,11 @@ fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<P
                 return Err(Error::data(
                     path,
                     line,
-                    format!("distance_m must increase: {d} after {prev}"),
+                    format!(
+                        "distance_m must increase: {} after {}",
+                        short(d),
+                        short(prev)
+                    ),
                 ));
             }
             let step = d - prev;
@@ -109,7 +119,9 @@ fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<P
                     path,
                     line,
                     format!(
-                        "non-uniform spacing: step {step} m, expected {mean_step} m (±{} %)",
+                        "non-uniform spacing: step {} m, expected {} m (±{} %)",
+                        short(step),
+                        short(mean_step),
                         SPACING_TOLERANCE * 100.0
                     ),
                 ));
@@ -163,6 +175,11 @@ mod tests {
                 "dec.csv",
                 "distance_m,height_um\n0,1\n0.001,1\n0.0005,1\n",
                 "must increase",
+            ),
+            (
+                "huge.csv",
+                "distance_m,height_um\n0,1\n0.001,1e200\n",
+                "huge.csv:3: `height_um` = 1e200 is outside the plausible range",
             ),
             (
                 "gap.csv",

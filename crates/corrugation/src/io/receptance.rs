@@ -1,9 +1,14 @@
 //! Receptance reader and writer: CSV `frequency_hz,real_m_per_n,imag_m_per_n`
 //! (DESIGN.md), strictly increasing positive frequencies, finite values.
 
-use super::{column_index, csv_reader, csv_reader_from, parse_field};
+use super::{column_index, csv_reader, csv_reader_from, line_of_record, parse_field, parse_field_in};
 use crate::dynamics::MeasuredReceptance;
-use crate::error::{Error, Result};
+use crate::error::{short, Error, Result};
+
+/// Plausible `frequency_hz` (Hz): a rail receptance is measured below 100 kHz.
+pub const FREQUENCY_RANGE_HZ: (f64, f64) = (0.0, 1e5);
+/// Plausible receptance parts (m/N): a rail moves far less than 1 mm per N.
+pub const RECEPTANCE_RANGE_M_PER_N: (f64, f64) = (-1e-3, 1e-3);
 use num_complex::Complex64;
 use std::path::Path;
 
@@ -30,26 +35,31 @@ fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<M
         if !super::next_record(&mut rdr, &mut record, path)? {
             break;
         }
-        let line = record.position().map(|p| p.line()).unwrap_or(0);
+        let line = line_of_record(&record);
         let f = parse_field(&record, cf, "frequency_hz", path)?;
         if f <= 0.0 {
             return Err(Error::data(
                 path,
                 line,
-                format!("frequency_hz must be > 0, got {f}"),
+                format!("frequency_hz must be > 0, got {}", short(f)),
             ));
         }
+        let f = parse_field_in(&record, cf, "frequency_hz", path, FREQUENCY_RANGE_HZ)?;
         if let Some(&prev) = freq.last() {
             if f <= prev {
                 return Err(Error::data(
                     path,
                     line,
-                    format!("frequency_hz must increase strictly ({prev} then {f})"),
+                    format!(
+                        "frequency_hz must increase strictly ({} then {})",
+                        short(prev),
+                        short(f)
+                    ),
                 ));
             }
         }
-        let re = parse_field(&record, cr, "real_m_per_n", path)?;
-        let im = parse_field(&record, ci, "imag_m_per_n", path)?;
+        let re = parse_field_in(&record, cr, "real_m_per_n", path, RECEPTANCE_RANGE_M_PER_N)?;
+        let im = parse_field_in(&record, ci, "imag_m_per_n", path, RECEPTANCE_RANGE_M_PER_N)?;
         freq.push(f);
         values.push(Complex64::new(re, im));
     }
@@ -61,6 +71,39 @@ fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<M
         ));
     }
     MeasuredReceptance::new(freq, values, &path.display().to_string())
+}
+
+/// Fewest rows of a measured receptance for a modal fit (`tune`) or a dominant
+/// frequency (`wavelength`): four per parameter of one SDOF mode (mass, stiffness,
+/// damping). Three rows are interpolated into a "resonance" anywhere.
+pub const MIN_RECEPTANCE_ROWS: usize = 12;
+
+/// Checks that `data` (read from `path`) has at least [`MIN_RECEPTANCE_ROWS`] rows,
+/// inside `band_hz` when given.
+pub fn require_rows(
+    data: &MeasuredReceptance,
+    path: &Path,
+    band_hz: Option<(f64, f64)>,
+) -> Result<()> {
+    let (n, within) = match band_hz {
+        Some((lo, hi)) => (
+            data.frequency_hz
+                .iter()
+                .filter(|&&f| (lo..=hi).contains(&f))
+                .count(),
+            format!(" in the band {}–{} Hz", short(lo), short(hi)),
+        ),
+        None => (data.frequency_hz.len(), String::new()),
+    };
+    if n < MIN_RECEPTANCE_ROWS {
+        return Err(Error::Parse {
+            file: path.display().to_string(),
+            message: format!(
+                "{n} receptance rows{within}; at least {MIN_RECEPTANCE_ROWS} are needed to resolve a resonance"
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// The receptance as CSV text, with `comment` lines (`# …`) first.
@@ -92,6 +135,8 @@ mod tests {
         assert_eq!(r.receptance_m_per_n[1], Complex64::new(3e-9, -1e-9));
         let again = with_file("again.csv", &receptance_csv(&r, "x"));
         assert_eq!(read_receptance(&again).unwrap(), r);
+        let e = require_rows(&r, &ok, None).unwrap_err().to_string();
+        assert!(e.contains("ok.csv: 2 receptance rows"), "{e}");
         for (name, text, needle) in [
             ("zero.csv", format!("{h}0,1e-9,0\n10,1e-9,0\n"), ":2:"),
             (
@@ -111,6 +156,8 @@ mod tests {
                 "real_m_per_n",
             ),
             ("one.csv", format!("{h}10,1e-9,0\n"), "at least two"),
+            ("huge.csv", format!("{h}10,1e300,0\n20,0,0\n"), "huge.csv:2: `real_m_per_n` = 1e300"),
+            ("ragged.csv", format!("{h}10,1e-9\n20,0,0\n"), "ragged.csv:2: row has 2 fields"),
         ] {
             let e = read_receptance(&with_file(name, &text))
                 .unwrap_err()

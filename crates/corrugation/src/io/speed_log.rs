@@ -1,11 +1,13 @@
 //! Speed-log reader: CSV with a `speed_kmh` column (one row per bogie pass; other
 //! columns ignored), streamed so that logs of 10^7 passes need only their values.
 
-use super::{column_index, csv_reader, csv_reader_from, parse_field};
-use crate::error::{Error, Result};
+use super::{column_index, csv_reader, csv_reader_from, line_of_record, parse_field};
+use crate::error::{short, Error, Result};
+use crate::site::SPEED_RANGE_KMH;
 use std::path::Path;
 
-/// Reads the `speed_kmh` column. Every speed must be finite and > 0; at least two rows.
+/// Reads the `speed_kmh` column. Every speed must be finite and inside
+/// [`SPEED_RANGE_KMH`]; at least two rows.
 pub fn read_speed_log(path: &Path) -> Result<Vec<f64>> {
     read_rows(csv_reader(path)?, path)
 }
@@ -25,11 +27,23 @@ fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<V
         }
         let v = parse_field(&record, col, "speed_kmh", path)?;
         if v <= 0.0 {
-            let line = record.position().map(|p| p.line()).unwrap_or(0);
             return Err(Error::data(
                 path,
-                line,
-                format!("speed_kmh must be > 0, got {v}"),
+                line_of_record(&record),
+                format!("speed_kmh must be > 0, got {}", short(v)),
+            ));
+        }
+        let (lo, hi) = SPEED_RANGE_KMH;
+        if !(lo..=hi).contains(&v) {
+            return Err(Error::data(
+                path,
+                line_of_record(&record),
+                format!(
+                    "speed_kmh = {} is outside the plausible range [{}, {}] km/h",
+                    short(v),
+                    short(lo),
+                    short(hi)
+                ),
             ));
         }
         speeds.push(v);
@@ -64,6 +78,9 @@ mod tests {
             ("text.csv", "speed_kmh\n50\nfast\n", "not a number"),
             ("neg.csv", "speed_kmh\n50\n-1\n", "must be > 0"),
             ("zero.csv", "speed_kmh\n0\n50\n", ":2:"),
+            ("fast.csv", "speed_kmh\n50\n1e308\n", "fast.csv:3: speed_kmh = 1e308"),
+            ("slow.csv", "speed_kmh\n1e-300\n50\n", "slow.csv:2: speed_kmh = 1e-300"),
+            ("ragged.csv", "speed_kmh\n60,7\n50\n", "ragged.csv:2: row has 2 fields"),
         ] {
             let e = read_speed_log(&with_file(name, text))
                 .unwrap_err()

@@ -6,7 +6,7 @@
 //! - rail: y from the rail's centre line, z the height of the head (0 at the crown,
 //!   negative below).
 
-use super::{column_index, csv_reader, next_record, parse_field};
+use super::{column_index, csv_reader, csv_reader_from, line_of_record, next_record, parse_field_in};
 use crate::error::{Error, Result};
 use std::path::Path;
 
@@ -58,26 +58,44 @@ impl TransverseProfile {
     }
 }
 
+/// Plausible `y_mm` and `z_mm` (mm): a wheel or rail head is some 150 mm wide.
+pub const COORDINATE_RANGE_MM: (f64, f64) = (-1e3, 1e3);
+
 /// Reads a transverse profile; errors name the file and line.
 pub fn read_transverse_profile(path: &Path) -> Result<TransverseProfile> {
-    let mut rdr = csv_reader(path)?;
+    read_rows(csv_reader(path)?, path)
+}
+
+/// Reads transverse-profile CSV text from any reader; `path` names it in errors.
+pub fn read_transverse_profile_from<R: std::io::Read>(
+    reader: R,
+    path: &Path,
+) -> Result<TransverseProfile> {
+    read_rows(csv_reader_from(reader), path)
+}
+
+fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<TransverseProfile> {
     let ycol = column_index(&mut rdr, path, "y_mm")?;
     let zcol = column_index(&mut rdr, path, "z_mm")?;
     let mut record = csv::StringRecord::new();
     let (mut y, mut z) = (Vec::new(), Vec::new());
     while next_record(&mut rdr, &mut record, path)? {
-        let yv = parse_field(&record, ycol, "y_mm", path)? * 1e-3;
-        let zv = parse_field(&record, zcol, "z_mm", path)? * 1e-3;
+        let yv = parse_field_in(&record, ycol, "y_mm", path, COORDINATE_RANGE_MM)? * 1e-3;
+        let zv = parse_field_in(&record, zcol, "z_mm", path, COORDINATE_RANGE_MM)? * 1e-3;
         if let Some(&prev) = y.last() {
             if !(yv > prev) {
-                let line = record.position().map(|p| p.line()).unwrap_or(0);
+                let line = line_of_record(&record);
                 return Err(Error::data(path, line, "`y_mm` must increase strictly"));
             }
         }
         y.push(yv);
         z.push(zv);
     }
-    TransverseProfile::new(y, z).map_err(|e| Error::data(path, 0, e.to_string()))
+    // A whole-file condition (too few points): no line to name.
+    TransverseProfile::new(y, z).map_err(|e| Error::Parse {
+        file: path.display().to_string(),
+        message: e.to_string(),
+    })
 }
 
 #[cfg(test)]
@@ -93,5 +111,8 @@ mod tests {
         let p = crate::io::test_file("tr", "b.csv", "y_mm,z_mm\n0,0\n1,0\n1,2\n2,0\n3,0\n");
         let e = read_transverse_profile(&p).unwrap_err().to_string();
         assert!(e.contains("b.csv") && e.contains(":4"), "{e}");
+        let p = crate::io::test_file("tr", "few.csv", "y_mm,z_mm\n0,0\n1,0\n");
+        let e = read_transverse_profile(&p).unwrap_err().to_string();
+        assert!(e.contains("few.csv: ") && !e.contains(":0:"), "{e}");
     }
 }

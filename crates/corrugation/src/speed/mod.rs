@@ -15,6 +15,11 @@ use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 use statrs::function::erf::erfc;
 
+/// Deepest nesting of mixtures (a mixture of mixtures is depth 2). Real sites need
+/// two or three levels; the limit keeps recursion (moments, quadrature, sampling)
+/// far from the stack's end.
+pub const MAX_MIXTURE_DEPTH: usize = 16;
+
 /// A pass-speed distribution (speeds in m/s).
 #[derive(Debug, Clone, PartialEq)]
 pub enum SpeedDistribution {
@@ -79,9 +84,21 @@ impl SpeedDistribution {
             ));
         }
         let mut total = 0.0;
-        for (i, (w, _)) in components.iter().enumerate() {
+        for (i, (w, d)) in components.iter().enumerate() {
             crate::error::require_positive(&format!("components[{i}].weight"), *w)?;
+            if d.mixture_depth() >= MAX_MIXTURE_DEPTH {
+                return Err(Error::param(
+                    format!("components[{i}]"),
+                    format!("mixtures may nest at most {MAX_MIXTURE_DEPTH} levels"),
+                ));
+            }
             total += w;
+        }
+        if !total.is_finite() {
+            return Err(Error::param(
+                "components",
+                "the sum of the weights overflows",
+            ));
         }
         Ok(SpeedDistribution::Mixture(
             components
@@ -89,6 +106,16 @@ impl SpeedDistribution {
                 .map(|(w, d)| (w / total, d))
                 .collect(),
         ))
+    }
+
+    /// Levels of mixtures in this distribution (0 for a leaf).
+    pub fn mixture_depth(&self) -> usize {
+        match self {
+            SpeedDistribution::Mixture(c) => {
+                1 + c.iter().map(|(_, d)| d.mixture_depth()).max().unwrap_or(0)
+            }
+            _ => 0,
+        }
     }
 
     /// Mean speed (of the truncated distribution).
@@ -307,6 +334,13 @@ mod tests {
         assert!(SpeedDistribution::uniform(5.0, 5.0).is_err());
         assert!(SpeedDistribution::constant(-1.0).is_err());
         assert!(SpeedDistribution::mixture(vec![]).is_err());
+        let mut d = SpeedDistribution::constant(10.0).unwrap();
+        for _ in 0..MAX_MIXTURE_DEPTH {
+            d = SpeedDistribution::mixture(vec![(1.0, d)]).unwrap();
+        }
+        assert_eq!(d.mixture_depth(), MAX_MIXTURE_DEPTH);
+        let e = SpeedDistribution::mixture(vec![(1.0, d)]).unwrap_err();
+        assert!(e.to_string().contains("at most 16"), "{e}");
         assert!(
             SpeedDistribution::mixture(vec![(0.0, SpeedDistribution::constant(1.0).unwrap())])
                 .is_err()
