@@ -73,7 +73,7 @@ pub fn print_json(value: &serde_json::Value) -> Result<()> {
 
 /// Keys whose value is legitimately absent (`null`) in some runs: optional results
 /// (no traffic given, no confidence interval with two measurements, no analytic
-/// reference for a replayed log). Everywhere else serde_json's `null` stands for a
+/// reference for a replayed log, no sd of an unidentified parameter). Everywhere else serde_json's `null` stands for a
 /// NaN or an infinity, which a command must reject or compute, never print.
 const OPTIONAL_KEYS: &[&str] = &[
     "annual_rate",
@@ -87,19 +87,37 @@ const OPTIONAL_KEYS: &[&str] = &[
     "annual_factor",
     "log_slope_se",
     "sd",
+    // `simulate-3d`: no CI from one set; no transverse profiles given.
+    "growth_rate_ci95",
+    "contact_geometry",
+    // `case-study`: a quantity the paper does not state.
+    "paper",
+    // `tune`: the sd of a parameter the field data do not identify.
+    "kb_sd",
+    "kc_sd",
+    "natural_frequency_rad_s_sd",
+    "damping_ratio_sd",
 ];
 
 /// Path (`a.b[2].c`) of the first `null` outside [`OPTIONAL_KEYS`].
 fn first_null(value: &serde_json::Value, path: &str) -> Option<String> {
     use serde_json::Value;
     match value {
-        Value::Null => Some(if path.is_empty() { "(value)".into() } else { path.into() }),
+        Value::Null => Some(if path.is_empty() {
+            "(value)".into()
+        } else {
+            path.into()
+        }),
         Value::Array(items) => items
             .iter()
             .enumerate()
             .find_map(|(i, v)| first_null(v, &format!("{path}[{i}]"))),
         Value::Object(map) => map.iter().find_map(|(k, v)| {
-            let key = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+            let key = if path.is_empty() {
+                k.clone()
+            } else {
+                format!("{path}.{k}")
+            };
             if v.is_null() && OPTIONAL_KEYS.contains(&k.as_str()) {
                 None
             } else {
@@ -129,7 +147,10 @@ pub fn count_u64<const MIN: u64, const MAX: u64>(text: &str) -> Result<u64, Stri
                 ));
             }
             if v >= 9_007_199_254_740_992.0 {
-                return Err(format!("must be at most {MAX}, got {}", corrugation::error::excerpt(t)));
+                return Err(format!(
+                    "must be at most {MAX}, got {}",
+                    corrugation::error::excerpt(t)
+                ));
             }
             v as u64
         }
@@ -157,14 +178,15 @@ pub fn numeric_args_take_hyphens(cmd: clap::Command) -> clap::Command {
         TypeId::of::<u32>(),
         TypeId::of::<i64>(),
     ];
-    cmd.mut_subcommands(numeric_args_take_hyphens).mut_args(move |a| {
-        let id = a.get_value_parser().type_id();
-        if a.get_action().takes_values() && numeric.iter().any(|t| id == *t) {
-            a.allow_hyphen_values(true)
-        } else {
-            a
-        }
-    })
+    cmd.mut_subcommands(numeric_args_take_hyphens)
+        .mut_args(move |a| {
+            let id = a.get_value_parser().type_id();
+            if a.get_action().takes_values() && numeric.iter().any(|t| id == *t) {
+                a.allow_hyphen_values(true)
+            } else {
+                a
+            }
+        })
 }
 
 /// A plain text table with a header and right-aligned columns but the first.
@@ -404,7 +426,10 @@ mod tests {
     #[test]
     fn counts_accept_float_syntax_within_bounds() {
         assert_eq!(count_u64::<1, 1_000_000>("2.65e5"), Ok(265_000));
-        assert_eq!(count_u64::<0, { u64::MAX }>("18446744073709551615"), Ok(u64::MAX));
+        assert_eq!(
+            count_u64::<0, { u64::MAX }>("18446744073709551615"),
+            Ok(u64::MAX)
+        );
         assert_eq!(count_usize::<2, 100>(" 40 "), Ok(40));
         for bad in ["0", "1e9", "-5", "2.5", "nan", "inf", "x", "1e300"] {
             assert!(count_u64::<1, 1_000_000>(bad).is_err(), "{bad}");

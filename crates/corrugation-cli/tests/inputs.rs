@@ -73,9 +73,15 @@ fn negative_numbers_in_exponent_form_reach_the_tools_own_checks() {
     let o = succeeds(&["creep", "--law", "linear", "--eta", "-6.25e-4", "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(v["fy_n"].as_f64().unwrap() < 0.0, "{v}");
-    fails_with(&["growth", "--sd-scale", "-1", "--plot", "x"], &["sd_scale", "> 0"]);
+    fails_with(
+        &["growth", "--sd-scale", "-1", "--plot", "x"],
+        &["sd_scale", "> 0"],
+    );
     fails_with(&["control", "--sd-scale", "-1e0"], &["sd_scale", "> 0"]);
-    fails_with(&["creep", "--law", "linear", "--xi", "-inf"], &["--xi", "-inf"]);
+    fails_with(
+        &["creep", "--law", "linear", "--xi", "-inf"],
+        &["--xi", "-inf"],
+    );
     fails_with(
         &["traction", "--stopping-speed-kmh", "-1e1"],
         &["--stopping-speed-kmh", "got -10"],
@@ -86,8 +92,14 @@ fn negative_numbers_in_exponent_form_reach_the_tools_own_checks() {
     succeeds(&["growth", "--points", "2.5e2", "--spectrum-csv", &csv]);
     let rows = std::fs::read_to_string(&csv).unwrap().lines().count();
     assert_eq!(rows, 251);
-    fails_with(&["growth", "--points", "-5"], &["--points", "whole number", "-5"]);
-    fails_with(&["growth", "--points", "2.5"], &["--points", "whole number"]);
+    fails_with(
+        &["growth", "--points", "-5"],
+        &["--points", "whole number", "-5"],
+    );
+    fails_with(
+        &["growth", "--points", "2.5"],
+        &["--points", "whole number"],
+    );
 }
 
 #[test]
@@ -95,11 +107,25 @@ fn size_like_options_are_bounded() {
     // Were: aborts allocating 261 GB.
     fails_with(&["growth", "--points", "1e9"], &["--points", "[2, 100000]"]);
     fails_with(&["growth", "--points", "0"], &["--points", "[2, 100000]"]);
-    fails_with(&["compliance", "--steps", "1e12"], &["--steps", "[2, 10000]"]);
+    fails_with(
+        &["compliance", "--steps", "1e12"],
+        &["--steps", "[2, 10000]"],
+    );
     fails_with(&["creep", "--law", "fastsim", "--grid", "1e6"], &["--grid"]);
     fails_with(&["fit-receptance", "x.csv", "--modes", "1e9"], &["--modes"]);
     fails_with(&["simulate-3d", "--sets", "1e12"], &["--sets"]);
-    fails_with(&["simulate-2d", "--profile", "x", "--out", "x", "--passes", "0"], &["--passes"]);
+    fails_with(
+        &[
+            "simulate-2d",
+            "--profile",
+            "x",
+            "--out",
+            "x",
+            "--passes",
+            "0",
+        ],
+        &["--passes"],
+    );
     let d = dir("bins");
     let log = write(&d, "speeds.csv", "speed_kmh\n50\n60\n55\n");
     let plot = d.join("h").display().to_string();
@@ -120,7 +146,15 @@ fn ragged_csv_rows_are_errors_naming_file_and_line() {
         "distance_m,height_um\n0,1\n0.001,2,3\n0.002,1\n",
     );
     fails_with(
-        &["simulate-2d", "--profile", &prof, "--passes", "10", "--out", &d.join("o").display().to_string()],
+        &[
+            "simulate-2d",
+            "--profile",
+            &prof,
+            "--passes",
+            "10",
+            "--out",
+            &d.join("o").display().to_string(),
+        ],
         &["ragged_profile.csv:3", "3 fields"],
     );
 }
@@ -163,23 +197,50 @@ fn implausible_values_are_errors_naming_the_key() {
         // A number is printed with few digits, never 1e308 as 309 of them.
         assert!(e.len() < 400, "{name}: {e}");
     }
-    let prof = write(&d, "huge.csv", "distance_m,height_um\n0,1\n0.001,1e200\n0.002,1\n");
+    let prof = write(
+        &d,
+        "huge.csv",
+        "distance_m,height_um\n0,1\n0.001,1e200\n0.002,1\n",
+    );
     fails_with(
-        &["simulate-2d", "--profile", &prof, "--passes", "10", "--out", &d.join("o").display().to_string()],
+        &[
+            "simulate-2d",
+            "--profile",
+            &prof,
+            "--passes",
+            "10",
+            "--out",
+            &d.join("o").display().to_string(),
+        ],
         &["huge.csv:3", "height_um", "1e200", "plausible range"],
     );
     let log = write(&d, "log.csv", "speed_kmh\n50\n1e308\n");
-    fails_with(&["speeds", &log], &["log.csv:3", "1e308", "plausible range"]);
+    fails_with(
+        &["speeds", &log],
+        &["log.csv:3", "1e308", "plausible range"],
+    );
     fails_with(
         &["control", "--limit-amplitude-um", "3"],
         &["--limit-amplitude-um", "--initial-amplitude-um"],
     );
     fails_with(
-        &["simulate-2d", "--profile", &repo("examples/profile_03_months.csv"), "--passes", "10",
-          "--out", &d.join("o").display().to_string(), "--checkpoint-every-s", "nan"],
+        &[
+            "simulate-2d",
+            "--profile",
+            &repo("examples/profile_03_months.csv"),
+            "--passes",
+            "10",
+            "--out",
+            &d.join("o").display().to_string(),
+            "--checkpoint-every-s",
+            "nan",
+        ],
         &["--checkpoint-every-s", "NaN"],
     );
-    fails_with(&["traction", "--stopping-speed-kmh=-10"], &["--stopping-speed-kmh"]);
+    fails_with(
+        &["traction", "--stopping-speed-kmh=-10"],
+        &["--stopping-speed-kmh"],
+    );
 }
 
 #[test]
@@ -211,8 +272,14 @@ fn mixture_nesting_has_a_documented_limit_with_a_clean_error() {
         let mut key = "speed".to_string();
         for i in 0..levels {
             key.push_str(".components");
-            let kind = if i + 1 < levels { "mixture" } else { "constant" };
-            s.push_str(&format!("[[{key}]]\nweight = 1\ndistribution = \"{kind}\"\n"));
+            let kind = if i + 1 < levels {
+                "mixture"
+            } else {
+                "constant"
+            };
+            s.push_str(&format!(
+                "[[{key}]]\nweight = 1\ndistribution = \"{kind}\"\n"
+            ));
         }
         s.push_str("speed_kmh = 50\n");
         s
@@ -258,7 +325,16 @@ fn flat_profiles_are_rejected_before_any_null() {
     let prof = write(&d, "flat.csv", &text);
     // Was: `peak_growth_rate: null` with exit 0.
     fails_with(
-        &["simulate-2d", "--profile", &prof, "--passes", "100", "--out", &d.join("o").display().to_string(), "--json"],
+        &[
+            "simulate-2d",
+            "--profile",
+            &prof,
+            "--passes",
+            "100",
+            "--out",
+            &d.join("o").display().to_string(),
+            "--json",
+        ],
         &["flat.csv", "flat"],
     );
     // A campaign with a flat record names that record, not only the campaign.
@@ -269,7 +345,10 @@ fn flat_profiles_are_rejected_before_any_null() {
         "campaign.toml",
         "[[measurement]]\nfile = \"flat.csv\"\nwheelset_passes = 0\n[[measurement]]\nfile = \"late.csv\"\nwheelset_passes = 100000\n",
     );
-    fails_with(&["field", "--campaign", &camp], &["flat.csv", "no roughness"]);
+    fails_with(
+        &["field", "--campaign", &camp],
+        &["flat.csv", "no roughness"],
+    );
 }
 
 #[test]
@@ -336,7 +415,10 @@ fn errors_quote_only_a_short_excerpt_of_a_file() {
     );
     let e = fails(&["growth", "--site", &site]);
     assert!(e.contains("missing column `speed_kmh`"), "{e}");
-    assert!(!e.contains("ssssssssssssssssssssssssssssss") && !e.contains("/bin/bash"), "{e}");
+    assert!(
+        !e.contains("ssssssssssssssssssssssssssssss") && !e.contains("/bin/bash"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -344,6 +426,16 @@ fn transverse_reader_never_reports_line_0() {
     let d = dir("transverse");
     let w = write(&d, "wheel.csv", "y_mm,z_mm\n0,0\n1,0\n");
     let r = write(&d, "rail.csv", "y_mm,z_mm\n-2,0\n-1,0\n0,0\n1,0\n2,0\n");
-    let e = fails(&["simulate-3d", "--wheel-profile", &w, "--rail-profile", &r, "--sets", "1", "--passes", "2"]);
+    let e = fails(&[
+        "simulate-3d",
+        "--wheel-profile",
+        &w,
+        "--rail-profile",
+        &r,
+        "--sets",
+        "1",
+        "--passes",
+        "2",
+    ]);
     assert!(e.contains("wheel.csv") && !e.contains(":0:"), "{e}");
 }

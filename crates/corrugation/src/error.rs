@@ -168,7 +168,10 @@ mod tests {
     #[test]
     fn excerpts_are_short_and_escaped() {
         let e = excerpt("root:x:0:0:root:/root:/bin/bash\tmore");
-        assert!(e.chars().count() <= EXCERPT_CHARS + 1 && e.ends_with('…'), "{e}");
+        assert!(
+            e.chars().count() <= EXCERPT_CHARS + 1 && e.ends_with('…'),
+            "{e}"
+        );
         assert_eq!(excerpt("a\u{1b}[31m"), "a\\u{1b}[31m");
         assert_eq!(excerpt("60"), "60");
     }

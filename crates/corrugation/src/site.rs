@@ -415,9 +415,9 @@ fn speed_in(
                 .file
                 .as_ref()
                 .ok_or_else(|| Error::param(format!("{key}.file"), "missing"))?;
-            let path: PathBuf = ctx
-                .root
-                .resolve(file, ctx.base, ctx.source, &format!("{key}.file"))?;
+            let path: PathBuf =
+                ctx.root
+                    .resolve(file, ctx.base, ctx.source, &format!("{key}.file"))?;
             let speeds = crate::io::read_speed_log(&path)?;
             let ms: Vec<f64> = speeds.iter().map(|&v| kmh_to_ms(v)).collect();
             Ok(SpeedDistribution::Empirical(Empirical::from_speeds(&ms)?))

@@ -20,10 +20,47 @@ const CASES: u32 = 160;
 /// Fragments that parsers treat specially: separators, signs, exponents, non-finite
 /// spellings, quoting, TOML structure, huge and tiny numbers, paths.
 const TOKENS: &[&str] = &[
-    ",", "\n", "\r\n", "\"", "#", "-", "+", "e", "e-", "e308", "e-300", "1e200", "nan", "inf",
-    "-inf", "0", "-0", ".", "..", "=", "[", "]", "[[", "]]", "{", "}", "mixture", "empirical",
-    "components", "weight = 1", "file = \"../x.csv\"", "file = \"/etc/passwd\"", "\u{0}", "\u{feff}",
-    "é", " ", "\t", "9999999999999999999999", "1_000", "0x10", "true",
+    ",",
+    "\n",
+    "\r\n",
+    "\"",
+    "#",
+    "-",
+    "+",
+    "e",
+    "e-",
+    "e308",
+    "e-300",
+    "1e200",
+    "nan",
+    "inf",
+    "-inf",
+    "0",
+    "-0",
+    ".",
+    "..",
+    "=",
+    "[",
+    "]",
+    "[[",
+    "]]",
+    "{",
+    "}",
+    "mixture",
+    "empirical",
+    "components",
+    "weight = 1",
+    "file = \"../x.csv\"",
+    "file = \"/etc/passwd\"",
+    "\u{0}",
+    "\u{feff}",
+    "é",
+    " ",
+    "\t",
+    "9999999999999999999999",
+    "1_000",
+    "0x10",
+    "true",
 ];
 
 /// One edit of a byte string.
@@ -93,7 +130,8 @@ fn data_dir() -> PathBuf {
 }
 
 const SPEEDS: &str = "# log\ntime_s,speed_kmh\n0,50.5\n1,60\n2,48.25\n3,55\n4,1e1\n";
-const PROFILE: &str = "# p\ndistance_m,height_um\n0,1.5\n0.001,-2\n0.002,3e0\n0.003,0.25\n0.004,-1\n0.005,2\n";
+const PROFILE: &str =
+    "# p\ndistance_m,height_um\n0,1.5\n0.001,-2\n0.002,3e0\n0.003,0.25\n0.004,-1\n0.005,2\n";
 const RECEPTANCE: &str = "# r\nfrequency_hz,real_m_per_n,imag_m_per_n\n10,1e-9,-2e-9\n20,3e-9,-1e-9\n30,2.5e-9,-4e-9\n40,-1e-9,-3e-9\n";
 const TRANSVERSE: &str = "y_mm,z_mm\n-30,0.5\n-15,0.1\n0,0\n15,0.2\n30,1.5\n45,8\n";
 const CAMPAIGN: &str = "name = \"c\"\n[[measurement]]\nfile = \"a.csv\"\nwheelset_passes = 0\n\n[[measurement]]\nfile = \"b.csv\"\nwheelset_passes = 1000\n";
@@ -104,7 +142,10 @@ fn check_site(text: &str, base: &Path) {
     if let Ok(site) = Site::from_toml_str(text, "fuzz.toml", base) {
         if let Some(d) = &site.speed {
             let (m, v) = d.mean_variance();
-            assert!(m.is_finite() && m > 0.0 && v.is_finite() && v >= 0.0, "{d:?}");
+            assert!(
+                m.is_finite() && m > 0.0 && v.is_finite() && v >= 0.0,
+                "{d:?}"
+            );
         }
         if let Some(model) = &site.model {
             assert!(model.kb.is_finite() && !model.modes.is_empty());
@@ -133,7 +174,10 @@ fn check_csv(bytes: &[u8]) {
     }
     if let Ok(r) = read_receptance_from(bytes, path) {
         assert!(r.frequency_hz.windows(2).all(|w| w[1] > w[0]));
-        assert!(r.receptance_m_per_n.iter().all(|z| z.re.is_finite() && z.im.is_finite()));
+        assert!(r
+            .receptance_m_per_n
+            .iter()
+            .all(|z| z.re.is_finite() && z.im.is_finite()));
     }
     if let Ok(t) = read_transverse_profile_from(bytes, path) {
         assert!(t.y_m.windows(2).all(|w| w[1] > w[0]));

@@ -144,7 +144,9 @@ fn inputs(args: &Args) -> Result<Inputs> {
     let (lo, hi) = profile
         .heights_m
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &h| (a.min(h), b.max(h)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &h| {
+            (a.min(h), b.max(h))
+        });
     if !(hi > lo) {
         bail!(
             "profile {} is flat (every height equal{}): it has no roughness to grow, so its growth rate is undefined",

@@ -119,7 +119,10 @@ impl ContactInput {
             ("mu", self.mu, 10.0),
         ] {
             if v > max {
-                return Err(Error::param(key, format!("must be ≤ {max}, got {v}")));
+                return Err(Error::param(
+                    key,
+                    format!("must be ≤ {max}, got {}", crate::error::short(v)),
+                ));
             }
         }
         self.material.validate()?;

@@ -155,7 +155,8 @@ impl MeasuredReceptance {
         for (i, (&f, r)) in frequency_hz.iter().zip(&receptance_m_per_n).enumerate() {
             if !(f.is_finite() && f > 0.0) {
                 return Err(bad(format!(
-                    "point {i}: frequency must be finite and > 0 Hz, got {f}"
+                    "point {i}: frequency must be finite and > 0 Hz, got {}",
+                    crate::error::short(f)
                 )));
             }
             if !(r.re.is_finite() && r.im.is_finite()) {

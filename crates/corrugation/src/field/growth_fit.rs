@@ -68,7 +68,7 @@ pub fn fit_exponential(passes: &[f64], amplitudes: &[f64]) -> Result<GrowthFit> 
     if let Some(a) = amplitudes.iter().find(|a| !(a.is_finite() && **a > 0.0)) {
         return Err(Error::param(
             "amplitude",
-            format!("must be finite and > 0, got {a}"),
+            format!("must be finite and > 0, got {}", crate::error::short(*a)),
         ));
     }
     let logs: Vec<f64> = amplitudes.iter().map(|a| a.ln()).collect();

@@ -109,8 +109,8 @@ impl Campaign {
     /// Parses campaign text; `source` names it in errors and its directory resolves
     /// relative paths. Files are not opened.
     pub fn from_toml_str(text: &str, source: &Path) -> Result<Self> {
-        let raw: RawCampaign =
-            toml::from_str(text).map_err(|e| super::toml_error(&source.display().to_string(), text, &e))?;
+        let raw: RawCampaign = toml::from_str(text)
+            .map_err(|e| super::toml_error(&source.display().to_string(), text, &e))?;
         let base = source.parent().unwrap_or(Path::new("."));
         if raw.measurement.len() < 2 {
             return Err(Error::Parse {

@@ -44,7 +44,13 @@ impl DataRoot {
     /// Resolves `written` (as written at `key` of the file `referrer`, whose folder is
     /// `base`). Unconfined, the file need not exist yet; confined, it must exist and
     /// lie inside the root.
-    pub fn resolve(&self, written: &str, base: &Path, referrer: &str, key: &str) -> Result<PathBuf> {
+    pub fn resolve(
+        &self,
+        written: &str,
+        base: &Path,
+        referrer: &str,
+        key: &str,
+    ) -> Result<PathBuf> {
         let refuse = |why: String| Error::Parse {
             file: referrer.to_string(),
             message: format!("`{key}` = \"{}\": {why}", excerpt(written)),

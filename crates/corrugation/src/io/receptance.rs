@@ -1,7 +1,9 @@
 //! Receptance reader and writer: CSV `frequency_hz,real_m_per_n,imag_m_per_n`
 //! (DESIGN.md), strictly increasing positive frequencies, finite values.
 
-use super::{column_index, csv_reader, csv_reader_from, line_of_record, parse_field, parse_field_in};
+use super::{
+    column_index, csv_reader, csv_reader_from, line_of_record, parse_field, parse_field_in,
+};
 use crate::dynamics::MeasuredReceptance;
 use crate::error::{short, Error, Result};
 
@@ -156,8 +158,16 @@ mod tests {
                 "real_m_per_n",
             ),
             ("one.csv", format!("{h}10,1e-9,0\n"), "at least two"),
-            ("huge.csv", format!("{h}10,1e300,0\n20,0,0\n"), "huge.csv:2: `real_m_per_n` = 1e300"),
-            ("ragged.csv", format!("{h}10,1e-9\n20,0,0\n"), "ragged.csv:2: row has 2 fields"),
+            (
+                "huge.csv",
+                format!("{h}10,1e300,0\n20,0,0\n"),
+                "huge.csv:2: `real_m_per_n` = 1e300",
+            ),
+            (
+                "ragged.csv",
+                format!("{h}10,1e-9\n20,0,0\n"),
+                "ragged.csv:2: row has 2 fields",
+            ),
         ] {
             let e = read_receptance(&with_file(name, &text))
                 .unwrap_err()

@@ -78,9 +78,21 @@ mod tests {
             ("text.csv", "speed_kmh\n50\nfast\n", "not a number"),
             ("neg.csv", "speed_kmh\n50\n-1\n", "must be > 0"),
             ("zero.csv", "speed_kmh\n0\n50\n", ":2:"),
-            ("fast.csv", "speed_kmh\n50\n1e308\n", "fast.csv:3: speed_kmh = 1e308"),
-            ("slow.csv", "speed_kmh\n1e-300\n50\n", "slow.csv:2: speed_kmh = 1e-300"),
-            ("ragged.csv", "speed_kmh\n60,7\n50\n", "ragged.csv:2: row has 2 fields"),
+            (
+                "fast.csv",
+                "speed_kmh\n50\n1e308\n",
+                "fast.csv:3: speed_kmh = 1e308",
+            ),
+            (
+                "slow.csv",
+                "speed_kmh\n1e-300\n50\n",
+                "slow.csv:2: speed_kmh = 1e-300",
+            ),
+            (
+                "ragged.csv",
+                "speed_kmh\n60,7\n50\n",
+                "ragged.csv:2: row has 2 fields",
+            ),
         ] {
             let e = read_speed_log(&with_file(name, text))
                 .unwrap_err()

@@ -6,7 +6,9 @@
 //! - rail: y from the rail's centre line, z the height of the head (0 at the crown,
 //!   negative below).
 
-use super::{column_index, csv_reader, csv_reader_from, line_of_record, next_record, parse_field_in};
+use super::{
+    column_index, csv_reader, csv_reader_from, line_of_record, next_record, parse_field_in,
+};
 use crate::error::{Error, Result};
 use std::path::Path;
 
