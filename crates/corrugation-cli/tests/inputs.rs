@@ -439,3 +439,28 @@ fn transverse_reader_never_reports_line_0() {
     ]);
     assert!(e.contains("wheel.csv") && !e.contains(":0:"), "{e}");
 }
+
+#[test]
+fn a_failed_3d_run_names_its_site_and_profile() {
+    // An absurd wear acceleration drives the profile out of range in the first
+    // passes; the error must say which inputs the run was on (it did not).
+    let d = dir("sim3d");
+    let site = write(&d, "site3d.toml", corrugation::site::CASE_STUDY_SITE_TOML);
+    let prof = repo("examples/profile_03_months.csv");
+    fails_with(
+        &[
+            "simulate-3d",
+            "--site",
+            &site,
+            "--profile",
+            &prof,
+            "--sets",
+            "1",
+            "--passes",
+            "3",
+            "--accel",
+            "1e300",
+        ],
+        &["site3d.toml", "profile_03_months.csv"],
+    );
+}

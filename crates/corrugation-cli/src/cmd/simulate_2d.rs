@@ -147,7 +147,7 @@ fn inputs(args: &Args) -> Result<Inputs> {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &h| {
             (a.min(h), b.max(h))
         });
-    if !(hi > lo) {
+    if hi <= lo {
         bail!(
             "profile {} is flat (every height equal{}): it has no roughness to grow, so its growth rate is undefined",
             args.profile.display(),
