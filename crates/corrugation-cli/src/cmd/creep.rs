@@ -6,7 +6,7 @@ use crate::common::{print_json, print_table, sci, write_text, OutputArg};
 use anyhow::{Context, Result};
 use corrugation::contact::{
     creep_forces, kalker_coefficients, Bound, ContactForces, ContactInput, Creepage,
-    FastsimOptions, Law, Material, PolachParams,
+    FastsimOptions, FastsimVariant, Law, Material, PolachParams,
 };
 use corrugation::plot::{Chart, Series};
 use serde_json::json;
@@ -24,6 +24,15 @@ pub enum LawArg {
 pub enum BoundArg {
     Parabolic,
     Elliptic,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FastsimVariantArg {
+    /// Vollebregt's CONTACT large-creepage correction: the three flexibilities blend
+    /// into one as the creepage grows, so that full sliding follows the slip.
+    Corrected,
+    /// Kalker's original three flexibilities at every creepage.
+    Classic,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -45,6 +54,9 @@ pub struct Args {
     /// FASTSIM traction bound.
     #[arg(long, value_enum, default_value = "parabolic")]
     pub bound: BoundArg,
+    /// FASTSIM flexibilities (also used by --convergence and --curves-out).
+    #[arg(long, value_enum, default_value = "corrected")]
+    pub fastsim_variant: FastsimVariantArg,
     /// Normal load (N).
     #[arg(long, default_value_t = 82e3, allow_negative_numbers = true)]
     pub fn_n: f64,
@@ -155,12 +167,22 @@ fn input_of(args: &Args) -> Result<ContactInput> {
     Ok(input)
 }
 
+fn variant_of(v: FastsimVariantArg) -> FastsimVariant {
+    match v {
+        FastsimVariantArg::Corrected => FastsimVariant::Corrected,
+        FastsimVariantArg::Classic => FastsimVariant::Classic,
+    }
+}
+
 fn law_of(args: &Args) -> Law {
     match args.law {
         LawArg::Linear => Law::Linear,
         LawArg::She => Law::ShenHedrickElkins,
         LawArg::Polach => Law::Polach(polach_params(args.polach_set)),
-        LawArg::Fastsim => Law::Fastsim(FastsimOptions::new(bound_of(args.bound), args.grid)),
+        LawArg::Fastsim => Law::Fastsim(
+            FastsimOptions::new(bound_of(args.bound), args.grid)
+                .with_variant(variant_of(args.fastsim_variant)),
+        ),
     }
 }
 
@@ -173,14 +195,15 @@ pub fn run(args: Args) -> Result<()> {
         input.b_m,
         input.material.poisson_ratio,
     ))?;
+    let variant = variant_of(args.fastsim_variant);
     let convergence = if args.convergence {
-        Some(convergence(&input)?)
+        Some(convergence(&input, variant)?)
     } else {
         None
     };
     if let Some(dir) = &args.curves_out {
         corrugation::io::create_dir(dir)?;
-        write_curves(dir, &input, args.grid, args.output.json)?;
+        write_curves(dir, &input, args.grid, variant, args.output.json)?;
     }
     let limit = input.mu * input.normal_force_n;
     if args.output.json {
@@ -196,8 +219,12 @@ pub fn run(args: Args) -> Result<()> {
             "patch_power_w": f.patch_power_w,
             "fx_over_mu_fn": f.fx_n / limit,
             "fy_over_mu_fn": f.fy_n / limit,
-            "kalker": {"c11": k.c11, "c22": k.c22, "c23": k.c23, "c33_simplified": k.c33_simplified},
+            "kalker": {"c11": k.c11, "c22": k.c22, "c23": k.c23, "c33": k.c33,
+                "c33_simplified": k.c33_simplified},
         });
+        if args.law == LawArg::Fastsim || args.convergence {
+            v["fastsim_variant"] = json!(format!("{:?}", args.fastsim_variant).to_lowercase());
+        }
         if args.law == LawArg::Fastsim {
             v["bound"] = json!(format!("{:?}", args.bound).to_lowercase());
             v["grid"] = json!(args.grid);
@@ -252,7 +279,7 @@ fn observed_order(v: &[f64]) -> f64 {
     (d1 / d2).abs().log2()
 }
 
-fn convergence(input: &ContactInput) -> Result<Convergence> {
+fn convergence(input: &ContactInput, variant: FastsimVariant) -> Result<Convergence> {
     let limit = input.mu * input.normal_force_n;
     let mut c = Convergence {
         points: Vec::new(),
@@ -263,7 +290,7 @@ fn convergence(input: &ContactInput) -> Result<Convergence> {
         for n in GRIDS {
             let f = with_flag(corrugation::contact::fastsim(
                 input,
-                &FastsimOptions::new(bound, n),
+                &FastsimOptions::new(bound, n).with_variant(variant),
             ))?;
             c.points.push((bound, n, f.fy_n / limit, f.mz_nm));
             fy.push(f.fy_n / limit);
@@ -312,29 +339,37 @@ impl Convergence {
 }
 
 /// The laws drawn in the creep-curve figure.
-fn curve_laws(grid: usize) -> Vec<(&'static str, Law)> {
+fn curve_laws(grid: usize, variant: FastsimVariant) -> Vec<(&'static str, Law)> {
+    let fastsim = |bound| Law::Fastsim(FastsimOptions::new(bound, grid).with_variant(variant));
     vec![
         ("linear Kalker", Law::Linear),
         ("Shen–Hedrick–Elkins", Law::ShenHedrickElkins),
         ("Polach kA=kS=1, A=1", Law::Polach(PolachParams::KALKER)),
         ("Polach dry", Law::Polach(PolachParams::DRY)),
         ("Polach wet", Law::Polach(PolachParams::WET)),
-        (
-            "FASTSIM parabolic",
-            Law::Fastsim(FastsimOptions::new(Bound::Parabolic, grid)),
-        ),
-        (
-            "FASTSIM elliptic",
-            Law::Fastsim(FastsimOptions::new(Bound::Elliptic, grid)),
-        ),
+        ("FASTSIM parabolic", fastsim(Bound::Parabolic)),
+        ("FASTSIM elliptic", fastsim(Bound::Elliptic)),
     ]
 }
 
 /// Both figures: the adhesion range (η ≤ 20 ‰, every law) and the sliding range
 /// (η ≤ 200 ‰) where Polach's falling friction shows.
-fn write_curves(dir: &Path, base: &ContactInput, grid: usize, quiet: bool) -> Result<()> {
-    write_curve_set(dir, "creep_curves", 2e-4, base, curve_laws(grid), quiet)?;
-    let sliding: Vec<_> = curve_laws(grid)
+fn write_curves(
+    dir: &Path,
+    base: &ContactInput,
+    grid: usize,
+    variant: FastsimVariant,
+    quiet: bool,
+) -> Result<()> {
+    write_curve_set(
+        dir,
+        "creep_curves",
+        2e-4,
+        base,
+        curve_laws(grid, variant),
+        quiet,
+    )?;
+    let sliding: Vec<_> = curve_laws(grid, variant)
         .into_iter()
         .filter(|(name, _)| !name.starts_with("linear"))
         .collect();

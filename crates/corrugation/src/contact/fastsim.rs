@@ -9,6 +9,13 @@
 //!   L1 = 8a/(3 G C11),   L2 = 8a/(3 G C22),   L3 = π a √(a/b) / (4 G C23).
 //! ```
 //!
+//! Two variants ([`FastsimVariant`]): `Corrected` (the default) applies CONTACT's
+//! large-creepage correction, which blends L1, L2, L3 towards one combined flexibility
+//! with weight min(1, creepage/(3 × characteristic creepage)) so that in full sliding
+//! the force points along the slip (see [`super::flexibility`]); `Classic` is Kalker's
+//! original with the three flexibilities above at every creepage, whose full-sliding
+//! force points along (C11 ξ, C22 η).
+//!
 //! The patch is cut into `ny` strips of equal width 2b/ny (strip centres y_j); strip j
 //! has half-length a_j = a √(1 − y_j²/b²) and `nx` elements dx = 2a_j/nx. Marching
 //! from the leading edge x = a_j (zero traction) to the trailing edge, the traction at
@@ -31,10 +38,21 @@
 //! The force quadrature loses the traction drop in the last element of each strip, so
 //! the small-creep forces converge as O(1/nx) (first order, Kalker's FASTSIM too).
 
+use super::flexibility::Flexibilities;
 use super::kalker::kalker_unchecked;
 use super::{ContactForces, ContactInput};
 use crate::error::{Error, Result};
 use std::f64::consts::PI;
+
+/// Flexibilities used by FASTSIM (see module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FastsimVariant {
+    /// Kalker's three flexibilities at every creepage.
+    Classic,
+    /// CONTACT's large-creepage correction (the default).
+    #[default]
+    Corrected,
+}
 
 /// Traction bound of FASTSIM.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -45,7 +63,7 @@ pub enum Bound {
     Elliptic,
 }
 
-/// FASTSIM grid and bound.
+/// FASTSIM grid, bound and variant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FastsimOptions {
     pub bound: Bound,
@@ -53,16 +71,23 @@ pub struct FastsimOptions {
     pub nx: usize,
     /// Number of strips (lateral direction).
     pub ny: usize,
+    pub variant: FastsimVariant,
 }
 
 impl FastsimOptions {
-    /// An `n × n` grid.
+    /// An `n × n` grid, the default (corrected) variant.
     pub fn new(bound: Bound, n: usize) -> Self {
         FastsimOptions {
             bound,
             nx: n,
             ny: n,
+            variant: FastsimVariant::default(),
         }
+    }
+
+    /// The same options with another variant.
+    pub fn with_variant(self, variant: FastsimVariant) -> Self {
+        FastsimOptions { variant, ..self }
     }
 
     pub fn validate(&self) -> Result<()> {
@@ -114,11 +139,11 @@ fn run(
     input.validate()?;
     options.validate()?;
     let (a, b) = (input.a_m, input.b_m);
-    let g = input.material.shear_modulus_pa;
     let k = kalker_unchecked(a, b, input.material.poisson_ratio);
-    let l1 = 8.0 * a / (3.0 * g * k.c11);
-    let l2 = 8.0 * a / (3.0 * g * k.c22);
-    let l3 = PI * a * (a / b).sqrt() / (4.0 * g * k.c23);
+    let Flexibilities { l1, l2, l3 } = match options.variant {
+        FastsimVariant::Classic => Flexibilities::kalker(input, &k),
+        FastsimVariant::Corrected => Flexibilities::corrected(input, &k),
+    };
     let cr = input.creepage;
     let (wx, wy, wphi) = (cr.xi / l1, cr.eta / l2, cr.phi_per_m / l3);
     let n = input.normal_force_n;
@@ -201,9 +226,9 @@ mod tests {
         // traction drop is lost: relative error ≈ 1/nx = 5e-4 < 1e-3 for nx = 2000.
         for bound in [Bound::Parabolic, Bound::Elliptic] {
             let o = FastsimOptions {
-                bound,
                 nx: 2000,
                 ny: 60,
+                ..FastsimOptions::new(bound, 1)
             };
             for (xi, eta, phi) in [(1e-8, 0.0, 0.0), (0.0, -1e-8, 0.0), (0.0, 0.0, 1e-6)] {
                 let inp = with_creepage(xi, eta, phi);
@@ -213,8 +238,15 @@ mod tests {
                 assert!((f.fx_n - l.fx_n).abs() < 1e-3 * scale, "{bound:?} fx");
                 assert!((f.fy_n - l.fy_n).abs() < 1e-3 * scale, "{bound:?} fy");
                 if phi != 0.0 {
-                    // Spin moment of the simplified theory (C33_simplified).
-                    assert!(rel(f.mz_nm, l.mz_nm) < 1e-3, "{} {}", f.mz_nm, l.mz_nm);
+                    // Spin moment of the simplified theory: C33_simplified (the
+                    // linear law uses the exact C33, 25 % larger here).
+                    let k = kalker_unchecked(inp.a_m, inp.b_m, 0.28);
+                    let mz = -inp.material.shear_modulus_pa
+                        * inp.ab()
+                        * inp.ab()
+                        * k.c33_simplified
+                        * phi;
+                    assert!(rel(f.mz_nm, mz) < 1e-3, "{} {}", f.mz_nm, mz);
                 }
             }
         }
@@ -288,6 +320,95 @@ mod tests {
             assert!(fy[2].abs() < limit && fy[2].abs() < lin.fy_n.abs());
             assert!(fy[2] < 0.0, "spin-dominated: Fy has the sign of −φ");
         }
+    }
+
+    /// The issue's full-sliding case: a/b = 0.2 (ab = 32 mm², as the reference case),
+    /// ν = 0.28, creepage 0.1 at 30° from the rolling direction (≈ 19 characteristic
+    /// creepages: weight 1, full sliding).
+    fn slender_sliding_case() -> ContactInput {
+        let a = (32e-6_f64 * 0.2).sqrt();
+        let angle = 30f64.to_radians();
+        ContactInput {
+            a_m: a,
+            b_m: a / 0.2,
+            ..with_creepage(0.1 * angle.cos(), 0.1 * angle.sin(), 0.0)
+        }
+    }
+
+    #[test]
+    fn full_sliding_follows_the_slip_with_the_correction() {
+        // CONTACT (exact half-space solver): 29.9° and Fy = 0.498 μFn; classic FASTSIM
+        // pushes along (C11 ξ, C22 η): atan(C22/C11 · tan 30°) = 23.5°, Fy = 0.399 μFn.
+        // Corrected: all flexibilities equal, so exactly 30° (0.2° is CONTACT's
+        // distance plus rounding); |F| = μFn within the bound's quadrature on 200×200
+        // (2e-3, see saturation_at_mu_n), so Fy/μFn within 0.003 of 0.498.
+        let inp = slender_sliding_case();
+        let limit = inp.mu * inp.normal_force_n;
+        let k = kalker_unchecked(inp.a_m, inp.b_m, 0.28);
+        let classic_deg = (k.c22 / k.c11 * 30f64.to_radians().tan())
+            .atan()
+            .to_degrees();
+        assert!((classic_deg - 23.5).abs() < 0.05, "{classic_deg}");
+        for bound in [Bound::Parabolic, Bound::Elliptic] {
+            let o = FastsimOptions::new(bound, 200);
+            let f = fastsim(&inp, &o).unwrap();
+            let deg = f.fy_n.atan2(f.fx_n).to_degrees() + 180.0;
+            assert!((deg - 29.9).abs() < 0.2, "{bound:?} corrected {deg}°");
+            assert!(
+                (-f.fy_n / limit - 0.498).abs() < 3e-3,
+                "{bound:?} {}",
+                f.fy_n / limit
+            );
+            let c = fastsim(&inp, &o.with_variant(FastsimVariant::Classic)).unwrap();
+            let deg = c.fy_n.atan2(c.fx_n).to_degrees() + 180.0;
+            assert!((deg - classic_deg).abs() < 0.2, "{bound:?} classic {deg}°");
+            assert!(
+                (-c.fy_n / limit - 0.399).abs() < 3e-3,
+                "{bound:?} {}",
+                c.fy_n / limit
+            );
+        }
+    }
+
+    #[test]
+    fn correction_vanishes_at_small_creepage() {
+        // Creepage 1e-8 ≈ 4e-6 characteristic creepages: weight ≈ 1e-6, so the
+        // corrected and classic forces agree to < 1e-6 relative (both are linear
+        // Kalker, see small_creep_limit_is_linear_kalker).
+        for (xi, eta, phi) in [(1e-8, 0.0, 0.0), (6e-9, -8e-9, 0.0), (0.0, -1e-8, 1e-5)] {
+            let inp = with_creepage(xi, eta, phi);
+            let o = FastsimOptions::new(Bound::Elliptic, 40);
+            let a = fastsim(&inp, &o).unwrap();
+            let b = fastsim(&inp, &o.with_variant(FastsimVariant::Classic)).unwrap();
+            let scale = b.tangential_n();
+            assert!((a.fx_n - b.fx_n).abs() < 1e-6 * scale);
+            assert!((a.fy_n - b.fy_n).abs() < 1e-6 * scale);
+            assert!(rel(a.mz_nm, b.mz_nm) < 1e-6 || b.mz_nm == 0.0);
+        }
+    }
+
+    #[test]
+    fn reference_case_approaches_contacts_converged_fastsim() {
+        // CONTACT's FASTSIM (with its correction) converged on the reference case:
+        // Fy/μFn = −0.6417 (parabolic), −0.5940 (elliptic). Ours, Richardson (order 1)
+        // from N = 320, 640: −0.63959 and −0.59317 (+0.33 %, +0.14 %; the remaining
+        // difference is not explained: grids differ, CONTACT's is rectangular). Classic
+        // gives −0.64722 (−0.86 %), so 0.5 % separates the two for the parabolic bound.
+        let inp = reference_case();
+        let limit = inp.mu * inp.normal_force_n;
+        for (bound, contact) in [(Bound::Parabolic, -0.6417), (Bound::Elliptic, -0.5940)] {
+            let fy = |n| fastsim(&inp, &FastsimOptions::new(bound, n)).unwrap().fy_n / limit;
+            let extrapolated = 2.0 * fy(640) - fy(320);
+            assert!(
+                rel(extrapolated, contact) < 5e-3,
+                "{bound:?} {extrapolated}"
+            );
+        }
+        let classic = |n| {
+            let o = FastsimOptions::new(Bound::Parabolic, n).with_variant(FastsimVariant::Classic);
+            fastsim(&inp, &o).unwrap().fy_n / limit
+        };
+        assert!(rel(2.0 * classic(640) - classic(320), -0.6417) > 5e-3);
     }
 
     #[test]

@@ -2,12 +2,18 @@
 //!
 //! **Linear** (Kalker 1967/1990), with c² = ab:
 //! `Fx = −G c² C11 ξ`, `Fy = −G c² C22 η − G c³ C23 φ`, `Mz = G c³ C23 η − G c⁴ C33 φ`
-//! (C33 of the simplified theory, see [`super::kalker`]).
+//! (C33 of the exact theory, CONTACT's half-space solver, see [`super::kalker`]).
 //!
 //! **Shen–Hedrick–Elkins** (Shen, Hedrick & Elkins 1983, 8th IAVSD Symposium): the
 //! linear resultant F_l = |(Fx, Fy)| is limited with Johnson–Vermeulen's cubic,
-//! `F_r = μN [u − u²/3 + u³/27]` for u = F_l/(μN) < 3, else `F_r = μN`, and Fx, Fy
-//! (and here also Mz) are scaled by F_r/F_l.
+//! `F_r = μN [u − u²/3 + u³/27]` for u = F_l/(μN) < 3, else `F_r = μN`, and Mz is
+//! scaled by F_r/F_l. The original law also scales Fx, Fy by F_r/F_l, so in full
+//! sliding the force keeps the direction (C11 ξ, C22 η) instead of the slip's. Here
+//! the direction is that of the linear forces with the coefficients rescaled as
+//! CONTACT's large-creepage correction rescales FASTSIM's flexibilities
+//! ([`super::flexibility`]), with weight min(1, u/3): linear Kalker at small creepage,
+//! along the rigid slip from SHE's own full sliding (u = 3) on. For a creepage along
+//! one axis u/3 equals CONTACT's weight f_crp/3, and the direction is unchanged.
 //!
 //! **Polach** (Polach 1999, Proc. IMechE F; Polach 2005, Wear 258, 992–1000), with
 //! s = |(ξ, η)|, shear-stress gradient ε = G π a b C s / (4 μ N) where
@@ -31,6 +37,7 @@
 //! laws take μ0 from [`ContactInput::mu`]. These values are quoted from memory of the
 //! paper and were not re-checked against the original in this project.
 
+use super::flexibility::Flexibilities;
 use super::kalker::{kalker_unchecked, KalkerCoefficients};
 use super::{ContactForces, ContactInput};
 use crate::error::{require_in_range, require_positive, Error, Result};
@@ -44,7 +51,7 @@ fn linear_forces(input: &ContactInput, k: &KalkerCoefficients) -> (f64, f64, f64
     let cr = &input.creepage;
     let fx = -g * c2 * k.c11 * cr.xi;
     let fy = -g * c2 * k.c22 * cr.eta - g * c3 * k.c23 * cr.phi_per_m;
-    let mz = g * c3 * k.c23 * cr.eta - g * c2 * c2 * k.c33_simplified * cr.phi_per_m;
+    let mz = g * c3 * k.c23 * cr.eta - g * c2 * c2 * k.c33 * cr.phi_per_m;
     (fx, fy, mz)
 }
 
@@ -94,12 +101,32 @@ pub(crate) fn she_unchecked(input: &ContactInput, k: &KalkerCoefficients) -> Con
     let (fx, fy, mz) = linear_forces(input, k);
     let f_lin = (fx * fx + fy * fy).sqrt();
     let limit = input.mu * input.normal_force_n;
-    let scale = if f_lin > 0.0 {
-        limit * johnson_vermeulen(f_lin / limit) / f_lin
-    } else {
-        1.0
+    if f_lin == 0.0 {
+        return ContactForces::new(fx, fy, mz, input);
+    }
+    let u = f_lin / limit;
+    let f_r = limit * johnson_vermeulen(u);
+    let (dx, dy) = she_direction(input, k, (u / 3.0).min(1.0)).unwrap_or((fx, fy));
+    let d = dx.hypot(dy);
+    ContactForces::new(f_r * dx / d, f_r * dy / d, f_r / f_lin * mz, input)
+}
+
+/// Direction of SHE's tangential force: that of the linear forces with Kalker's
+/// coefficients rescaled as CONTACT's large-creepage correction rescales FASTSIM's
+/// flexibilities (C_i ∝ 1/L_i, [`super::flexibility`]), with weight `weight`:
+/// (C11 ξ, C22 η + C23 c φ) at 0, the rigid slip's mean direction at 1. `None` at zero
+/// creepage.
+fn she_direction(input: &ContactInput, k: &KalkerCoefficients, weight: f64) -> Option<(f64, f64)> {
+    let l = Flexibilities::kalker(input, k);
+    let lb = l.blended(weight, l.combined(input)?);
+    let scaled = KalkerCoefficients {
+        c11: k.c11 * l.l1 / lb.l1,
+        c22: k.c22 * l.l2 / lb.l2,
+        c23: k.c23 * l.l3 / lb.l3,
+        ..*k
     };
-    ContactForces::new(scale * fx, scale * fy, scale * mz, input)
+    let (fx, fy, _) = linear_forces(input, &scaled);
+    (fx != 0.0 || fy != 0.0).then_some((fx, fy))
 }
 
 /// Parameters of Polach's law (2005): reduction factors kA (adhesion), kS (slip) and
@@ -251,6 +278,7 @@ pub(crate) fn polach_tangential(
 #[cfg(test)]
 mod tests {
     use super::super::test_support::*;
+    use super::super::Creepage;
     use super::*;
 
     #[test]
@@ -363,6 +391,62 @@ mod tests {
         }
         .validate()
         .is_err());
+    }
+
+    #[test]
+    fn spin_moment_uses_the_exact_c33() {
+        // The issue's reference case: linear Mz = G c³ C23 η − G c⁴ C33 φ. With CONTACT's
+        // exact C33 (0.788 in the issue) it is −66.0 N·m; the table interpolated in ν
+        // gives C33 = 0.796, Mz = −66.42 (+0.64 %, see kalker.rs), hence 1 %. The
+        // simplified theory's C33 gave −58.1.
+        let inp = reference_case();
+        let lin = linear(&inp).unwrap();
+        assert!(rel(lin.mz_nm, -66.0) < 0.01, "{}", lin.mz_nm);
+        // SHE and Polach inherit it: at small spin their Mz is the linear one
+        // (saturation O(F/μN) ≈ 1e-5 at φ = 1e-5 /m; 1e-3 as in the other limits).
+        let small = with_creepage(0.0, 0.0, 1e-5);
+        let k = kalker_unchecked(small.a_m, small.b_m, 0.28);
+        let want = -small.material.shear_modulus_pa * small.ab() * small.ab() * k.c33 * 1e-5;
+        assert!(rel(linear(&small).unwrap().mz_nm, want) < 1e-12);
+        assert!(rel(shen_hedrick_elkins(&small).unwrap().mz_nm, want) < 1e-3);
+        assert!(rel(polach(&small, &PolachParams::KALKER).unwrap().mz_nm, want) < 1e-3);
+    }
+
+    #[test]
+    fn she_full_sliding_follows_the_slip() {
+        // a/b = 0.2, creepage 0.1 at 30° (full sliding, u ≈ 30 > 3): the original law
+        // pushes along (C11 ξ, C22 η), 23.5°; with the correction the direction is the
+        // slip's, 30° (all rescaled coefficients equal: exact to rounding), |F| = μN.
+        let a = (32e-6_f64 * 0.2).sqrt();
+        let angle = 30f64.to_radians();
+        let inp = ContactInput {
+            a_m: a,
+            b_m: a / 0.2,
+            ..with_creepage(0.1 * angle.cos(), 0.1 * angle.sin(), 0.0)
+        };
+        let f = shen_hedrick_elkins(&inp).unwrap();
+        let deg = f.fy_n.atan2(f.fx_n).to_degrees() + 180.0;
+        assert!((deg - 30.0).abs() < 1e-9, "{deg}");
+        assert!(rel(f.tangential_n(), inp.mu * inp.normal_force_n) < 1e-12);
+        // Below full sliding the direction lies between Kalker's and the slip's, and
+        // the magnitude is SHE's unchanged: u = 1.5 → weight 0.5.
+        let k = kalker_unchecked(inp.a_m, inp.b_m, 0.28);
+        let (lx, ly, _) = linear_forces(&inp, &k);
+        let s = 1.5 * inp.mu * inp.normal_force_n / lx.hypot(ly);
+        let part = ContactInput {
+            creepage: Creepage {
+                xi: s * inp.creepage.xi,
+                eta: s * inp.creepage.eta,
+                phi_per_m: 0.0,
+            },
+            ..inp
+        };
+        let f = shen_hedrick_elkins(&part).unwrap();
+        let deg = f.fy_n.atan2(f.fx_n).to_degrees() + 180.0;
+        let kalker_deg = (k.c22 / k.c11 * angle.tan()).atan().to_degrees();
+        assert!(deg > kalker_deg + 1.0 && deg < 29.0, "{deg}");
+        let limit = inp.mu * inp.normal_force_n;
+        assert!(rel(f.tangential_n(), limit * johnson_vermeulen(1.5)) < 1e-12);
     }
 
     #[test]

@@ -1,7 +1,8 @@
 //! Wheel–rail contact mechanics for one contact patch: Hertz normal contact
-//! ([`hertz`]), Kalker's linear-theory coefficients ([`kalker`]), and the creep-force
-//! laws linear Kalker, Shen–Hedrick–Elkins and Polach ([`laws`]) and FASTSIM
-//! ([`fastsim`]), each giving Fx, Fy, Mz and the frictional power.
+//! ([`hertz`]), Kalker's linear-theory coefficients ([`kalker`], with the exact C33
+//! from CONTACT), and the creep-force laws linear Kalker, Shen–Hedrick–Elkins and
+//! Polach ([`laws`]) and FASTSIM ([`fastsim`], with CONTACT's large-creepage
+//! correction, [`flexibility`]), each giving Fx, Fy, Mz and the frictional power.
 //!
 //! Conventions (Kalker's): x is the rolling direction, y lateral, z normal into the
 //! body; a is the semi-axis along x, b along y. Creepages are those of the wheel
@@ -24,11 +25,14 @@
 //! ellipse with [`kalker::kalker_coefficients`] and passed to the `*_with` variants.
 
 pub mod fastsim;
+pub mod flexibility;
 pub mod hertz;
 pub mod kalker;
 pub mod laws;
 
-pub use fastsim::{fastsim, fastsim_with_density, Bound, FastsimOptions, PowerDensity};
+pub use fastsim::{
+    fastsim, fastsim_with_density, Bound, FastsimOptions, FastsimVariant, PowerDensity,
+};
 pub use hertz::{contact_stiffness, hertz, Curvatures, HertzContact};
 pub use kalker::{kalker_coefficients, KalkerCoefficients};
 pub use laws::{linear, polach, shen_hedrick_elkins, PolachParams};
