@@ -193,8 +193,8 @@ fn parse_c33_table(text: &str) -> std::result::Result<C33Table, String> {
         }
         let mut c = [[0.0; 3]; 4];
         for (j, r) in chunk.iter().enumerate() {
-            for k in 0..4 {
-                c[k][j] = r.3[k];
+            for (ck, v) in c.iter_mut().zip(r.3) {
+                ck[j] = v;
             }
         }
         let row = C33Row { g: chunk[0].1, c };
