@@ -29,6 +29,9 @@ pub enum Error {
     /// A numerical procedure failed (no convergence, empty range).
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// A long computation was stopped by its caller (Ctrl-C, a progress hook).
+    #[error("cancelled")]
+    Cancelled,
 }
 
 impl Error {

@@ -7,6 +7,7 @@
 // `!(x > 0.0)` is the idiom that also rejects NaN; `x <= 0.0` would let NaN through.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod case_study;
 pub mod contact;
 pub mod control;
 pub mod dynamics;
@@ -15,8 +16,10 @@ pub mod field;
 pub mod fit;
 pub mod growth;
 pub mod io;
+pub mod output;
 pub mod plot;
 pub mod reference;
+pub mod report;
 pub mod roots;
 pub mod screen;
 pub mod sim2d;

@@ -6,7 +6,7 @@ use crate::common::{print_json, print_table, sci, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::control::compliance_curve;
 use corrugation::growth::GrowthRate;
-use corrugation::plot::{Chart, Series};
+use corrugation::plot::Chart;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -74,18 +74,5 @@ pub fn run(args: Args) -> Result<()> {
 
 /// Fig. 15: growth rate against compliance.
 pub fn chart(points: &[(f64, GrowthRate)]) -> Chart {
-    Chart {
-        title: "Growth rate against driver compliance (Fig. 15)".into(),
-        x_label: "driver compliance (%)".into(),
-        y_label: "growth rate Gr (×10⁻⁶ per pass)".into(),
-        series: vec![Series::line(
-            "Eq. (23) with compliance mixture",
-            points
-                .iter()
-                .map(|(c, g)| (100.0 * c, 1e6 * g.growth_rate))
-                .collect(),
-        )],
-        x_log: false,
-        y_log: false,
-    }
+    corrugation::report::compliance_chart(points)
 }

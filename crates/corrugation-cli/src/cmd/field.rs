@@ -3,11 +3,10 @@
 
 use crate::common::{print_json, print_table, sci, OutputArg, SiteArg};
 use anyhow::{Context, Result};
-use corrugation::field::analysis::{FieldAnalysis, MethodResult};
-use corrugation::field::third_octave::bands;
+use corrugation::field::analysis::FieldAnalysis;
 use corrugation::field::{analyse_campaign, load_campaign, FieldOptions, ProfileOptions};
 use corrugation::io::Campaign;
-use corrugation::plot::{Chart, Series};
+use corrugation::plot::Chart;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
@@ -64,57 +63,9 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-fn method_json(m: &MethodResult) -> Value {
-    json!({
-        "growth_rate": m.fit.growth_rate,
-        "ci95": m.fit.ci95.map(|(a, b)| vec![a, b]),
-        "initial_amplitude_um": m.fit.initial_amplitude * 1e6,
-        "r_squared": m.fit.r_squared,
-        "annual_rate": m.annual_rate,
-        "annual_factor": m.annual_factor,
-        "passes_to_limit": m.passes_to_limit,
-        "years_to_limit": m.years_to_limit,
-    })
-}
-
 /// The JSON object of DESIGN.md (`field`), with the details of both methods.
 pub fn to_json(a: &FieldAnalysis) -> Value {
-    let measurements: Vec<Value> = a
-        .measurements
-        .iter()
-        .map(|m| {
-            json!({
-                "file": m.name,
-                "wheelset_passes": m.wheelset_passes,
-                "fft_peak_um": m.fft_peak.amplitude_m * 1e6,
-                "fft_peak_wavelength_m": m.fft_peak.wavelength_m,
-                "dominant_wavelength_m": m.processed.dominant.wavelength_m,
-                "dominant_band_level_db": m.dominant_band_level_db,
-                "third_octave": m.processed.third_octave.iter().map(|l| json!({
-                    "centre_wavelength_m": l.band.nominal_wavelength_m,
-                    "level_db": l.level_db,
-                    "iso_3095_limit_db": l.band.iso_3095_limit_db,
-                })).collect::<Vec<_>>(),
-            })
-        })
-        .collect();
-    json!({
-        "dominant_wavelength_m": a.dominant_wavelength_m,
-        "dominant_band_centre_wavelength_m": a.dominant_band.nominal_wavelength_m,
-        "growth_rate_fft": a.fft.fit.growth_rate,
-        "growth_rate_fft_ci95": a.fft.fit.ci95.map(|(x, y)| vec![x, y]),
-        "growth_rate_third_octave": a.third_octave.fit.growth_rate,
-        "growth_rate_third_octave_ci95": a.third_octave.fit.ci95.map(|(x, y)| vec![x, y]),
-        "annual_rate_fft": a.fft.annual_rate,
-        "passes_to_limit_fft": a.fft.passes_to_limit,
-        "years_to_limit_fft": a.fft.years_to_limit,
-        "limit_amplitude_um": a.options.limit_amplitude_m * 1e6,
-        "wheelset_passes_per_year": a.options.passes_per_year,
-        "band_pass_mm": [a.options.profile.short_wavelength_m * 1e3, a.options.profile.long_wavelength_m * 1e3],
-        "fft": method_json(&a.fft),
-        "third_octave": method_json(&a.third_octave),
-        "measurements": measurements,
-    })
+    corrugation::output::field_json(a)
 }
 
 fn opt(v: Option<f64>) -> String {
@@ -198,166 +149,9 @@ fn print_summary(a: &FieldAnalysis, name: &str) {
     );
 }
 
-fn months_label(passes: u64, per_year: Option<f64>) -> String {
-    match per_year {
-        Some(n) => format!("{passes} passes ({:.1} months)", passes as f64 / n * 12.0),
-        None => format!("{passes} passes"),
-    }
-}
-
-/// Profile window (m) for the profile figures.
-fn window(a: &FieldAnalysis, index: usize, length_m: f64) -> Vec<(f64, f64)> {
-    let p = &a.measurements[index].processed;
-    let n = ((length_m / p.spacing_m) as usize).min(p.filtered_m.len());
-    // Start a quarter in, away from the filter's end transients.
-    let start = (p.filtered_m.len() / 4).min(p.filtered_m.len() - n);
-    (start..start + n)
-        .map(|i| (p.start_m + i as f64 * p.spacing_m, p.filtered_m[i] * 1e6))
-        .collect()
-}
-
 /// Figs. 2, 3, 4a, 4b and 5 of the campaign.
 pub fn charts(a: &FieldAnalysis) -> Vec<(&'static str, Chart)> {
-    let per_year = a.options.passes_per_year;
-    let last = a.measurements.len() - 1;
-    let bp = format!(
-        "band-pass {}–{} mm",
-        a.options.profile.short_wavelength_m * 1e3,
-        a.options.profile.long_wavelength_m * 1e3
-    );
-    let fig2 = Chart {
-        title: format!("Fig. 2: profile before regrinding ({bp})"),
-        x_label: "distance (m)".into(),
-        y_label: "height (µm)".into(),
-        series: vec![Series::line(
-            months_label(a.measurements[last].wheelset_passes, per_year),
-            window(a, last, 2.0),
-        )],
-        ..Chart::default()
-    };
-    let early = 1.min(last);
-    let fig3 = Chart {
-        title: format!("Fig. 3: profiles after grinding ({bp})"),
-        x_label: "distance (m)".into(),
-        y_label: "height (µm)".into(),
-        series: vec![
-            Series::line(
-                months_label(a.measurements[early].wheelset_passes, per_year),
-                window(a, early, 1.0),
-            ),
-            Series::line(
-                months_label(a.measurements[last].wheelset_passes, per_year),
-                window(a, last, 1.0),
-            ),
-        ],
-        ..Chart::default()
-    };
-    let fig4a = Chart {
-        title: "Fig. 4a: Hann-windowed FFT amplitude spectrum (50 % overlap segments)".into(),
-        x_label: "wavelength (mm)".into(),
-        y_label: "amplitude (µm)".into(),
-        series: a
-            .measurements
-            .iter()
-            .map(|m| {
-                let pts = m
-                    .processed
-                    .averaged
-                    .amplitude_between(0.025, 0.4)
-                    .into_iter()
-                    .map(|(l, amp)| (l * 1e3, amp * 1e6))
-                    .filter(|(_, amp)| *amp > 1e-3)
-                    .collect();
-                Series::line(months_label(m.wheelset_passes, per_year), pts)
-            })
-            .collect(),
-        x_log: true,
-        y_log: true,
-    };
-    let mut octave_series: Vec<Series> = a
-        .measurements
-        .iter()
-        .map(|m| {
-            Series::line(
-                months_label(m.wheelset_passes, per_year),
-                m.processed
-                    .third_octave
-                    .iter()
-                    .map(|l| (l.band.nominal_wavelength_m * 1e3, l.level_db))
-                    .collect(),
-            )
-        })
-        .collect();
-    octave_series.push(Series::dashed(
-        "ISO 3095 limit",
-        bands()
-            .iter()
-            .map(|b| (b.nominal_wavelength_m * 1e3, b.iso_3095_limit_db))
-            .collect(),
-    ));
-    let fig4b = Chart {
-        title: "Fig. 4b: third-octave roughness spectrum".into(),
-        x_label: "wavelength (mm)".into(),
-        y_label: "roughness level (dB re 1 µm)".into(),
-        series: octave_series,
-        x_log: true,
-        y_log: false,
-    };
-    let n_max = a.measurements[last].wheelset_passes as f64;
-    let fit_curve = |m: &MethodResult| -> Vec<(f64, f64)> {
-        (0..=50)
-            .map(|i| {
-                let n = n_max * i as f64 / 50.0;
-                (n, m.fit.amplitude_at(n) * 1e6)
-            })
-            .collect()
-    };
-    let fig5 = Chart {
-        title: "Fig. 5: growth of the corrugation amplitude".into(),
-        x_label: "wheelset passes since grinding".into(),
-        y_label: "amplitude (µm)".into(),
-        series: vec![
-            Series::points(
-                format!("FFT peak at {:.0} mm", a.dominant_wavelength_m * 1e3),
-                a.measurements
-                    .iter()
-                    .map(|m| (m.wheelset_passes as f64, m.fft_peak.amplitude_m * 1e6))
-                    .collect(),
-            ),
-            Series::line(
-                format!("fit, Gr = {:.3e} per pass", a.fft.fit.growth_rate),
-                fit_curve(&a.fft),
-            ),
-            Series::points(
-                format!(
-                    "{} mm band, √2·r_rms",
-                    a.dominant_band.nominal_wavelength_m * 1e3
-                ),
-                a.measurements
-                    .iter()
-                    .map(|m| {
-                        (
-                            m.wheelset_passes as f64,
-                            2f64.sqrt() * 10f64.powf(m.dominant_band_level_db / 20.0),
-                        )
-                    })
-                    .collect(),
-            ),
-            Series::dashed(
-                format!("fit, Gr = {:.3e} per pass", a.third_octave.fit.growth_rate),
-                fit_curve(&a.third_octave),
-            ),
-        ],
-        x_log: false,
-        y_log: true,
-    };
-    vec![
-        ("fig2_profile", fig2),
-        ("fig3_profiles", fig3),
-        ("fig4a_fft_spectra", fig4a),
-        ("fig4b_third_octave", fig4b),
-        ("fig5_growth", fig5),
-    ]
+    corrugation::report::field_charts(a)
 }
 
 /// Writes the figures into `dir`.

@@ -6,7 +6,6 @@ use crate::common::{print_json, print_table, sci, OutputArg};
 use anyhow::{Context, Result};
 use corrugation::dynamics::MeasuredReceptance;
 use corrugation::fit::{fit_receptance, ReceptanceFit};
-use corrugation::plot::{Chart, Series};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -86,14 +85,7 @@ pub fn run(args: Args) -> Result<()> {
 
 /// The JSON of a fit: `modes: [{mass_kg, stiffness_n_per_m, damping_ns_per_m, …}]`.
 pub fn fit_json(fit: &ReceptanceFit) -> serde_json::Value {
-    json!({
-        "modes": fit.modes,
-        "rms_relative_residual": fit.rms_relative_residual,
-        "points": fit.points,
-        "converged": fit.converged,
-        "termination": fit.termination,
-        "weighting": "relative: residual (R_fit - R)/|R|, real and imaginary parts",
-    })
+    corrugation::output::fit_json(fit)
 }
 
 /// Fig. 8/9 style: measured and fitted |R| (log–log) and phase.
@@ -103,69 +95,12 @@ pub fn write_figures(
     title: &str,
     stem: &Path,
 ) -> Result<()> {
-    let model = fit.receptance();
-    let measured: Vec<(f64, num_complex_like::C)> = data
-        .frequency_hz
-        .iter()
-        .zip(&data.receptance_m_per_n)
-        .map(|(&f, r)| (f, (r.re, r.im)))
-        .collect();
-    let fitted: Vec<(f64, num_complex_like::C)> = data
-        .frequency_hz
-        .iter()
-        .map(|&f| {
-            let r = model.at_hz(f);
-            (f, (r.re, r.im))
-        })
-        .collect();
-    let mag = |v: &[(f64, num_complex_like::C)]| {
-        v.iter().map(|(f, (re, im))| (*f, re.hypot(*im))).collect()
-    };
-    let phase = |v: &[(f64, num_complex_like::C)]| {
-        v.iter()
-            .map(|(f, (re, im))| (*f, im.atan2(*re).to_degrees()))
-            .collect()
-    };
-    let label = format!("{}-mode fit", fit.modes.len());
-    Chart {
-        title: format!("Receptance magnitude: {title}"),
-        x_label: "frequency (Hz)".into(),
-        y_label: "|R| (m/N)".into(),
-        series: vec![
-            Series::line("measured", mag(&measured)),
-            Series::dashed(&label, mag(&fitted)),
-        ],
-        x_log: true,
-        y_log: true,
+    for (suffix, chart) in corrugation::report::receptance_fit_charts(data, fit, title) {
+        chart
+            .write(&with_suffix(stem, suffix))
+            .with_context(|| format!("cannot write{} figure", suffix.replace('_', " ")))?;
     }
-    .write(&with_suffix(stem, "_magnitude"))
-    .context("cannot write magnitude figure")?;
-    Chart {
-        title: format!("Receptance phase: {title}"),
-        x_label: "frequency (Hz)".into(),
-        y_label: "phase (degrees)".into(),
-        series: vec![
-            Series::line("measured", phase(&measured)),
-            Series::dashed(label, phase(&fitted)),
-        ],
-        x_log: true,
-        y_log: false,
-    }
-    .write(&with_suffix(stem, "_phase"))
-    .context("cannot write phase figure")?;
     Ok(())
 }
 
-/// `dir/name` → `dir/name{suffix}`.
-pub fn with_suffix(stem: &Path, suffix: &str) -> PathBuf {
-    let name = stem
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    stem.with_file_name(format!("{name}{suffix}"))
-}
-
-mod num_complex_like {
-    /// (real, imaginary) of a complex value.
-    pub type C = (f64, f64);
-}
+pub use corrugation::report::with_suffix;

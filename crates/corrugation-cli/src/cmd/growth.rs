@@ -3,8 +3,13 @@
 use crate::common::{print_json, print_table, sci, write_text, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::control::spread_scaled;
+<<<<<<< HEAD
 use corrugation::growth::{GrowthModel, GrowthRate, WavelengthRange};
 use corrugation::plot::{Chart, Series};
+=======
+use corrugation::growth::{GrowthModel, WavelengthRange};
+use corrugation::plot::Chart;
+>>>>>>> 0052697 (Library owns the case study (corrugation::case_study: typed rows, figures as data, stages/progress observer, report.html); report module with the commands' charts; JSON objects in corrugation::output; wavelength and tune workflows in the library; corrugation-py: PyO3 + maturin abi3 package with dataclass results, GIL-free interruptible runs, stubs, pytest suite)
 use corrugation::speed::SpeedDistribution;
 use corrugation::units::ms_to_kmh;
 use serde_json::json;
@@ -105,6 +110,7 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
+<<<<<<< HEAD
 /// A warning on stderr when the maximum of G(λ) lies on an end of the searched range
 /// (the true maximum is then outside it); `what` names the distribution if several.
 pub fn warn_if_on_range_edge(what: &str, gr: &GrowthRate, range: WavelengthRange) {
@@ -135,6 +141,9 @@ pub fn spectrum(
     let g = model.growth_spectrum(dist, &grid);
     grid.into_iter().zip(g).collect()
 }
+=======
+pub use corrugation::report::spectrum;
+>>>>>>> 0052697 (Library owns the case study (corrugation::case_study: typed rows, figures as data, stages/progress observer, report.html); report module with the commands' charts; JSON objects in corrugation::output; wavelength and tune workflows in the library; corrugation-py: PyO3 + maturin abi3 package with dataclass results, GIL-free interruptible runs, stubs, pytest suite)
 
 /// The G(λ) figure for the existing and a controlled distribution.
 pub fn spectrum_chart(
@@ -144,30 +153,7 @@ pub fn spectrum_chart(
     sd_scale: f64,
     range: WavelengthRange,
 ) -> Result<Chart> {
-    let to_plot = |d: &SpeedDistribution| -> Vec<(f64, f64)> {
-        spectrum(model, d, range, 600)
-            .into_iter()
-            .map(|(l, g)| (l * 1e3, g * 1e6))
-            .collect()
-    };
-    Ok(Chart {
-        title: "Expected growth spectrum G(λ) (Eq. 23)".into(),
-        x_label: "wavelength λ (mm)".into(),
-        y_label: "growth per pass G (×10⁻⁶)".into(),
-        series: vec![
-            Series::line(
-                format!("existing, sd {:.1} km/h", ms_to_kmh(existing.sd())),
-                to_plot(existing),
-            ),
-            Series::dashed(
-                format!(
-                    "controlled (sd ×{sd_scale}), sd {:.1} km/h",
-                    ms_to_kmh(controlled.sd())
-                ),
-                to_plot(controlled),
-            ),
-        ],
-        x_log: true,
-        y_log: false,
-    })
+    Ok(corrugation::report::growth_spectrum_chart(
+        model, existing, controlled, sd_scale, range,
+    ))
 }

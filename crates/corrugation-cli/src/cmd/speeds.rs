@@ -2,9 +2,9 @@
 
 use crate::common::{print_json, print_table, sci, OutputArg};
 use anyhow::{Context, Result};
-use corrugation::field::speed_stats::{histogram, SpeedLogStats};
+use corrugation::field::speed_stats::SpeedLogStats;
 use corrugation::io::read_speed_log;
-use corrugation::plot::{Chart, Series};
+use corrugation::plot::Chart;
 use serde_json::{json, Value};
 use std::path::PathBuf;
 
@@ -68,57 +68,10 @@ pub fn run(args: Args) -> Result<()> {
 
 /// The JSON object of DESIGN.md (`speeds`).
 pub fn to_json(s: &SpeedLogStats) -> Value {
-    json!({
-        "n": s.n,
-        "mean_kmh": s.mean_kmh,
-        "sd_kmh": s.sd_kmh,
-        "min_kmh": s.min_kmh,
-        "max_kmh": s.max_kmh,
-        "quantiles_kmh": s.quantiles_kmh.iter().map(|(p, q)| json!({"p": p, "speed_kmh": q})).collect::<Vec<_>>(),
-        "kde_bandwidth_kmh": s.kde_bandwidth_kmh,
-        "kde_bandwidth_rule": "Silverman: 0.9 min(sd, IQR/1.34) n^-1/5",
-        "normal_fit": {"mean_kmh": s.normal_mean_kmh, "sd_kmh": s.normal_sd_kmh},
-    })
+    corrugation::output::speeds_json(s)
 }
 
 /// Fig. 6: histogram (density per km/h), KDE and normal fit.
 pub fn chart(s: &SpeedLogStats, speeds_kmh: &[f64], bin_kmh: f64) -> Chart {
-    let hist = histogram(speeds_kmh, bin_kmh);
-    let mut steps = Vec::with_capacity(hist.len() * 2 + 2);
-    for &(c, d) in &hist {
-        steps.push((c - 0.5 * bin_kmh, d));
-        steps.push((c + 0.5 * bin_kmh, d));
-    }
-    let (lo, hi) = (
-        s.min_kmh - 3.0 * s.kde_bandwidth_kmh - 2.0,
-        s.max_kmh + 3.0 * s.kde_bandwidth_kmh + 2.0,
-    );
-    let grid: Vec<f64> = (0..=400)
-        .map(|i| lo + (hi - lo) * i as f64 / 400.0)
-        .collect();
-    Chart {
-        title: format!("Fig. 6: pass-speed distribution ({} bogie passes)", s.n),
-        x_label: "pass speed (km/h)".into(),
-        y_label: "probability density (per km/h)".into(),
-        series: vec![
-            Series::line(format!("histogram, {bin_kmh} km/h bins"), steps),
-            Series::line(
-                format!("KDE, Silverman h = {:.2} km/h", s.kde_bandwidth_kmh),
-                grid.iter()
-                    .map(|&v| (v, s.kde_density_per_kmh(v)))
-                    .collect(),
-            ),
-            Series::dashed(
-                format!(
-                    "normal fit N({:.1}, {:.1}) km/h",
-                    s.normal_mean_kmh, s.normal_sd_kmh
-                ),
-                grid.iter()
-                    .map(|&v| (v, s.normal_density_per_kmh(v)))
-                    .collect(),
-            ),
-        ],
-        x_log: false,
-        y_log: false,
-    }
+    corrugation::report::speeds_chart(s, speeds_kmh, bin_kmh)
 }

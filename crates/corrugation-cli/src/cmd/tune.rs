@@ -7,11 +7,9 @@
 use crate::common::{print_json, print_table, sci, write_text, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::field::analysis::FieldAnalysis;
-use corrugation::field::{analyse_campaign, examples, load_campaign, FieldOptions};
 use corrugation::fit::tune::{Estimate, FieldData, Tuning};
 use corrugation::growth::WavelengthRange;
-use corrugation::io::Campaign;
-use corrugation::site::{RawMode, RawModel, Site};
+use corrugation::site::Site;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -41,68 +39,22 @@ pub struct Args {
     pub output: OutputArg,
 }
 
-/// The field data of a campaign analysis: FFT growth rate with its standard error
-/// (sd of ln(1 + Gr) from the log-linear fit, times 1 + Gr), and the dominant
-/// wavelength with sd = Δλ/√12, Δλ = λ²Δk the FFT bin width at λ (a peak known to
-/// within one bin, uniformly).
+/// The field data of a campaign analysis (`corrugation::fit::workflow::field_data`).
 pub fn field_data(analysis: &FieldAnalysis, modes: usize) -> Result<FieldData> {
-    let fit = &analysis.fft.fit;
-    let se = fit
-        .log_slope_se
-        .context("the campaign needs at least three measurements for a growth-rate uncertainty")?;
-    let last = analysis.measurements.last().context("empty campaign")?;
-    let l = analysis.dominant_wavelength_m;
-    Ok(FieldData {
-        growth_rate: fit.growth_rate,
-        growth_rate_sd: (1.0 + fit.growth_rate) * se,
-        dominant_wavelength_m: l,
-        dominant_wavelength_sd_m: l * l * last.processed.fft.dk_per_m / 12f64.sqrt(),
-        spectrum: vec![],
-        damping_prior: vec![None; modes],
-    })
+    Ok(corrugation::fit::workflow::field_data(analysis, modes)?)
 }
 
 /// Analyses the campaign (`None`: embedded examples).
 pub fn analyse(campaign: &Option<PathBuf>, site: &Site) -> Result<FieldAnalysis> {
-    let measurements = match campaign {
-        Some(p) => {
-            let c = Campaign::from_file(p)
-                .with_context(|| format!("cannot read campaign {}", p.display()))?;
-            load_campaign(&c)?
-        }
-        None => examples::measurements().context("embedded example campaign")?,
-    };
-    let options = FieldOptions {
-        passes_per_year: site.wheelset_passes_per_year,
-        ..FieldOptions::default()
-    };
-    Ok(analyse_campaign(&measurements, options)?)
+    corrugation::fit::workflow::analyse(campaign.as_deref(), site).with_context(|| match campaign {
+        Some(p) => format!("cannot read campaign {}", p.display()),
+        None => "embedded example campaign".to_string(),
+    })
 }
 
 /// The site with its [model] replaced by the tuned one.
 pub fn tuned_site(site: &Site, t: &Tuning) -> Result<Site> {
-    let mut raw = site.raw.clone();
-    raw.model = Some(RawModel {
-        kb: t.model.kb,
-        modes: t
-            .model
-            .modes
-            .iter()
-            .map(|m| RawMode {
-                kc: m.kc,
-                natural_frequency_rad_s: m.omega,
-                damping_ratio: m.zeta,
-            })
-            .collect(),
-    });
-    if !raw.name.contains("tuned") {
-        raw.name = format!("{} (tuned)", raw.name);
-    }
-    Ok(Site::from_raw(
-        raw,
-        &site.source,
-        std::path::Path::new("."),
-    )?)
+    Ok(corrugation::fit::workflow::tuned_site(site, t)?)
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -176,53 +128,4 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-pub fn tune_json(t: &Tuning, data: &FieldData) -> serde_json::Value {
-    let sd = |e: &Estimate| e.sd;
-    json!({
-        "kb": t.kb.value,
-        "kb_sd": t.kb.sd,
-        "kb_identified": t.kb.identified,
-        "modes": t.modes.iter().map(|m| json!({
-            "kc": m.kc.value,
-            "natural_frequency_rad_s": m.natural_frequency_rad_s.value,
-            "damping_ratio": m.damping_ratio.value,
-            "kc_sd": sd(&m.kc),
-            "natural_frequency_rad_s_sd": sd(&m.natural_frequency_rad_s),
-            "damping_ratio_sd": sd(&m.damping_ratio),
-            "kc_identified": m.kc.identified,
-            "natural_frequency_identified": m.natural_frequency_rad_s.identified,
-            "damping_ratio_identified": m.damping_ratio.identified,
-        })).collect::<Vec<_>>(),
-        "not_identified": not_identified(t),
-        "residuals": t.residuals.iter().map(|(n, r)| json!({"observation": n, "normalised_residual": r})).collect::<Vec<_>>(),
-        "growth_rate": t.growth_rate,
-        "dominant_wavelength_m": t.dominant_wavelength_m,
-        "field": {
-            "growth_rate": data.growth_rate,
-            "growth_rate_sd": data.growth_rate_sd,
-            "dominant_wavelength_m": data.dominant_wavelength_m,
-            "dominant_wavelength_sd_m": data.dominant_wavelength_sd_m,
-        },
-        "termination": t.termination,
-    })
-}
-
-/// Names of the parameters the data cannot identify.
-pub fn not_identified(t: &Tuning) -> Vec<String> {
-    let mut v = Vec::new();
-    if !t.kb.identified {
-        v.push("kb".to_string());
-    }
-    for (i, m) in t.modes.iter().enumerate() {
-        for (name, e) in [
-            ("kc", &m.kc),
-            ("natural_frequency_rad_s", &m.natural_frequency_rad_s),
-            ("damping_ratio", &m.damping_ratio),
-        ] {
-            if !e.identified {
-                v.push(format!("modes[{i}].{name}"));
-            }
-        }
-    }
-    v
-}
+pub use corrugation::output::{not_identified, tune_json};

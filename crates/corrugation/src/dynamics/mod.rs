@@ -13,6 +13,7 @@
 pub mod coupling;
 pub mod examples;
 pub mod synthetic;
+pub mod wavelength;
 
 use crate::error::{Error, Result};
 use num_complex::Complex64;

@@ -5,5 +5,6 @@ pub mod receptance;
 
 pub use receptance::{fit_receptance, FittedMode, ReceptanceFit};
 pub mod tune;
+pub mod workflow;
 
 pub use tune::{tune, FieldData, GrowthPoint, Tuning};

@@ -12,6 +12,7 @@ pub mod linear;
 pub mod montecarlo;
 pub mod params;
 pub mod speed_average;
+pub mod study;
 pub mod test_profile;
 pub mod track;
 pub mod vehicle;

@@ -4,41 +4,52 @@
 //! wavelength from the coupled vertical receptance (Fig. 17) with the impedance
 //! ratio (Fig. 16), and the 2D model tuned to the example campaign (Table 1).
 
-use super::{Context, Row};
-use crate::cmd::{fit_receptance, tune, wavelength};
-use anyhow::{Context as _, Result};
-use corrugation::dynamics::{appendix_b, examples, RailSet};
-use corrugation::fit::fit_receptance as fit;
-use corrugation::growth::WavelengthRange;
-use corrugation::reference::paper_value;
+use super::{CaseStudy, Context, Figure, Row, Section};
+use crate::dynamics::wavelength::{predict, WavelengthOptions};
+use crate::dynamics::{appendix_b, examples, RailSet};
+use crate::error::{Error, Result};
+use crate::fit::fit_receptance as fit;
+use crate::fit::workflow::{analyse, field_data, tuned_site};
+use crate::growth::WavelengthRange;
+use crate::reference::paper_value;
+use crate::report::receptance_fit_charts;
 use std::path::Path;
 
-pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
-    let mut rows = receptance_rows(ctx)?;
-    rows.extend(wavelength_rows(ctx)?);
+pub fn run(ctx: &Context, out: &mut CaseStudy) -> Result<()> {
+    let mut rows = receptance_rows(out)?;
+    rows.extend(wavelength_rows(ctx, out)?);
     rows.extend(tuning_rows(ctx)?);
-    Ok(rows)
+    out.rows
+        .extend(rows.into_iter().map(|r| r.in_section(Section::Analytic)));
+    Ok(())
 }
 
-fn receptance_rows(ctx: &Context) -> Result<Vec<Row>> {
+fn receptance_rows(out: &mut CaseStudy) -> Result<Vec<Row>> {
     let mut rows = Vec::new();
     for set in RailSet::ALL {
         let text = examples::file(set);
         let name = format!("examples/receptance/{}.csv", set.name());
-        let data = corrugation::io::read_receptance_from(text.as_bytes(), Path::new(&name))?;
-        let f = fit(&data, 5).with_context(|| format!("fit of {name}"))?;
-        if let Some(dir) = &ctx.figures {
-            let fig = if set.name().starts_with("lateral") {
-                "fig8"
-            } else {
-                "fig9"
-            };
-            fit_receptance::write_figures(
-                &data,
-                &f,
-                set.name(),
-                &dir.join(format!("{fig}_{}", set.name())),
-            )?;
+        let data = crate::io::read_receptance_from(text.as_bytes(), Path::new(&name))?;
+        let f = fit(&data, 5)?;
+        let fig = if set.name().starts_with("lateral") {
+            "fig8"
+        } else {
+            "fig9"
+        };
+        for (suffix, chart) in receptance_fit_charts(&data, &f, set.name()) {
+            out.figures.push(Figure::new(
+                format!("{fig}_{}{suffix}", set.name()),
+                Section::Analytic,
+                format!(
+                    "{} receptance {} ({}): synthetic measurement of the Appendix B modes (1 % noise) and its {}-mode fit, RMS relative residual {:.4}.",
+                    set.name(),
+                    suffix.trim_start_matches('_'),
+                    if fig == "fig8" { "Fig. 8" } else { "Fig. 9" },
+                    f.modes.len(),
+                    f.rms_relative_residual
+                ),
+                chart,
+            ));
         }
         let truth = appendix_b(set);
         let mut worst_zeta: f64 = 0.0;
@@ -50,7 +61,7 @@ fn receptance_rows(ctx: &Context) -> Result<Vec<Row>> {
                 .modes
                 .iter()
                 .min_by(|a, b| {
-                    let d = |m: &corrugation::fit::FittedMode| {
+                    let d = |m: &crate::fit::FittedMode| {
                         if overdamped {
                             -m.damping_ratio
                         } else {
@@ -61,7 +72,7 @@ fn receptance_rows(ctx: &Context) -> Result<Vec<Row>> {
                     };
                     d(a).total_cmp(&d(b))
                 })
-                .context("empty fit")?;
+                .ok_or_else(|| Error::Numerical("empty fit".into()))?;
             if !overdamped {
                 worst_zeta = worst_zeta.max((near.damping_ratio / t.damping_ratio() - 1.0).abs());
             }
@@ -106,26 +117,7 @@ fn receptance_rows(ctx: &Context) -> Result<Vec<Row>> {
     Ok(rows)
 }
 
-fn wavelength_args(position: &str, unsprung_mass_kg: f64) -> wavelength::Args {
-    use clap::Parser;
-    #[derive(clap::Parser)]
-    struct Wrap {
-        #[command(flatten)]
-        args: wavelength::Args,
-    }
-    let mass = unsprung_mass_kg.to_string();
-    let mut w = Wrap::parse_from([
-        "wavelength",
-        "--position",
-        position,
-        "--unsprung-mass-kg",
-        &mass,
-    ]);
-    w.args.site.site = None;
-    w.args
-}
-
-fn wavelength_rows(ctx: &Context) -> Result<Vec<Row>> {
+fn wavelength_rows(ctx: &Context, out: &mut CaseStudy) -> Result<Vec<Row>> {
     let mean = ctx.site.speed()?.mean();
     let mut rows = Vec::new();
     let f_paper = paper_value("results.dominant_frequency_receptance_hz");
@@ -136,10 +128,25 @@ fn wavelength_rows(ctx: &Context) -> Result<Vec<Row>> {
         ("midspan", 800.0),
         ("average", 400.0),
     ] {
-        let p = wavelength::predict(&wavelength_args(position, mass), mean)?;
+        let options = WavelengthOptions {
+            position: position.into(),
+            unsprung_mass_kg: mass,
+            ..WavelengthOptions::default()
+        };
+        let p = predict(&options, mean)?;
         if position == "average" && mass == 800.0 {
-            if let Some(dir) = &ctx.figures {
-                p.write_figures(&dir.join("wavelength"))?;
+            for (suffix, chart) in p.charts() {
+                let caption = if suffix.contains("fig17") {
+                    format!("Dynamic normal contact force per unit profile of the coupled vertical receptance (Fig. 17), Appendix B bay average, 800 kg: peak at {:.1} Hz, i.e. {:.1} mm at the mean speed.", p.dominant.frequency_hz, p.dominant_wavelength_m * 1e3)
+                } else {
+                    format!("Lateral rail impedance over the lateral contact damping (Fig. 16): largest {:.3} with linear Kalker damping, {:.3} with Vermeulen-Johnson at the steady creepage.", p.max_ratio(p.damping_linear_ns_per_m), p.max_ratio(p.damping_saturated_ns_per_m))
+                };
+                out.figures.push(Figure::new(
+                    format!("wavelength{suffix}"),
+                    Section::Analytic,
+                    caption,
+                    chart,
+                ));
             }
             rows.push(Row::new(
                 "max |Z_lat| / c_contact, 50-500 Hz, linear Kalker (Fig. 16)",
@@ -181,14 +188,14 @@ fn wavelength_rows(ctx: &Context) -> Result<Vec<Row>> {
 fn tuning_rows(ctx: &Context) -> Result<Vec<Row>> {
     let start = ctx.site.model()?;
     let dist = ctx.site.speed()?;
-    let analysis = tune::analyse(&None, &ctx.site)?;
-    let data = tune::field_data(&analysis, start.modes.len())?;
-    let t = corrugation::fit::tune(start, dist, &data, WavelengthRange::default())?;
-    let tuned = tune::tuned_site(&ctx.site, &t)?;
+    let analysis = analyse(None, &ctx.site)?;
+    let data = field_data(&analysis, start.modes.len())?;
+    let t = crate::fit::tune(start, dist, &data, WavelengthRange::default())?;
+    let tuned = tuned_site(&ctx.site, &t)?;
     let regrowth = tuned
         .model()?
         .growth_rate(tuned.speed()?, WavelengthRange::default())?;
-    let id = |e: &corrugation::fit::tune::Estimate| {
+    let id = |e: &crate::fit::tune::Estimate| {
         if e.identified {
             format!("identified, sd {:.3e}", e.sd.unwrap_or(f64::NAN))
         } else {

@@ -2,18 +2,37 @@
 //! 13, 14): 9 months of traffic on the example site's 0-month profile at the
 //! measured and at twice the measured speed spread.
 
-use super::{Context, Row};
-use anyhow::{Context as _, Result};
-use corrugation::control::spread_scaled;
-use corrugation::field::{examples, filter::detrend};
-use corrugation::growth::{GrowthModel, WavelengthRange};
-use corrugation::io::Profile;
-use corrugation::plot::{Chart, Series};
-use corrugation::reference::paper_value;
-use corrugation::sim2d::accel::accel_error;
-use corrugation::sim2d::peak::BandSpectrum;
-use corrugation::sim2d::{Method, Outcome, RunConfig, Simulation, SpeedSource};
-use corrugation::speed::SpeedDistribution;
+use super::{CaseStudy, Context, Figure, Observer, Row, Section};
+use crate::control::spread_scaled;
+use crate::error::{Error, Result};
+use crate::field::{examples, filter::detrend};
+use crate::growth::{GrowthModel, WavelengthRange};
+use crate::io::Profile;
+use crate::plot::{Chart, Series};
+use crate::reference::paper_value;
+use crate::sim2d::accel::accel_error;
+use crate::sim2d::peak::BandSpectrum;
+use crate::sim2d::{Method, Outcome, RunConfig, Simulation, SpeedSource};
+use crate::speed::SpeedDistribution;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Passes of the four runs together, shared by the runs for the progress report.
+struct Progress<'a> {
+    observer: &'a dyn Observer,
+    done: AtomicU64,
+    total: u64,
+}
+
+impl Progress<'_> {
+    /// Counts one pass; reports every 1000th; true when the observer cancels.
+    fn pass(&self) -> bool {
+        let n = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        if n.is_multiple_of(1000) || n == self.total {
+            self.observer.progress(n, self.total);
+        }
+        self.observer.cancelled()
+    }
+}
 
 /// Accelerated-wear factor of the case-study runs: its bias at the dominant
 /// wavelength is ~2e-5 relative (reported as a row), and it keeps the section at a
@@ -41,11 +60,11 @@ struct Scenario {
 /// The example site's 0-month profile, detrended: the trolley's offset and slope are
 /// not rail geometry, and an offset would start every pass with a step transient.
 fn initial_profile() -> Result<(Profile, String)> {
-    let m = examples::measurements().context("example profiles")?;
+    let m = examples::measurements()?;
     let first = m
         .iter()
         .min_by_key(|m| m.wheelset_passes)
-        .context("the example campaign has no measurement")?;
+        .ok_or_else(|| Error::Numerical("the example campaign has no measurement".into()))?;
     let p = &first.profile;
     Ok((
         Profile::new(p.start_m, p.spacing_m, detrend(&p.heights_m))?,
@@ -58,6 +77,7 @@ fn simulate(
     profile: &Profile,
     dist: &SpeedDistribution,
     passes: f64,
+    progress: &Progress,
 ) -> Result<Scenario> {
     let simulated = (passes / ACCEL).ceil() as u64;
     let speeds = SpeedSource::Random {
@@ -74,11 +94,14 @@ fn simulate(
     let interval = (90_000.0 / ACCEL) as u64;
     let mut sim = Simulation::new(model, profile, speeds.clone(), config)?;
     let mut profiles = vec![(0.0, profile.clone())];
-    sim.run(&|| false, &mut |s, _| {
+    let finished = sim.run(&|| progress.pass(), &mut |s, _| {
         if s.done() % interval == 0 || s.finished() {
             profiles.push((s.done() as f64 * ACCEL, s.profile()));
         }
     });
+    if !finished {
+        return Err(Error::Cancelled);
+    }
     let outcome = sim.outcome()?;
     let j = sim
         .history()
@@ -89,7 +112,7 @@ fn simulate(
                 .iter()
                 .position(|&l| l == outcome.dominant_wavelength_m)
         })
-        .context("no dominant component")?;
+        .ok_or_else(|| Error::Numerical("2D run: no dominant component".into()))?;
     let history = sim
         .history()
         .iter()
@@ -121,6 +144,7 @@ fn long_term(
     profile: &Profile,
     dist: &SpeedDistribution,
     passes_per_year: f64,
+    progress: &Progress,
 ) -> Result<Vec<(f64, f64)>> {
     let accel = 100.0;
     let speeds = SpeedSource::Random {
@@ -128,14 +152,16 @@ fn long_term(
         seed: SEED,
     };
     let config = RunConfig {
-        passes: (3.0 * passes_per_year / accel).ceil() as u64,
+        passes: long_term_passes(passes_per_year),
         accel,
         snapshot_every: 200,
         method: Method::Periodic,
         band_m: (0.03, 0.3),
     };
     let mut sim = Simulation::new(model, profile, speeds, config)?;
-    sim.run(&|| false, &mut |_, _| {});
+    if !sim.run(&|| progress.pass(), &mut |_, _| {}) {
+        return Err(Error::Cancelled);
+    }
     Ok(sim
         .history()
         .iter()
@@ -143,40 +169,72 @@ fn long_term(
         .collect())
 }
 
-pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
+/// Simulated passes of the long-term run (3 years at A = 100).
+fn long_term_passes(passes_per_year: f64) -> u64 {
+    (3.0 * passes_per_year / 100.0).ceil() as u64
+}
+
+pub fn run(ctx: &Context, out: &mut CaseStudy) -> Result<()> {
     let model = ctx.site.model()?;
     let existing = ctx.site.speed()?;
     let doubled = spread_scaled(existing, 2.0)?;
     let per_year = ctx.site.passes_per_year()?;
     let passes = (per_year * MONTHS / 12.0).round();
     let (profile, source) = initial_profile()?;
+    let progress = Progress {
+        observer: ctx.observer,
+        done: AtomicU64::new(0),
+        total: 2 * ((passes / ACCEL).ceil() as u64 + long_term_passes(per_year)),
+    };
+    let p = &progress;
     let ((a, b), (la, lb)) = rayon::join(
         || {
             rayon::join(
-                || simulate(model, &profile, existing, passes),
-                || simulate(model, &profile, &doubled, passes),
+                || simulate(model, &profile, existing, passes, p),
+                || simulate(model, &profile, &doubled, passes, p),
             )
         },
         || {
             rayon::join(
-                || long_term(model, &profile, existing, per_year),
-                || long_term(model, &profile, &doubled, per_year),
+                || long_term(model, &profile, existing, per_year, p),
+                || long_term(model, &profile, &doubled, per_year, p),
             )
         },
     );
     let (a, b, la, lb) = (a?, b?, la?, lb?);
-    if let Some(dir) = &ctx.figures {
-        fig7a(&a).write(&dir.join("fig7a_2d_profiles"))?;
-        fig7b(&a)?.write(&dir.join("fig7b_2d_peak_growth"))?;
-        fig13(&a, &b).write(&dir.join("fig13_2d_existing_vs_controlled"))?;
-        fig14(&la, &lb).write(&dir.join("fig14_2d_long_term"))?;
-    }
     let reduction = 1.0 - b.outcome.final_peak_m / a.outcome.final_peak_m;
     let note_run = format!(
         "time domain, {source} detrended, {passes} wheelset passes (9 months) at A = {ACCEL}, seed {SEED}; exponential fit of the dominant ({:.1} mm) FFT component",
         a.outcome.dominant_wavelength_m * 1e3
     );
-    Ok(vec![
+    let last = |v: &[(f64, f64)]| v.last().map_or(f64::NAN, |p| p.1);
+    out.figures.extend([
+        Figure::new(
+            "fig7a_2d_profiles",
+            Section::TwoD,
+            format!("2D model: a 0.5 m excerpt of the profile every 90,000 wheelset passes at the measured sd (Fig. 7a); initial FFT peak {:.2} um, final {:.2} um after {passes} passes.", a.outcome.initial_peak_m * 1e6, a.outcome.final_peak_m * 1e6),
+            fig7a(&a),
+        ),
+        Figure::new(
+            "fig7b_2d_peak_growth",
+            Section::TwoD,
+            format!("2D model: growth of the dominant ({:.1} mm) FFT component (Fig. 7b), fitted Gr = {:.4e} per wheelset pass, beside the example field measurements.", a.outcome.dominant_wavelength_m * 1e3, a.outcome.peak_growth_rate),
+            fig7b(&a)?,
+        ),
+        Figure::new(
+            "fig13_2d_existing_vs_controlled",
+            Section::TwoD,
+            format!("2D model after 9 months (Fig. 13): final FFT peak {:.2} um at the measured sd against {:.2} um at 2 x sd ({:.0} % lower).", a.outcome.final_peak_m * 1e6, b.outcome.final_peak_m * 1e6, 100.0 * reduction),
+            fig13(&a, &b),
+        ),
+        Figure::new(
+            "fig14_2d_long_term",
+            Section::TwoD,
+            format!("2D model, 3 years after grinding (Fig. 14 bottom, periodic fast path at A = 100): FFT peak {:.0} um at the measured sd, {:.0} um at 2 x sd.", last(&la), last(&lb)),
+            fig14(&la, &lb),
+        ),
+    ]);
+    let rows = vec![
         Row::new(
             "2D simulated Gr at measured sd",
             a.outcome.peak_growth_rate,
@@ -245,7 +303,10 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
                 1.0 - (-(passes) * (a.analytic.ln_1p() - b.analytic.ln_1p())).exp()
             ),
         ),
-    ])
+    ];
+    out.rows
+        .extend(rows.into_iter().map(|r| r.in_section(Section::TwoD)));
+    Ok(())
 }
 
 fn excerpt(p: &Profile, from: f64, length: f64) -> Vec<(f64, f64)> {

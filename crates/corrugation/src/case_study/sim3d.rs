@@ -10,27 +10,66 @@
 //! The runs are the paper's configuration: 6 sets × 48 bogie passes at A = 1150
 //! (110,400 wheelset passes), from a seeded featureless profile (see below).
 
-use super::{Context, Row};
-use crate::cmd::simulate_3d::{analytic_rate, growth_chart, power_chart, spectrum_chart};
-use crate::cmd::simulate_3d::{impedance_ratio_chart, small_amplitude, small_amplitude_chart};
-use crate::cmd::simulate_3d::{speed_averaged, speed_averaged_chart, SPEED_GRID_NODES};
-use crate::cmd::simulate_3d::{TEST_PROFILE_RMS_M, TEST_PROFILE_SEED};
-use anyhow::Result;
-use corrugation::control::spread_scaled;
-use corrugation::reference::paper_value;
-use corrugation::sim3d::integrate::RailProfiles;
-use corrugation::sim3d::linear::SmallAmplitudeGrowth;
-use corrugation::sim3d::montecarlo::{aggregate_with, run_monte_carlo, Estimator, MonteCarlo};
-use corrugation::sim3d::test_profile::seeded_profile;
-use corrugation::sim3d::Sim3dParams;
-use std::sync::atomic::AtomicUsize;
+use super::{CaseStudy, Context, Figure, Row, Section};
+use crate::control::spread_scaled;
+use crate::error::{Error, Result};
+use crate::reference::paper_value;
+use crate::report::sim3d::{analytic_rate, growth_chart, power_chart, spectrum_chart};
+use crate::report::sim3d::{impedance_ratio_chart, small_amplitude_chart, speed_averaged_chart};
+use crate::sim3d::integrate::RailProfiles;
+use crate::sim3d::linear::SmallAmplitudeGrowth;
+use crate::sim3d::montecarlo::{
+    aggregate_with, run_monte_carlo_resumable, Estimator, MonteCarlo, SetResult,
+};
+use crate::sim3d::study::{small_amplitude, speed_averaged, SPEED_GRID_NODES};
+use crate::sim3d::study::{TEST_PROFILE_RMS_M, TEST_PROFILE_SEED};
+use crate::sim3d::test_profile::seeded_profile;
+use crate::sim3d::Sim3dParams;
+use crate::speed::SpeedDistribution;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Bogie passes of the calibration run and the five runs of the paper's configuration.
+fn total_passes() -> u64 {
+    (8 + 5 * SETS * PASSES) as u64
+}
+
+/// One Monte Carlo run reporting each pass to the observer (the counter is shared by
+/// all runs of the section) and stopping when it cancels.
+fn monte_carlo(
+    ctx: &Context,
+    params: &Sim3dParams,
+    dist: &SpeedDistribution,
+    initial: &RailProfiles,
+    mc: &MonteCarlo,
+    progress: &AtomicUsize,
+) -> Result<Vec<SetResult>> {
+    let stop = || {
+        ctx.observer
+            .progress(progress.load(Ordering::Relaxed) as u64, total_passes());
+        ctx.observer.cancelled()
+    };
+    let (sets, unfinished) = run_monte_carlo_resumable(
+        params,
+        dist,
+        initial,
+        mc,
+        (vec![], vec![]),
+        progress,
+        |_| {},
+        stop,
+    )?;
+    if !unfinished.is_empty() {
+        return Err(Error::Cancelled);
+    }
+    Ok(sets)
+}
 
 /// Wheelset passes represented by the paper's run in this tool's convention (2·A per bogie pass).
 const REPRESENTED_WHEELSET_PASSES: f64 = 2.0 * 48.0 * 1150.0;
 const SETS: usize = 6;
 const PASSES: usize = 48;
 
-pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
+pub fn run(ctx: &Context, out: &mut CaseStudy) -> Result<()> {
     let params = Sim3dParams::from_raw(&ctx.site.raw)?;
     // Seeded featureless start and the smoothed fastest-growth estimator (the single
     // fastest bin is biased up by the high rail's zero-mean cross term, see
@@ -47,9 +86,8 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
     };
     let source =
         format!("seeded test profile (seed {TEST_PROFILE_SEED}, rms 2 um), fastest growth of the spectrum averaged over +/- 3 % in wavelength");
-    let aggregate = |s: &[corrugation::sim3d::montecarlo::SetResult], a: f64| {
-        aggregate_with(s, &initial, a, Estimator::SmoothedFastest)
-    };
+    let aggregate =
+        |s: &[SetResult], a: f64| aggregate_with(s, &initial, a, Estimator::SmoothedFastest);
     let base = MonteCarlo {
         sets: 1,
         passes: 8,
@@ -62,22 +100,14 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
     };
     let existing = ctx.site.speed()?;
     let progress = AtomicUsize::new(0);
-    let untuned_sets = run_monte_carlo(
-        &params,
-        existing,
-        &initial,
-        &base,
-        vec![],
-        &progress,
-        |_| {},
-    )?;
+    let untuned_sets = monte_carlo(ctx, &params, existing, &initial, &base, &progress)?;
     let untuned = aggregate(&untuned_sets, base.accel)?;
     let field = paper_value("field.growth_rate_fft").unwrap_or(8.77e-6);
     if untuned.growth_rate.is_nan() || untuned.growth_rate <= 0.0 {
-        anyhow::bail!(
+        return Err(Error::Numerical(format!(
             "3D model: untuned growth rate {} is not positive, cannot calibrate",
             untuned.growth_rate
-        );
+        )));
     }
     // First estimate from the short run (Gr ≪ 1 is nearly linear in the wear
     // coefficient), then one secant step on the paper's configuration itself: the
@@ -92,16 +122,16 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
     };
     let doubled = spread_scaled(existing, 2.0)?;
     let run = |dist, mc: &MonteCarlo| -> Result<_> {
-        let sets = run_monte_carlo(&params, dist, &initial, mc, vec![], &progress, |_| {})?;
+        let sets = monte_carlo(ctx, &params, dist, &initial, mc, &progress)?;
         let agg = aggregate(&sets, mc.accel)?;
         Ok((sets, agg))
     };
     let (_, first) = run(existing, &tuned_with(first_calibration))?;
     if first.growth_rate.is_nan() || first.growth_rate <= 0.0 {
-        anyhow::bail!(
+        return Err(Error::Numerical(format!(
             "3D model: growth rate {} after the first calibration is not positive",
             first.growth_rate
-        );
+        )));
     }
     let calibration = first_calibration * field / first.growth_rate;
     let tuned = tuned_with(calibration);
@@ -115,43 +145,75 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
     };
     let (_, b1) = run(existing, &smooth_track)?;
     let (_, b2) = run(&doubled, &smooth_track)?;
-    if let Some(dir) = &ctx.figures {
-        spectrum_chart(&initial, &s1).write(&dir.join("fig10_spectrum_3d"))?;
-        growth_chart(
-            "Growth of the dominant wavelength, 3D model (Fig. 11)",
-            &[(
-                "measured sd".into(),
-                &s1,
-                &a1,
-                analytic_rate(&ctx.site, 1.0),
-            )],
-            Some(field),
-        )
-        .write(&dir.join("fig11_growth_3d"))?;
-        power_chart(&s1, initial.spacing).write(&dir.join("fig12_frictional_power"))?;
-        growth_chart(
-            "Growth at the measured and at twice the measured sd (Fig. 14 top)",
-            &[
-                ("sd".into(), &s1, &a1, analytic_rate(&ctx.site, 1.0)),
-                ("2 x sd".into(), &s2, &a2, analytic_rate(&ctx.site, 2.0)),
-            ],
-            None,
-        )
-        .write(&dir.join("fig14_growth_sd_2sd"))?;
-    }
+    out.figures.extend([
+        Figure::new(
+            "fig10_spectrum_3d",
+            Section::ThreeD,
+            format!("3D model: windowed FFT amplitude of the low rail after {SETS} sets x {PASSES} bogie passes (mean of sets) and initially (Fig. 10); dominant wavelength {:.1} mm.", a1.dominant_wavelength_m * 1e3),
+            spectrum_chart(&initial, &s1),
+        ),
+        Figure::new(
+            "fig11_growth_3d",
+            Section::ThreeD,
+            format!("3D model: growth of the dominant wavelength relative to its start, mean of {SETS} sets with 95 % CI (Fig. 11); tuned Gr = {:.3e} per wheelset pass against the field fit {field:.2e} and the analytic {:.3e}.", a1.growth_rate, analytic_rate(&ctx.site, 1.0).unwrap_or(f64::NAN)),
+            growth_chart(
+                "Growth of the dominant wavelength, 3D model (Fig. 11)",
+                &[(
+                    "measured sd".into(),
+                    &s1,
+                    &a1,
+                    analytic_rate(&ctx.site, 1.0),
+                )],
+                Some(field),
+            ),
+        ),
+        Figure::new(
+            "fig12_frictional_power",
+            Section::ThreeD,
+            format!("3D model: lateral and longitudinal frictional power of the leading low wheel along the track, set 0 (Fig. 12); lateral share {:.2}.", a1.lateral_frictional_power_fraction),
+            power_chart(&s1, initial.spacing),
+        ),
+        Figure::new(
+            "fig14_growth_sd_2sd",
+            Section::ThreeD,
+            format!("3D model at the measured and at twice the measured sd (Fig. 14 top): Gr = {:.3e} and {:.3e}, ratio {:.2} (paper 1.63).", a1.growth_rate, a2.growth_rate, a1.growth_rate / a2.growth_rate),
+            growth_chart(
+                "Growth at the measured and at twice the measured sd (Fig. 14 top)",
+                &[
+                    ("sd".into(), &s1, &a1, analytic_rate(&ctx.site, 1.0)),
+                    ("2 x sd".into(), &s2, &a2, analytic_rate(&ctx.site, 2.0)),
+                ],
+                None,
+            ),
+        ),
+    ]);
     let tuned_params = params.with_wear_calibration(calibration);
     let small = small_amplitude(&ctx.site, &tuned_params)?;
     let averaged = speed_averaged(&ctx.site, &tuned_params)?;
-    if let Some(dir) = &ctx.figures {
-        small_amplitude_chart(&small).write(&dir.join("small_amplitude_3d_vs_2d"))?;
-        impedance_ratio_chart(&small[0]).write(&dir.join("fig16_3d_contact_impedance_ratio"))?;
-        speed_averaged_chart(&averaged.models).write(&dir.join("fig14_linear_growth_sd_2sd"))?;
-    }
     let [three_d, eq19, eq18] = &averaged.models;
+    let peak = |g: &[f64], w: &[f64]| w[SmallAmplitudeGrowth::peak(g)];
+    let [full, decoupled] = &small;
+    out.figures.extend([
+        Figure::new(
+            "small_amplitude_3d_vs_2d",
+            Section::ThreeD,
+            format!("Small-amplitude growth of one bogie pass at {:.1} km/h, 3D against the 2D model from the same modal data, each divided by its 2D peak: 3D peaks at {:.1} mm, Eq. 19 at {:.1} mm, Eq. 18 at {:.1} mm.", full.speed_m_s * 3.6, peak(&full.growth_3d, &full.wavelengths_m) * 1e3, peak(&full.growth_2d, &full.wavelengths_m) * 1e3, peak(&full.growth_2d_lateral, &full.wavelengths_m) * 1e3),
+            small_amplitude_chart(&small),
+        ),
+        Figure::new(
+            "fig16_3d_contact_impedance_ratio",
+            Section::ThreeD,
+            format!("Fig. 16 at the 3D leading low contact: |Z_l|/c from {:.2} to {:.2} over 50-300 mm (contact damping {:.3e} Ns/m).", full.impedance_ratio.iter().cloned().fold(f64::INFINITY, f64::min), full.impedance_ratio.iter().cloned().fold(0.0, f64::max), full.contact_damping_ns_per_m),
+            impedance_ratio_chart(&small[0]),
+        ),
+        Figure::new(
+            "fig14_linear_growth_sd_2sd",
+            Section::ThreeD,
+            format!("Speed-averaged small-amplitude growth (Fig. 14 top, linear): 3D Gr(sd)/Gr(2 sd) = {:.2}, Eq. 18 {:.2} (paper 1.63).", three_d.ratio(), eq18.ratio()),
+            speed_averaged_chart(&averaged.models),
+        ),
+    ]);
     let grid_note = format!("small-amplitude growth on {} of {SPEED_GRID_NODES} speeds over mean +/- 4 sd(2 sd) ({:.1}-{:.1} km/h, {:.1e} of the 2 sd distribution beyond) averaged over the distribution (Eq. 2 with the 3D transfer), bay-average track, same calibration", SPEED_GRID_NODES - averaged.dropped.len(), averaged.grid_m_s.0 * 3.6, averaged.grid_m_s.1 * 3.6, averaged.mass_outside_2sd);
-    if let Some(w) = averaged.warning() {
-        eprintln!("warning: 3D speed average: {w}");
-    }
     let averaged_rows = vec![
         Row::new("3D linear speed-averaged Gr at measured sd", three_d.at_sd.growth_rate, None, "per wheelset pass", &format!("at {:.1} mm; {grid_note}", three_d.at_sd.dominant_wavelength_m * 1e3)),
         Row::new("3D linear speed-averaged Gr at 2 x sd", three_d.at_2sd.growth_rate, None, "per wheelset pass", &format!("at {:.1} mm", three_d.at_2sd.dominant_wavelength_m * 1e3)),
@@ -159,8 +221,6 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
         Row::new("2D Eq. 19 (same data) Gr(sd) / Gr(2 sd)", eq19.ratio(), Some(8.8 / 5.4), "-", &format!("peaks {:.1} / {:.1} mm: the mirrored spectrum of the frozen-creepage model", eq19.at_sd.dominant_wavelength_m * 1e3, eq19.at_2sd.dominant_wavelength_m * 1e3)),
         Row::new("2D Eq. 18 (lateral path) Gr(sd) / Gr(2 sd)", eq18.ratio(), Some(8.8 / 5.4), "-", &format!("peaks {:.1} / {:.1} mm", eq18.at_sd.dominant_wavelength_m * 1e3, eq18.at_2sd.dominant_wavelength_m * 1e3)),
     ];
-    let peak = |g: &[f64], w: &[f64]| w[SmallAmplitudeGrowth::peak(g)];
-    let [full, decoupled] = &small;
     let small_rows = vec![
         Row::new("3D small-amplitude peak wavelength", peak(&full.growth_3d, &full.wavelengths_m), None, "m", "one bogie pass at the mean speed, bay-average track; the 2D model from the same modal data peaks at the next row"),
         Row::new("2D (same modal data) peak wavelength", peak(&full.growth_2d, &full.wavelengths_m), None, "m", "Eq. 19 with the 3D wheelset, Hertz and rail data; lateral dynamics neglected as in the paper"),
@@ -190,5 +250,10 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
     ]);
     rows.extend(averaged_rows);
     rows.extend(small_rows);
-    Ok(rows)
+    out.rows
+        .extend(rows.into_iter().map(|r| r.in_section(Section::ThreeD)));
+    if let Some(w) = averaged.warning() {
+        out.warnings.push(format!("3D speed average: {w}"));
+    }
+    Ok(())
 }

@@ -1,20 +1,20 @@
 //! Case-study rows of the analytic model and the control study (Sections 5, 6).
 
-use super::{Context, Row};
-use crate::cmd::{compliance, growth};
-use anyhow::Result;
-use corrugation::control::{
+use super::{CaseStudy, Context, Figure, Row, Section};
+use crate::control::{
     compliance_curve, compliance_mixture, control_study, mean_abs_acceleration, spread_scaled,
     GrindAmplitudes, StationSpeeds,
 };
-use corrugation::growth::WavelengthRange;
-use corrugation::reference::paper_value;
-use corrugation::units::kmh_to_ms;
+use crate::error::Result;
+use crate::growth::WavelengthRange;
+use crate::reference::paper_value;
+use crate::report::{compliance_chart, growth_spectrum_chart};
+use crate::units::{kmh_to_ms, ms_to_kmh};
 
 /// Approach distance of Section 6.1 (the paper's extreme value).
 const APPROACH_DISTANCE_M: f64 = 70.0;
 
-pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
+pub fn run(ctx: &Context, out: &mut CaseStudy) -> Result<()> {
     let model = ctx.site.model()?;
     let existing = ctx.site.speed()?;
     let range = WavelengthRange::default();
@@ -36,14 +36,34 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
     .distribution()?;
     let a0 = mean_abs_acceleration(&station, existing, APPROACH_DISTANCE_M)?;
     let a1 = mean_abs_acceleration(&station, &doubled, APPROACH_DISTANCE_M)?;
-    if let Some(dir) = &ctx.figures {
-        growth::spectrum_chart(model, existing, &doubled, 2.0, range)?
-            .write(&dir.join("growth_spectrum"))?;
-        let curve = compliance_curve(model, existing, &doubled, 101, range)?;
-        compliance::chart(&curve).write(&dir.join("fig15_compliance"))?;
-    }
     let b = &full.baseline;
-    Ok(vec![
+    out.figures.push(Figure::new(
+        "growth_spectrum",
+        Section::Analytic,
+        format!(
+            "Expected growth per wheelset pass G(λ) (Eq. 23) at the measured sd {:.1} km/h (Gr = {:.4e} at {:.1} mm) and at 2 x sd (Gr = {:.4e} at {:.1} mm).",
+            ms_to_kmh(existing.sd()),
+            b.rate.growth_rate,
+            b.rate.dominant_wavelength_m * 1e3,
+            full.controlled.rate.growth_rate,
+            full.controlled.rate.dominant_wavelength_m * 1e3
+        ),
+        growth_spectrum_chart(model, existing, &doubled, 2.0, range),
+    ));
+    let curve = compliance_curve(model, existing, &doubled, 101, range)?;
+    out.figures.push(Figure::new(
+        "fig15_compliance",
+        Section::Control,
+        format!(
+            "Growth rate against driver compliance (Fig. 15): {:.4e} at 0 %, {:.4e} at 50 %, {:.4e} at 100 % (the 2 x sd distribution).",
+            b.rate.growth_rate,
+            partial.controlled.rate.growth_rate,
+            full.controlled.rate.growth_rate
+        ),
+        compliance_chart(&curve),
+    ));
+    let control_from = 5;
+    let rows = vec![
         Row::new(
             "Gr at measured sd (analytic, Eq. 23)",
             b.rate.growth_rate,
@@ -135,5 +155,15 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
             "fraction",
             "Eq. (5); P1(u): half stopping (half-normal from 0 km/h), half express N(60, sd) km/h; paper: < 1 %",
         ),
-    ])
+    ];
+    // Gr and the dominant wavelength and frequency belong to the analytic model;
+    // grind interval, cost, compliance, years and traction to the control study.
+    out.rows.extend(rows.into_iter().enumerate().map(|(i, r)| {
+        r.in_section(if i < control_from && i != 2 {
+            Section::Analytic
+        } else {
+            Section::Control
+        })
+    }));
+    Ok(())
 }

@@ -3,17 +3,17 @@
 //! from the embedded **synthetic** example data (examples/, see its README), with
 //! Figs. 2–6 when an output directory is given.
 
-use super::{Context, Row};
-use crate::cmd::{field, speeds};
-use anyhow::{Context as _, Result};
-use corrugation::field::examples;
-use corrugation::field::speed_stats::SpeedLogStats;
-use corrugation::field::synthetic::SyntheticCampaign;
-use corrugation::field::{analyse_campaign, FieldOptions};
-use corrugation::reference::paper_value;
+use super::{CaseStudy, Context, Figure, Row, Section};
+use crate::error::Result;
+use crate::field::examples;
+use crate::field::speed_stats::SpeedLogStats;
+use crate::field::synthetic::SyntheticCampaign;
+use crate::field::{analyse_campaign, FieldOptions};
+use crate::reference::paper_value;
+use crate::report::{field_charts, speeds_chart};
 
-pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
-    let measurements = examples::measurements().context("embedded example campaign")?;
+pub fn run(ctx: &Context, out: &mut CaseStudy) -> Result<()> {
+    let measurements = examples::measurements()?;
     let analysis = analyse_campaign(
         &measurements,
         FieldOptions {
@@ -21,12 +21,8 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
             ..FieldOptions::default()
         },
     )?;
-    let speeds_kmh = examples::speeds_kmh().context("embedded example speed log")?;
+    let speeds_kmh = examples::speeds_kmh()?;
     let stats = SpeedLogStats::of(&speeds_kmh)?;
-    if let Some(dir) = &ctx.figures {
-        field::write_figures(&analysis, dir)?;
-        speeds::chart(&stats, &speeds_kmh, 1.0).write(&dir.join("fig6_speeds"))?;
-    }
     let generator = SyntheticCampaign::default();
     let ci = |c: Option<(f64, f64)>| {
         c.map(|(l, h)| format!("95 % CI [{l:.3e}, {h:.3e}]"))
@@ -34,7 +30,28 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
     };
     let fft = &analysis.fft;
     let oct = &analysis.third_octave;
-    Ok(vec![
+    let fft_ci = ci(fft.fit.ci95);
+    for (name, chart) in field_charts(&analysis) {
+        let caption = match name {
+            "fig2_profile" => format!("Synthetic example profile before regrinding, band-passed (Fig. 2); dominant wavelength {:.1} mm.", analysis.dominant_wavelength_m * 1e3),
+            "fig3_profiles" => "Profiles shortly after grinding and before regrinding (Fig. 3).".to_string(),
+            "fig4a_fft_spectra" => format!("Hann-windowed FFT amplitude spectra of every measurement (Fig. 4a); the peak at {:.1} mm grows.", analysis.dominant_wavelength_m * 1e3),
+            "fig4b_third_octave" => format!("Third-octave roughness levels against the ISO 3095 limit (Fig. 4b); dominant band {:.0} mm.", analysis.dominant_band.nominal_wavelength_m * 1e3),
+            _ => format!("Growth of the corrugation amplitude (Fig. 5): FFT peak Gr = {:.3e} per wheelset pass ({fft_ci}), third-octave band Gr = {:.3e}.", fft.fit.growth_rate, oct.fit.growth_rate),
+        };
+        out.figures
+            .push(Figure::new(name, Section::Field, caption, chart));
+    }
+    out.figures.push(Figure::new(
+        "fig6_speeds",
+        Section::Field,
+        format!(
+            "Pass-speed distribution of the synthetic log (Fig. 6): {} bogie passes, mean {:.1} km/h, sd {:.2} km/h, KDE bandwidth {:.2} km/h.",
+            stats.n, stats.mean_kmh, stats.sd_kmh, stats.kde_bandwidth_kmh
+        ),
+        speeds_chart(&stats, &speeds_kmh, 1.0),
+    ));
+    let rows = vec![
         Row::new(
             "field Gr, FFT peak (Eq. 1, Fig. 5)",
             fft.fit.growth_rate,
@@ -110,5 +127,8 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
             "km/h",
             "Silverman's rule 0.9 min(sd, IQR/1.34) n^-1/5 (Fig. 6)",
         ),
-    ])
+    ];
+    out.rows
+        .extend(rows.into_iter().map(|r| r.in_section(Section::Field)));
+    Ok(())
 }

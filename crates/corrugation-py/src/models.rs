@@ -1,0 +1,469 @@
+//! The site, speed distributions and the analytic models (Eq. 2, 3, 23; Sections 5,
+//! 6), the contact laws and the receptance fit.
+
+use crate::convert::{interruptible, json_text, value_error, OrPy};
+use corrugation::contact::{
+    creep_forces, kalker_coefficients, Bound as FastsimBound, ContactInput, Creepage,
+    FastsimOptions, Law, Material, PolachParams,
+};
+use corrugation::control::{
+    compliance_curve, compliance_mixture, control_study, mean_abs_acceleration, spread_scaled,
+    GrindAmplitudes, StationSpeeds,
+};
+use corrugation::dynamics::MeasuredReceptance;
+use corrugation::field::speed_stats::SpeedLogStats;
+use corrugation::growth::WavelengthRange;
+use corrugation::site::{speed_from_raw, RawSite, RawSpeed};
+use corrugation::speed::SpeedDistribution;
+use corrugation::units::{kmh_to_ms, ms_to_kmh};
+use num_complex::Complex64;
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use pyo3::prelude::*;
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+/// A validated site (the TOML site file of DESIGN.md).
+#[pyclass(frozen, module = "corrugation._core")]
+#[derive(Clone)]
+pub struct Site {
+    pub inner: corrugation::site::Site,
+}
+
+#[pymethods]
+impl Site {
+    /// Reads and validates a site file (TOML); relative paths in it are resolved
+    /// against its folder. Raises OSError if it cannot be read, ValueError if invalid.
+    #[staticmethod]
+    fn from_toml(path: PathBuf) -> PyResult<Self> {
+        Ok(Site {
+            inner: corrugation::site::Site::from_file(&path).py()?,
+        })
+    }
+
+    /// The embedded case-study site (Table 1, Section 3 of the paper).
+    #[staticmethod]
+    fn case_study() -> Self {
+        Site {
+            inner: corrugation::site::Site::case_study(),
+        }
+    }
+
+    /// A site from TOML text; `base_dir` resolves relative file names.
+    #[staticmethod]
+    #[pyo3(signature = (text, base_dir = None, source = "<string>"))]
+    fn from_toml_str(text: &str, base_dir: Option<PathBuf>, source: &str) -> PyResult<Self> {
+        let base = base_dir.unwrap_or_else(|| PathBuf::from("."));
+        Ok(Site {
+            inner: corrugation::site::Site::from_toml_str(text, source, &base).py()?,
+        })
+    }
+
+    /// A site from the JSON text of its sections (the keys of the site file).
+    #[staticmethod]
+    #[pyo3(signature = (text, base_dir = None, source = "<dict>"))]
+    fn from_json(text: &str, base_dir: Option<PathBuf>, source: &str) -> PyResult<Self> {
+        let raw: RawSite =
+            serde_json::from_str(text).map_err(|e| value_error(format!("{source}: {e}")))?;
+        let base = base_dir.unwrap_or_else(|| PathBuf::from("."));
+        Ok(Site {
+            inner: corrugation::site::Site::from_raw(raw, source, &base).py()?,
+        })
+    }
+
+    /// The site's sections as JSON text (the keys of the site file).
+    fn to_json(&self) -> PyResult<String> {
+        serde_json::to_string(&self.inner.raw).map_err(|e| value_error(e.to_string()))
+    }
+
+    /// The site file (TOML).
+    fn to_toml(&self) -> PyResult<String> {
+        self.inner.to_toml().py()
+    }
+
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.name.clone()
+    }
+
+    /// Where the site came from (file path or "embedded case-study site").
+    #[getter]
+    fn source(&self) -> String {
+        self.inner.source.clone()
+    }
+
+    #[getter]
+    fn wheelset_passes_per_year(&self) -> Option<f64> {
+        self.inner.wheelset_passes_per_year
+    }
+
+    /// Mean of the pass-speed distribution (km/h).
+    #[getter]
+    fn mean_speed_kmh(&self) -> PyResult<f64> {
+        Ok(ms_to_kmh(self.inner.speed().py()?.mean()))
+    }
+
+    /// Standard deviation of the pass-speed distribution (km/h).
+    #[getter]
+    fn sd_speed_kmh(&self) -> PyResult<f64> {
+        Ok(ms_to_kmh(self.inner.speed().py()?.sd()))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Site(name={:?}, source={:?})",
+            self.inner.name, self.inner.source
+        )
+    }
+}
+
+/// A speed distribution from the JSON text of a `[speed]` table.
+fn speed_of(json_text: &str, base_dir: Option<PathBuf>) -> PyResult<SpeedDistribution> {
+    let raw: RawSpeed =
+        serde_json::from_str(json_text).map_err(|e| value_error(format!("speed: {e}")))?;
+    let base = base_dir.unwrap_or_else(|| PathBuf::from("."));
+    speed_from_raw(&raw, "speed", &base).py()
+}
+
+/// Mean and sd (km/h) of a speed distribution given as the JSON of a `[speed]` table.
+#[pyfunction]
+#[pyo3(signature = (speed_json, base_dir = None))]
+pub fn speed_summary(speed_json: &str, base_dir: Option<PathBuf>) -> PyResult<(f64, f64)> {
+    let d = speed_of(speed_json, base_dir)?;
+    Ok((ms_to_kmh(d.mean()), ms_to_kmh(d.sd())))
+}
+
+/// Probability density per km/h of a speed distribution at `speeds_kmh`.
+#[pyfunction]
+#[pyo3(signature = (speed_json, speeds_kmh, base_dir = None))]
+pub fn speed_pdf<'py>(
+    py: Python<'py>,
+    speed_json: &str,
+    speeds_kmh: PyReadonlyArray1<'py, f64>,
+    base_dir: Option<PathBuf>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let d = speed_of(speed_json, base_dir)?;
+    // pdf per m/s → per km/h: divide by 3.6.
+    let v: Vec<f64> = speeds_kmh
+        .as_array()
+        .iter()
+        .map(|&s| d.pdf(kmh_to_ms(s)) / 3.6)
+        .collect();
+    Ok(v.into_pyarray(py))
+}
+
+fn range(min_wavelength_m: f64, max_wavelength_m: f64) -> PyResult<WavelengthRange> {
+    WavelengthRange::new(min_wavelength_m, max_wavelength_m).py()
+}
+
+/// Gr = max G(λ) (Eq. 3) with the dominant wavelength and frequency.
+#[pyfunction]
+#[pyo3(signature = (site, min_wavelength_m = 0.01, max_wavelength_m = 1.0))]
+pub fn growth_rate(
+    py: Python<'_>,
+    site: &Site,
+    min_wavelength_m: f64,
+    max_wavelength_m: f64,
+) -> PyResult<String> {
+    let r = range(min_wavelength_m, max_wavelength_m)?;
+    let s = &site.inner;
+    let (model, dist) = (s.model().py()?, s.speed().py()?);
+    let gr = py.detach(|| model.growth_rate(dist, r)).py()?;
+    json_text(&json!({
+        "site": s.name,
+        "growth_rate": gr.growth_rate,
+        "dominant_wavelength_m": gr.dominant_wavelength_m,
+        "dominant_frequency_hz": gr.dominant_frequency_hz,
+        "mean_speed_kmh": ms_to_kmh(dist.mean()),
+        "sd_speed_kmh": ms_to_kmh(dist.sd()),
+        "annual_rate": s.wheelset_passes_per_year.map(|n| gr.growth_rate * n),
+    }))
+}
+
+/// Wavelengths per GIL release in [`growth_spectrum`]: a few ms of work, so a
+/// Ctrl-C is seen within milliseconds and the check costs nothing measurable.
+const SPECTRUM_CHUNK: usize = 2048;
+
+/// G(λ) (Eq. 23) at each wavelength (m), as a float64 array of the same length.
+#[pyfunction]
+pub fn growth_spectrum<'py>(
+    py: Python<'py>,
+    site: &Site,
+    wavelengths_m: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let s = &site.inner;
+    let (model, dist) = (s.model().py()?, s.speed().py()?);
+    let wavelengths = wavelengths_m.as_array();
+    if let Some(bad) = wavelengths.iter().find(|l| !(l.is_finite() && **l > 0.0)) {
+        return Err(value_error(format!(
+            "invalid `wavelengths_m`: every wavelength must be finite and > 0, got {bad}"
+        )));
+    }
+    let wavelengths: Vec<f64> = wavelengths.iter().copied().collect();
+    let mut out = Vec::with_capacity(wavelengths.len());
+    for chunk in wavelengths.chunks(SPECTRUM_CHUNK) {
+        out.extend(py.detach(|| model.growth_spectrum(dist, chunk)));
+        py.check_signals()?;
+    }
+    Ok(out.into_pyarray(py))
+}
+
+/// The controlled distribution: `target`'s speed, or the site's spread scaled.
+fn controlled(site: &Site, target: Option<&Site>, sd_scale: f64) -> PyResult<SpeedDistribution> {
+    match target {
+        Some(t) => Ok(t.inner.speed().py()?.clone()),
+        None => spread_scaled(site.inner.speed().py()?, sd_scale).py(),
+    }
+}
+
+/// Growth, grind interval and cost saving under a controlled distribution (Section 5).
+#[pyfunction]
+#[pyo3(signature = (site, sd_scale = 2.0, target = None, compliance = 1.0,
+    initial_amplitude_um = 5.0, limit_amplitude_um = 100.0,
+    min_wavelength_m = 0.01, max_wavelength_m = 1.0))]
+#[allow(clippy::too_many_arguments)]
+pub fn control(
+    py: Python<'_>,
+    site: &Site,
+    sd_scale: f64,
+    target: Option<&Site>,
+    compliance: f64,
+    initial_amplitude_um: f64,
+    limit_amplitude_um: f64,
+    min_wavelength_m: f64,
+    max_wavelength_m: f64,
+) -> PyResult<String> {
+    let r = range(min_wavelength_m, max_wavelength_m)?;
+    let s = &site.inner;
+    let (model, baseline) = (s.model().py()?, s.speed().py()?);
+    let target = controlled(site, target, sd_scale)?;
+    let mixed = compliance_mixture(baseline, &target, compliance).py()?;
+    let amplitudes = GrindAmplitudes {
+        initial: initial_amplitude_um * 1e-6,
+        limit: limit_amplitude_um * 1e-6,
+    };
+    let study = py
+        .detach(|| {
+            control_study(
+                model,
+                baseline,
+                &mixed,
+                r,
+                amplitudes,
+                s.wheelset_passes_per_year,
+            )
+        })
+        .py()?;
+    let mut v = serde_json::to_value(study).map_err(|e| value_error(e.to_string()))?;
+    v["site"] = s.name.clone().into();
+    v["compliance"] = compliance.into();
+    json_text(&v)
+}
+
+/// Gr against driver compliance at `steps` values from 0 to 1 (Fig. 15).
+#[pyfunction]
+#[pyo3(signature = (site, sd_scale = 2.0, target = None, steps = 11,
+    min_wavelength_m = 0.01, max_wavelength_m = 1.0))]
+pub fn compliance(
+    py: Python<'_>,
+    site: &Site,
+    sd_scale: f64,
+    target: Option<&Site>,
+    steps: usize,
+    min_wavelength_m: f64,
+    max_wavelength_m: f64,
+) -> PyResult<String> {
+    if !(2..=10_000).contains(&steps) {
+        return Err(value_error(format!(
+            "invalid `steps`: must be in [2, 10000], got {steps}"
+        )));
+    }
+    let r = range(min_wavelength_m, max_wavelength_m)?;
+    let s = &site.inner;
+    let (model, baseline) = (s.model().py()?, s.speed().py()?);
+    let target = controlled(site, target, sd_scale)?;
+    let points = interruptible(py, |_| compliance_curve(model, baseline, &target, steps, r))?;
+    let pts: Vec<_> = points
+        .iter()
+        .map(|(c, g)| json!({"compliance": c, "growth_rate": g.growth_rate, "dominant_wavelength_m": g.dominant_wavelength_m}))
+        .collect();
+    json_text(&json!({"site": s.name, "points": pts}))
+}
+
+/// The traction side effect of a broadened distribution (Section 6.1, Eq. 4, 5).
+#[pyfunction]
+#[pyo3(signature = (site, sd_scale = 2.0, target = None, approach_distance_m = 70.0,
+    stopping_fraction = 0.5, stopping_speed_kmh = 0.0, express_speed_kmh = 60.0,
+    station_sd_kmh = None))]
+#[allow(clippy::too_many_arguments)]
+pub fn traction(
+    py: Python<'_>,
+    site: &Site,
+    sd_scale: f64,
+    target: Option<&Site>,
+    approach_distance_m: f64,
+    stopping_fraction: f64,
+    stopping_speed_kmh: f64,
+    express_speed_kmh: f64,
+    station_sd_kmh: Option<f64>,
+) -> PyResult<String> {
+    let s = &site.inner;
+    let existing = s.speed().py()?;
+    let target = controlled(site, target, sd_scale)?;
+    let station = StationSpeeds {
+        stopping_fraction,
+        stopping_speed: kmh_to_ms(stopping_speed_kmh),
+        express_speed: kmh_to_ms(express_speed_kmh),
+        sd: station_sd_kmh
+            .map(kmh_to_ms)
+            .unwrap_or_else(|| existing.sd()),
+    };
+    let p1 = station.distribution().py()?;
+    let (before, after) = py
+        .detach(|| -> corrugation::Result<(f64, f64)> {
+            Ok((
+                mean_abs_acceleration(&p1, existing, approach_distance_m)?,
+                mean_abs_acceleration(&p1, &target, approach_distance_m)?,
+            ))
+        })
+        .py()?;
+    json_text(&json!({
+        "site": s.name,
+        "approach_distance_m": approach_distance_m,
+        "station": {
+            "stopping_fraction": station.stopping_fraction,
+            "stopping_speed_kmh": stopping_speed_kmh,
+            "express_speed_kmh": express_speed_kmh,
+            "sd_kmh": ms_to_kmh(station.sd),
+        },
+        "uncontrolled_mean_abs_accel_m_s2": before,
+        "controlled_mean_abs_accel_m_s2": after,
+        "relative_increase": after / before - 1.0,
+    }))
+}
+
+/// Creep forces of one contact (Kalker linear, Shen-Hedrick-Elkins, Polach, FASTSIM).
+#[pyfunction]
+#[pyo3(signature = (law = "fastsim", xi = 0.0, eta = -6.25e-4, phi_per_m = 0.625,
+    normal_force_n = 82e3, a_m = 8e-3, b_m = 4e-3, mu = 0.3, shear_modulus_pa = 82e9,
+    poisson_ratio = 0.28, speed_m_s = 15.0, grid = 40, bound = "parabolic",
+    polach_set = "dry"))]
+#[allow(clippy::too_many_arguments)]
+pub fn creep(
+    py: Python<'_>,
+    law: &str,
+    xi: f64,
+    eta: f64,
+    phi_per_m: f64,
+    normal_force_n: f64,
+    a_m: f64,
+    b_m: f64,
+    mu: f64,
+    shear_modulus_pa: f64,
+    poisson_ratio: f64,
+    speed_m_s: f64,
+    grid: usize,
+    bound: &str,
+    polach_set: &str,
+) -> PyResult<String> {
+    let material = Material::new(shear_modulus_pa, poisson_ratio).py()?;
+    let input = ContactInput {
+        creepage: Creepage { xi, eta, phi_per_m },
+        normal_force_n,
+        a_m,
+        b_m,
+        mu,
+        material,
+        speed_m_s,
+    };
+    input.validate().py()?;
+    let bound = match bound {
+        "parabolic" => FastsimBound::Parabolic,
+        "elliptic" => FastsimBound::Elliptic,
+        other => {
+            return Err(value_error(format!(
+                "invalid `bound`: \"{other}\" (parabolic | elliptic)"
+            )))
+        }
+    };
+    let polach = match polach_set {
+        "dry" => PolachParams::DRY,
+        "wet" => PolachParams::WET,
+        "kalker" => PolachParams::KALKER,
+        other => {
+            return Err(value_error(format!(
+                "invalid `polach_set`: \"{other}\" (dry | wet | kalker)"
+            )))
+        }
+    };
+    if !(1..=1000).contains(&grid) {
+        return Err(value_error(format!(
+            "invalid `grid`: must be in [1, 1000], got {grid}"
+        )));
+    }
+    let law_value = match law {
+        "linear" => Law::Linear,
+        "she" => Law::ShenHedrickElkins,
+        "polach" => Law::Polach(polach),
+        "fastsim" => Law::Fastsim(FastsimOptions::new(bound, grid)),
+        other => {
+            return Err(value_error(format!(
+                "invalid `law`: \"{other}\" (linear | she | polach | fastsim)"
+            )))
+        }
+    };
+    let f = py.detach(|| creep_forces(&law_value, &input)).py()?;
+    let k = kalker_coefficients(a_m, b_m, poisson_ratio).py()?;
+    let limit = mu * normal_force_n;
+    json_text(&json!({
+        "law": law,
+        "fx_n": f.fx_n,
+        "fy_n": f.fy_n,
+        "mz_nm": f.mz_nm,
+        "frictional_power_w": f.power.total_w(),
+        "longitudinal_power_w": f.power.longitudinal_w,
+        "lateral_power_w": f.power.lateral_w,
+        "spin_power_w": f.power.spin_w,
+        "patch_power_w": f.patch_power_w,
+        "fx_over_mu_fn": f.fx_n / limit,
+        "fy_over_mu_fn": f.fy_n / limit,
+        "kalker": {"c11": k.c11, "c22": k.c22, "c23": k.c23, "c33_simplified": k.c33_simplified},
+    }))
+}
+
+/// Statistics of a speed log (km/h, one value per bogie pass): Section 3, Fig. 6.
+#[pyfunction]
+pub fn speed_stats(speeds_kmh: PyReadonlyArray1<'_, f64>) -> PyResult<String> {
+    let v: Vec<f64> = speeds_kmh.as_array().iter().copied().collect();
+    let stats = SpeedLogStats::of(&v).py()?;
+    json_text(&corrugation::output::speeds_json(&stats))
+}
+
+/// Reads a speed log CSV (`speed_kmh` column) into km/h values.
+pub fn read_speed_log(path: &Path) -> PyResult<Vec<f64>> {
+    corrugation::io::read_speed_log(path).py()
+}
+
+/// The speeds (km/h) of a speed log CSV with a `speed_kmh` column, one row per bogie pass.
+#[pyfunction(name = "read_speed_log")]
+pub fn read_speed_log_py<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    Ok(read_speed_log(&path)?.into_pyarray(py))
+}
+
+/// Modal fit of a receptance (Section 4.2, Figs. 8, 9) by Levenberg-Marquardt.
+#[pyfunction]
+#[pyo3(signature = (frequency_hz, receptance_m_per_n, modes = 5))]
+pub fn fit_receptance(
+    py: Python<'_>,
+    frequency_hz: PyReadonlyArray1<'_, f64>,
+    receptance_m_per_n: PyReadonlyArray1<'_, Complex64>,
+    modes: usize,
+) -> PyResult<String> {
+    let f: Vec<f64> = frequency_hz.as_array().iter().copied().collect();
+    let r: Vec<Complex64> = receptance_m_per_n.as_array().iter().copied().collect();
+    let data = MeasuredReceptance::new(f, r, "receptance").py()?;
+    let fit = interruptible(py, |_| corrugation::fit::fit_receptance(&data, modes))?;
+    json_text(&corrugation::output::fit_json(&fit))
+}

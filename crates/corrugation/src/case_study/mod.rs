@@ -1,0 +1,236 @@
+//! The case study: the whole paper on the embedded site, each quantity beside the
+//! paper's value, with its figures as data. Each part of the paper contributes its
+//! rows and figures from a module of its own; [`run`] reports its stages and the
+//! progress of the long ones to an [`Observer`], which may also cancel it.
+
+mod analytic;
+mod field;
+pub mod html;
+mod sim2d;
+mod sim3d;
+mod tuning;
+
+use crate::error::{Error, Result};
+use crate::plot::Chart;
+use crate::site::Site;
+use serde::Serialize;
+
+/// The part of the paper a row or figure belongs to, in the paper's order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Section {
+    /// Section 3: field measurements, the speed log.
+    Field,
+    /// Sections 4, Appendix A, B: the analytic (Eq. 23) model, its receptances and tuning.
+    Analytic,
+    /// Sections 4.1, 5: the 2D time-domain model.
+    TwoD,
+    /// Sections 4.2, 5: the 3D bogie model.
+    ThreeD,
+    /// Sections 5, 6: speed control, grind interval, compliance, traction.
+    Control,
+}
+
+impl Section {
+    pub const ALL: [Section; 5] = [
+        Section::Field,
+        Section::Analytic,
+        Section::TwoD,
+        Section::ThreeD,
+        Section::Control,
+    ];
+
+    /// Heading of the section in the report.
+    pub fn title(self) -> &'static str {
+        match self {
+            Section::Field => "Field measurements (Section 3)",
+            Section::Analytic => {
+                "Analytic model, receptances and tuning (Sections 4, Appendices A, B)"
+            }
+            Section::TwoD => "2D time-domain model (Sections 4.1, 5)",
+            Section::ThreeD => "3D bogie model (Sections 4.2, 5)",
+            Section::Control => "Speed control (Sections 5, 6)",
+        }
+    }
+}
+
+/// One line of the comparison.
+#[derive(Debug, Clone, Serialize)]
+pub struct Row {
+    pub quantity: String,
+    pub this_tool: f64,
+    pub paper: Option<f64>,
+    pub unit: String,
+    /// Where the paper's value comes from, or why the two differ.
+    pub note: String,
+    pub section: Section,
+}
+
+impl Row {
+    pub fn new(quantity: &str, this_tool: f64, paper: Option<f64>, unit: &str, note: &str) -> Self {
+        Row {
+            quantity: quantity.into(),
+            this_tool,
+            paper,
+            unit: unit.into(),
+            note: note.into(),
+            section: Section::Analytic,
+        }
+    }
+
+    /// The row, in `section`.
+    pub fn in_section(mut self, section: Section) -> Self {
+        self.section = section;
+        self
+    }
+
+    /// (this tool − paper) / paper.
+    pub fn relative_difference(&self) -> Option<f64> {
+        self.paper
+            .filter(|p| *p != 0.0)
+            .map(|p| self.this_tool / p - 1.0)
+    }
+}
+
+/// A figure as data: its file stem, section, caption (with the numbers it shows) and chart.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// File stem, e.g. `fig15_compliance` (the CLI writes `.svg` and `.png`).
+    pub name: String,
+    pub section: Section,
+    pub caption: String,
+    pub chart: Chart,
+}
+
+impl Figure {
+    pub fn new(
+        name: impl Into<String>,
+        section: Section,
+        caption: impl Into<String>,
+        chart: Chart,
+    ) -> Self {
+        Figure {
+            name: name.into(),
+            section,
+            caption: caption.into(),
+            chart,
+        }
+    }
+}
+
+/// The case study's result.
+#[derive(Debug, Clone)]
+pub struct CaseStudy {
+    pub site_name: String,
+    /// In the order the stages ran (field, analytic, 2D, 3D, tuning).
+    pub rows: Vec<Row>,
+    pub figures: Vec<Figure>,
+    /// Conditions the reader should know of (e.g. a speed grid cut short).
+    pub warnings: Vec<String>,
+}
+
+/// A stage of the run, reported before it starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stage {
+    /// 1-based.
+    pub index: usize,
+    pub total: usize,
+    pub name: &'static str,
+}
+
+/// Receives the stages and progress of [`run`] and may cancel it. Called from the
+/// calling thread and from worker threads.
+pub trait Observer: Sync {
+    /// A stage is about to start.
+    fn stage(&self, _stage: Stage) {}
+    /// Progress inside the current stage: `done` of `total` steps (simulated passes).
+    fn progress(&self, _done: u64, _total: u64) {}
+    /// When true, the run stops at the next check and returns [`Error::Cancelled`].
+    fn cancelled(&self) -> bool {
+        false
+    }
+}
+
+/// An observer that ignores everything.
+pub struct Silent;
+impl Observer for Silent {}
+
+/// What every section gets.
+pub(crate) struct Context<'a> {
+    pub site: Site,
+    pub observer: &'a dyn Observer,
+}
+
+impl Context<'_> {
+    /// `Err(Cancelled)` if the observer asks to stop.
+    pub fn check(&self) -> Result<()> {
+        if self.observer.cancelled() {
+            Err(Error::Cancelled)
+        } else {
+            Ok(())
+        }
+    }
+}
+
+/// The stages of [`run`], in order.
+pub const STAGES: [&str; 5] = [
+    "field campaign and speed log (Section 3)",
+    "analytic model and control (Sections 5, 6)",
+    "2D time-domain runs (9 months and 3 years, at sd and 2 x sd)",
+    "3D bogie model: calibration, 4 Monte Carlo runs, small-amplitude and speed-averaged growth",
+    "receptance fits, dominant wavelength, tuning (Section 4, Appendices A, B)",
+];
+
+/// Runs the case study on the embedded site.
+pub fn run(observer: &dyn Observer) -> Result<CaseStudy> {
+    let ctx = Context {
+        site: Site::case_study(),
+        observer,
+    };
+    let mut out = CaseStudy {
+        site_name: ctx.site.name.clone(),
+        rows: Vec::new(),
+        figures: Vec::new(),
+        warnings: Vec::new(),
+    };
+    type SectionFn = fn(&Context, &mut CaseStudy) -> Result<()>;
+    let sections: [SectionFn; 5] = [
+        field::run,
+        analytic::run,
+        sim2d::run,
+        sim3d::run,
+        tuning::run,
+    ];
+    for (i, section) in sections.iter().enumerate() {
+        ctx.check()?;
+        observer.stage(Stage {
+            index: i + 1,
+            total: STAGES.len(),
+            name: STAGES[i],
+        });
+        section(&ctx, &mut out)?;
+    }
+    Ok(out)
+}
+
+/// The rows as the `case_study.json` object.
+pub fn json(rows: &[Row]) -> serde_json::Value {
+    serde_json::json!({ "rows": rows })
+}
+
+/// The rows as `case_study.csv`.
+pub fn csv(rows: &[Row]) -> String {
+    let mut s = String::from("quantity,unit,this_tool,paper,note\n");
+    for r in rows {
+        let q = |t: &str| format!("\"{}\"", t.replace('"', "\"\""));
+        s.push_str(&format!(
+            "{},{},{:e},{},{}\n",
+            q(&r.quantity),
+            q(&r.unit),
+            r.this_tool,
+            r.paper.map(|p| format!("{p:e}")).unwrap_or_default(),
+            q(&r.note)
+        ));
+    }
+    s
+}

@@ -1,0 +1,72 @@
+//! The `tune` workflow around [`crate::fit::tune`]: field data from a campaign
+//! analysis, and the site with its `[model]` replaced by the tuned one.
+
+use crate::error::{Error, Result};
+use crate::field::analysis::FieldAnalysis;
+use crate::field::{analyse_campaign, examples, load_campaign, FieldOptions};
+use crate::fit::tune::{FieldData, Tuning};
+use crate::io::Campaign;
+use crate::site::{RawMode, RawModel, Site};
+use std::path::Path;
+
+/// The field data of a campaign analysis: FFT growth rate with its standard error
+/// (sd of ln(1 + Gr) from the log-linear fit, times 1 + Gr), and the dominant
+/// wavelength with sd = Δλ/√12, Δλ = λ²Δk the FFT bin width at λ (a peak known to
+/// within one bin, uniformly).
+pub fn field_data(analysis: &FieldAnalysis, modes: usize) -> Result<FieldData> {
+    let fit = &analysis.fft.fit;
+    let se = fit.log_slope_se.ok_or_else(|| {
+        Error::Numerical(
+            "the campaign needs at least three measurements for a growth-rate uncertainty".into(),
+        )
+    })?;
+    let last = analysis
+        .measurements
+        .last()
+        .ok_or_else(|| Error::Numerical("empty campaign".into()))?;
+    let l = analysis.dominant_wavelength_m;
+    Ok(FieldData {
+        growth_rate: fit.growth_rate,
+        growth_rate_sd: (1.0 + fit.growth_rate) * se,
+        dominant_wavelength_m: l,
+        dominant_wavelength_sd_m: l * l * last.processed.fft.dk_per_m / 12f64.sqrt(),
+        spectrum: vec![],
+        damping_prior: vec![None; modes],
+    })
+}
+
+/// Analyses the campaign file (`None`: the embedded synthetic example campaign) with
+/// the site's traffic.
+pub fn analyse(campaign: Option<&Path>, site: &Site) -> Result<FieldAnalysis> {
+    let measurements = match campaign {
+        Some(p) => load_campaign(&Campaign::from_file(p)?)?,
+        None => examples::measurements()?,
+    };
+    let options = FieldOptions {
+        passes_per_year: site.wheelset_passes_per_year,
+        ..FieldOptions::default()
+    };
+    analyse_campaign(&measurements, options)
+}
+
+/// The site with its `[model]` replaced by the tuned one.
+pub fn tuned_site(site: &Site, t: &Tuning) -> Result<Site> {
+    let mut raw = site.raw.clone();
+    raw.model = Some(RawModel {
+        kb: t.model.kb,
+        modes: t
+            .model
+            .modes
+            .iter()
+            .map(|m| RawMode {
+                kc: m.kc,
+                natural_frequency_rad_s: m.omega,
+                damping_ratio: m.zeta,
+            })
+            .collect(),
+    });
+    if !raw.name.contains("tuned") {
+        raw.name = format!("{} (tuned)", raw.name);
+    }
+    Site::from_raw(raw, &site.source, Path::new("."))
+}

@@ -1,0 +1,264 @@
+//! Charts of the 3D model (Figs. 10-12, 14 top, 16 and the small-amplitude
+//! comparison), built from its typed results.
+//!
+//! The same charts are still built in the CLI's `simulate-3d` (its file is being
+//! edited in parallel this session; it is to call these once merged).
+
+use crate::control::spread_scaled;
+use crate::growth::WavelengthRange;
+use crate::plot::{Chart, Series};
+use crate::sim3d::integrate::RailProfiles;
+use crate::sim3d::linear::SmallAmplitudeGrowth;
+use crate::sim3d::montecarlo::{windowed_spectrum, MonteCarloResult, SetResult};
+use crate::sim3d::speed_average::{AveragedGrowth, Transfer};
+use crate::sim3d::study::SpeedAveraged;
+use crate::site::Site;
+
+/// Fig. 14 top from the linearised models: speed-averaged growth against wavelength
+/// at σ and 2σ.
+pub fn speed_averaged_chart(r: &[SpeedAveraged; 3]) -> Chart {
+    let pts = |a: &AveragedGrowth| -> Vec<(f64, f64)> {
+        a.wavelengths_m
+            .iter()
+            .zip(&a.growth)
+            .map(|(l, g)| (l * 1e3, *g))
+            .collect()
+    };
+    let mut series = Vec::new();
+    for m in r.iter().filter(|m| m.transfer != Transfer::Eq19) {
+        let style = |label: String, p| match m.transfer {
+            Transfer::ThreeD => Series::line(label, p),
+            _ => Series::dashed(label, p),
+        };
+        series.push(style(format!("{}, measured sd", m.name()), pts(&m.at_sd)));
+        series.push(style(format!("{}, 2 x sd", m.name()), pts(&m.at_2sd)));
+    }
+    Chart {
+        title: "Speed-averaged small-amplitude growth, 3D and Eq. 18 (Fig. 14 top, linear)".into(),
+        x_label: "wavelength (mm)".into(),
+        y_label: "expected growth per wheelset pass (-)".into(),
+        series,
+        x_log: true,
+        y_log: false,
+    }
+}
+
+/// Growth against wavelength of the small-amplitude comparison, each case divided by
+/// its 2D peak growth (the decoupled case wears ~300× less: low friction).
+pub fn small_amplitude_chart(r: &[SmallAmplitudeGrowth; 2]) -> Chart {
+    let pts = |g: &[f64], case: &SmallAmplitudeGrowth| -> Vec<(f64, f64)> {
+        let peak = case.growth_2d[SmallAmplitudeGrowth::peak(&case.growth_2d)];
+        case.wavelengths_m
+            .iter()
+            .zip(g)
+            .map(|(l, g)| (l * 1e3, g / peak))
+            .collect()
+    };
+    let [full, dec] = r;
+    Chart {
+        title: format!(
+            "Small-amplitude growth at {:.1} km/h: 3D vs 2D from the same modal data",
+            full.speed_m_s * 3.6
+        ),
+        x_label: "wavelength (mm)".into(),
+        y_label: "growth per wheelset pass / 2D peak growth (-)".into(),
+        series: vec![
+            Series::line("3D, site contact", pts(&full.growth_3d, full)),
+            Series::dashed(
+                "2D Eq. 19 (either case: normalised, the same curve)",
+                pts(&full.growth_2d, full),
+            ),
+            Series::dashed(
+                "2D Eq. 18 (lateral path kept), site contact",
+                pts(&full.growth_2d_lateral, full),
+            ),
+            Series::line(
+                "3D, decoupled (mu 0.002, no conicity)",
+                pts(&dec.growth_3d, dec),
+            ),
+        ],
+        x_log: true,
+        y_log: false,
+    }
+}
+
+/// Fig. 16 at the 3D model's own leading low contact: lateral impedance (rail and
+/// reduced wheelset, Eq. 16) over the contact damping, against frequency.
+pub fn impedance_ratio_chart(r: &SmallAmplitudeGrowth) -> Chart {
+    let pts: Vec<(f64, f64)> = r
+        .wavelengths_m
+        .iter()
+        .zip(&r.impedance_ratio)
+        .map(|(l, q)| (r.speed_m_s / l, *q))
+        .collect();
+    let (f0, f1) = pts.iter().fold((f64::INFINITY, 0.0_f64), |(a, b), p| {
+        (a.min(p.0), b.max(p.0))
+    });
+    Chart {
+        title: format!(
+            "Fig. 16 at the 3D leading low contact (c = {:.3e} Ns/m), {:.1} km/h",
+            r.contact_damping_ns_per_m,
+            r.speed_m_s * 3.6
+        ),
+        x_label: "frequency (Hz)".into(),
+        y_label: "|Z_l| / c (-)".into(),
+        series: vec![
+            Series::line("|Z_l|/c, Z_l = 1/(j w R_l)", pts),
+            Series::dashed(
+                "1 (the paper's Eq. 19 needs << 1)",
+                vec![(f0, 1.0), (f1, 1.0)],
+            ),
+        ],
+        x_log: false,
+        y_log: false,
+    }
+}
+
+/// The analytic (Eq. 23) growth rate of the site at the same speed distribution.
+pub fn analytic_rate(site: &Site, sd_scale: f64) -> Option<f64> {
+    let model = site.model().ok()?;
+    let dist = spread_scaled(site.speed().ok()?, sd_scale).ok()?;
+    model
+        .growth_rate(&dist, WavelengthRange::default())
+        .ok()
+        .map(|g| g.growth_rate)
+}
+
+/// Mean and CI half-width over sets of ln|Z| at the dominant bin, per bogie pass.
+pub fn growth_curve(sets: &[SetResult], bin: usize) -> Vec<(f64, f64)> {
+    let n = sets.len() as f64;
+    let passes = sets[0].log_amplitude.len();
+    let t = if sets.len() > 1 {
+        crate::sim3d::montecarlo::t975(sets.len() - 1)
+    } else {
+        0.0
+    };
+    (0..passes)
+        .map(|k| {
+            let v: Vec<f64> = sets
+                .iter()
+                .map(|s| (s.log_amplitude[k][bin] - s.log_amplitude[0][bin]).exp())
+                .collect();
+            let m = v.iter().sum::<f64>() / n;
+            let sd = if sets.len() > 1 {
+                (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+            } else {
+                0.0
+            };
+            (m, t * sd / n.sqrt())
+        })
+        .collect()
+}
+
+/// Fig. 11: growth of the dominant FFT peak (relative to its start) with CI, beside
+/// the analytic model and the field fit.
+pub fn growth_chart(
+    title: &str,
+    curves: &[(String, &[SetResult], &MonteCarloResult, Option<f64>)],
+    field: Option<f64>,
+) -> Chart {
+    let mut series = Vec::new();
+    let mut n_max: f64 = 0.0;
+    for (label, sets, agg, analytic) in curves {
+        let per = agg.wheelset_passes_per_bogie_pass;
+        let c = growth_curve(sets, agg.dominant_bin);
+        let pts = |f: f64| -> Vec<(f64, f64)> {
+            c.iter()
+                .enumerate()
+                .map(|(k, (m, ci))| (k as f64 * per, m + f * ci))
+                .collect()
+        };
+        n_max = n_max.max((c.len() - 1) as f64 * per);
+        series.push(Series::line(
+            format!("3D {label}, mean of {} sets", sets.len()),
+            pts(0.0),
+        ));
+        if sets.len() > 1 {
+            series.push(Series::dashed(format!("3D {label}, 95 % CI"), pts(1.0)));
+            series.push(Series::dashed(format!("3D {label}, 95 % CI "), pts(-1.0)));
+        }
+        if let Some(g) = analytic {
+            let pts: Vec<(f64, f64)> = (0..=50)
+                .map(|i| {
+                    let n = n_max * i as f64 / 50.0;
+                    (n, (1.0 + g).powf(n))
+                })
+                .collect();
+            series.push(Series::dashed(
+                format!("analytic (Eq. 23) {label}, Gr = {g:.2e}"),
+                pts,
+            ));
+        }
+    }
+    if let Some(g) = field {
+        let pts: Vec<(f64, f64)> = (0..=50)
+            .map(|i| {
+                let n = n_max * i as f64 / 50.0;
+                (n, (1.0 + g).powf(n))
+            })
+            .collect();
+        series.push(Series::points(format!("field fit, Gr = {g:.2e}"), pts));
+    }
+    Chart {
+        title: title.into(),
+        x_label: "wheelset passes".into(),
+        y_label: "dominant FFT peak / initial".into(),
+        series,
+        x_log: false,
+        y_log: false,
+    }
+}
+
+/// Fig. 10: spectrum of the simulated low-rail profile (mean over sets) and the initial one.
+pub fn spectrum_chart(initial: &RailProfiles, sets: &[SetResult]) -> Chart {
+    let n = initial.len();
+    let length = initial.length();
+    let s0 = windowed_spectrum(&initial.heights[0]);
+    let mut mean = vec![0.0; s0.len()];
+    for s in sets {
+        for (m, v) in mean.iter_mut().zip(windowed_spectrum(&s.final_low)) {
+            *m += v / sets.len() as f64;
+        }
+    }
+    let pts = |s: &[f64]| -> Vec<(f64, f64)> {
+        (1..n / 2)
+            .map(|k| (length / k as f64 * 1e3, s[k] * 1e6))
+            .filter(|p| p.0 >= 30.0 && p.0 <= 300.0)
+            .collect()
+    };
+    Chart {
+        title: "Spectrum of the simulated low-rail profile (Fig. 10)".into(),
+        x_label: "wavelength (mm)".into(),
+        y_label: "windowed FFT amplitude (µm)".into(),
+        series: vec![
+            Series::line("after the simulated passes (mean of sets)", pts(&mean)),
+            Series::dashed("initial", pts(&s0)),
+        ],
+        x_log: true,
+        y_log: false,
+    }
+}
+
+/// Fig. 12: lateral and longitudinal frictional power of the leading low wheel.
+pub fn power_chart(sets: &[SetResult], dx: f64) -> Chart {
+    let s = &sets[0];
+    let dec = 10;
+    let pts = |p: &[f64]| -> Vec<(f64, f64)> {
+        p.iter()
+            .enumerate()
+            .step_by(dec)
+            .map(|(i, v)| (i as f64 * dx, v / 1e3))
+            .collect()
+    };
+    Chart {
+        title: "Frictional power along the track, leading low wheel (Fig. 12)".into(),
+        x_label: "track position (m)".into(),
+        y_label: "frictional power (kW)".into(),
+        series: vec![
+            Series::line("lateral", pts(&s.power_lat_trace)),
+            Series::line("longitudinal", pts(&s.power_long_trace)),
+        ],
+        x_log: false,
+        y_log: false,
+    }
+}

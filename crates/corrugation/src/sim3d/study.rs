@@ -1,0 +1,183 @@
+//! Study-level entry points of the 3D model shared by `simulate-3d`, the case study
+//! and the Python package: the seeded test profile, the small-amplitude comparison
+//! and the speed-averaged linear growth.
+//!
+//! The CLI's `simulate-3d` still has its own copies of these (its file is being
+//! edited in parallel this session; it is to call these once merged).
+
+use crate::control::spread_scaled;
+use crate::error::Result;
+use crate::sim3d::linear::{small_amplitude_growth, SmallAmplitudeGrowth};
+use crate::sim3d::montecarlo::{band_bins, DOMINANT_BAND_M};
+use crate::sim3d::speed_average::{speed_grid, AveragedGrowth, SpeedGrid, Transfer};
+use crate::sim3d::test_profile::seeded_profile;
+use crate::sim3d::vehicle::Vehicle;
+use crate::sim3d::Sim3dParams;
+use crate::site::Site;
+
+/// Seed and rms of the seeded test profile used when no profile is given.
+pub const TEST_PROFILE_SEED: u64 = 3;
+pub const TEST_PROFILE_RMS_M: f64 = 2e-6;
+
+/// Peak friction of the "decoupled" small-amplitude case: small enough that the
+/// saturated creep force μΔN no longer drives the lateral dynamics.
+pub const DECOUPLED_FRICTION: f64 = 0.002;
+
+/// Small-amplitude growth (3D and 2D from the same data) at the site's mean speed:
+/// with the site's contact, and decoupled (friction 0.002, zero conicity), on the
+/// test loop of `small_amplitude_loop`.
+pub fn small_amplitude(site: &Site, params: &Sim3dParams) -> Result<[SmallAmplitudeGrowth; 2]> {
+    let speed = site.speed()?.mean();
+    let (low, dx, bins) = small_amplitude_loop();
+    let run = |p: &Sim3dParams| -> Result<SmallAmplitudeGrowth> {
+        let p = p.calibrated();
+        let veh = Vehicle::new(&p, speed)?;
+        small_amplitude_growth(&veh, &low, dx, &bins, p.model.time_step, p.model.run_in)
+    };
+    let mut decoupled = params.clone();
+    decoupled.model.peak_friction = DECOUPLED_FRICTION;
+    decoupled.model.high_creep_friction = DECOUPLED_FRICTION / 2.0;
+    decoupled.wheelset.conicity = 0.0;
+    Ok([run(params)?, run(&decoupled)?])
+}
+
+/// The small-amplitude test loop: 6 m of 1 µm rms, 20-500 mm roughness at 1 mm
+/// (linear: the Hertz penetration is ≈ 70 µm), and its 50-300 mm bins.
+pub fn small_amplitude_loop() -> (Vec<f64>, f64, Vec<(usize, f64)>) {
+    let (n, dx) = (6000, 1e-3);
+    let low = seeded_profile(n, dx, 1e-6, 11).heights_m;
+    (low, dx, band_bins(n, dx, DOMINANT_BAND_M))
+}
+
+/// Speeds of the speed-averaged grid: over mean ± 4 sd of the doubled spread (the
+/// hold beyond carries 6e-5 of its mass), 0.5 sd of the measured spread apart.
+pub const SPEED_GRID_NODES: usize = 33;
+
+/// Speed-averaged small-amplitude growth of one model at the measured and at twice
+/// the measured spread.
+pub struct SpeedAveraged {
+    pub transfer: Transfer,
+    pub at_sd: AveragedGrowth,
+    pub at_2sd: AveragedGrowth,
+}
+
+impl SpeedAveraged {
+    pub fn name(&self) -> &'static str {
+        match self.transfer {
+            Transfer::ThreeD => "3D",
+            Transfer::Eq19 => "2D Eq. 19",
+            Transfer::Eq18 => "2D Eq. 18",
+        }
+    }
+
+    /// Gr(σ)/Gr(2σ): the paper's 1.63 (Section 5).
+    pub fn ratio(&self) -> f64 {
+        self.at_sd.growth_rate / self.at_2sd.growth_rate
+    }
+}
+
+/// Above this probability of the doubled spread beyond the grid, the held end values
+/// stand for enough of the distribution to be warned about.
+pub const MASS_OUTSIDE_WARNING: f64 = 1e-3;
+
+/// The three models' speed-averaged growth and the speed grid it came from.
+pub struct SpeedAveragedRun {
+    pub models: [SpeedAveraged; 3],
+    /// Speeds of the grid (m/s); beyond them g is held at the end values.
+    pub grid_m_s: (f64, f64),
+    /// Grid speeds dropped (m/s) and why: no steady curving state there, or beyond
+    /// such a speed.
+    pub dropped: Vec<(f64, String)>,
+    /// Probability of the doubled spread outside the grid.
+    pub mass_outside_2sd: f64,
+}
+
+impl SpeedAveragedRun {
+    /// The grid in one line: its speeds, what was dropped, the mass beyond it.
+    pub fn grid_summary(&self) -> String {
+        format!(
+            "speed grid {:.1}-{:.1} km/h ({} speeds dropped: no steady curving state there or beyond); the doubled spread has {:.1e} of its mass beyond it (g held at the end values)",
+            self.grid_m_s.0 * 3.6,
+            self.grid_m_s.1 * 3.6,
+            self.dropped.len(),
+            self.mass_outside_2sd
+        )
+    }
+
+    /// The summary as a warning when the grid was cut short enough to matter.
+    pub fn warning(&self) -> Option<String> {
+        (self.mass_outside_2sd > MASS_OUTSIDE_WARNING).then(|| self.grid_summary())
+    }
+}
+
+/// Gr(σ) and Gr(2σ) of the linearised 3D model, Eq. 19 and Eq. 18: the small-amplitude
+/// growth at each speed of a grid averaged over the site's distribution and over the
+/// doubled one (Eq. 2 with each model's own transfer, `sim3d::speed_average`). The
+/// deterministic counterpart of the Monte Carlo without sleeper passing.
+pub fn speed_averaged(site: &Site, params: &Sim3dParams) -> Result<SpeedAveragedRun> {
+    let existing = site.speed()?;
+    let doubled = spread_scaled(existing, 2.0)?;
+    let (mean, sd) = (doubled.mean(), doubled.sd().max(0.01 * doubled.mean()));
+    let lo = (mean - 4.0 * sd).max(0.25 * mean);
+    let speeds = speed_grid(lo, mean + 4.0 * sd, SPEED_GRID_NODES)?;
+    let (low, dx, bins) = small_amplitude_loop();
+    let p = params.calibrated();
+    let (dt, run_in) = (p.model.time_step, p.model.run_in);
+    let grid = SpeedGrid::compute(&p, &speeds, existing.mean(), &low, dx, &bins, dt, run_in)?;
+    let models = [Transfer::ThreeD, Transfer::Eq19, Transfer::Eq18].map(|transfer| SpeedAveraged {
+        transfer,
+        at_sd: grid.average(existing, transfer),
+        at_2sd: grid.average(&doubled, transfer),
+    });
+    let s = &grid.speeds_m_s;
+    Ok(SpeedAveragedRun {
+        models,
+        grid_m_s: (s[0], s[s.len() - 1]),
+        dropped: grid.dropped.clone(),
+        mass_outside_2sd: grid.mass_outside(&doubled),
+    })
+}
+
+/// The initial rails of a 3D run from a measured low-rail profile: its first
+/// `length_m` (at least 1 m), detrended and band-passed to `PROFILE_BAND_M`, on the
+/// low rail, and the same section shifted by half its length on the high rail (no
+/// high-rail measurement). `source` names it in errors.
+pub fn rails_from_profile(
+    profile: &crate::io::Profile,
+    length_m: f64,
+    source: &str,
+) -> Result<crate::sim3d::integrate::RailProfiles> {
+    let n = ((length_m / profile.spacing_m).round() as usize).min(profile.heights_m.len());
+    if (n as f64) * profile.spacing_m < 1.0 {
+        return Err(crate::Error::param(
+            "profile",
+            format!("{source}: profile shorter than 1 m"),
+        ));
+    }
+    let low = crate::sim3d::test_profile::prepare_section(
+        &profile.heights_m[..n],
+        profile.spacing_m,
+        PROFILE_BAND_M,
+    );
+    Ok(shifted_pair(low, profile.spacing_m))
+}
+
+/// The seeded featureless test profile (seed `TEST_PROFILE_SEED`, rms 2 µm, 1 mm
+/// spacing) of `length_m` on both rails, shifted by half on the high rail.
+pub fn seeded_rails(length_m: f64) -> crate::sim3d::integrate::RailProfiles {
+    let n = (length_m / 1e-3).round() as usize;
+    let low = seeded_profile(n, 1e-3, TEST_PROFILE_RMS_M, TEST_PROFILE_SEED).heights_m;
+    shifted_pair(low, 1e-3)
+}
+
+fn shifted_pair(low: Vec<f64>, spacing: f64) -> crate::sim3d::integrate::RailProfiles {
+    let mut high = low.clone();
+    high.rotate_left(low.len() / 2);
+    crate::sim3d::integrate::RailProfiles {
+        spacing,
+        heights: [low, high],
+    }
+}
+
+/// Band kept of a measured profile (m), see `prepare_section`.
+pub const PROFILE_BAND_M: (f64, f64) = (0.02, 0.5);
