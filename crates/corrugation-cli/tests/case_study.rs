@@ -39,7 +39,9 @@ fn case_study_shows_its_stages_on_stderr_while_running() {
     let _ = child.wait();
     let text = lines.join("\n");
     assert!(
-        lines.first().is_some_and(|l| l.contains("[1/5]") && l.contains("field")),
+        lines
+            .first()
+            .is_some_and(|l| l.contains("[1/5]") && l.contains("field")),
         "first stderr line announces stage 1, got:\n{text}"
     );
     assert!(
@@ -49,13 +51,16 @@ fn case_study_shows_its_stages_on_stderr_while_running() {
 }
 
 #[test]
-fn case_study_quiet_prints_no_stages() {
-    // --quiet with --help-free arguments would run the whole study; check only that
-    // the flag is accepted and documented.
+fn case_study_help_documents_quiet_and_the_report() {
+    // Running with --quiet would take the whole study's minutes; the help shows the
+    // flag and what --out writes.
     let out = Command::new(env!("CARGO_BIN_EXE_corrugation"))
         .args(["case-study", "--help"])
         .output()
         .expect("binary runs");
     let help = String::from_utf8_lossy(&out.stdout);
-    assert!(help.contains("--quiet") && help.contains("report.html"), "{help}");
+    assert!(
+        help.contains("--quiet") && help.contains("report.html"),
+        "{help}"
+    );
 }

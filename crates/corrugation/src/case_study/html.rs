@@ -132,3 +132,76 @@ pub fn report_html(cs: &CaseStudy) -> String {
     s.push_str("</body></html>\n");
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case_study::{Figure, Row, Section};
+    use crate::plot::Chart;
+
+    fn study() -> CaseStudy {
+        let row = |q: &str, s| Row::new(q, 1.0, Some(2.0), "m", "a <note> & more").in_section(s);
+        let fig = |n: &str, s| {
+            Figure::new(
+                n,
+                s,
+                format!("caption of {n}: Gr = 8.6e-6"),
+                Chart::default(),
+            )
+        };
+        CaseStudy {
+            site_name: "site".into(),
+            // Deliberately not in the paper's order.
+            rows: vec![
+                row("control row", Section::Control),
+                row("field row", Section::Field),
+            ],
+            figures: vec![
+                fig("fig15", Section::Control),
+                fig("fig2", Section::Field),
+                fig("fig7a", Section::TwoD),
+            ],
+            warnings: vec!["grid cut short".into()],
+        }
+    }
+
+    #[test]
+    fn table_first_then_sections_in_the_paper_order() {
+        let h = report_html(&study());
+        let at = |s: &str| h.find(s).unwrap_or_else(|| panic!("{s} missing"));
+        assert!(at("id=\"comparison\"") < at("id=\"field\""));
+        // The table lists its rows by section: field before control.
+        assert!(at("field row") < at("control row"));
+        for (a, b) in [
+            ("field", "analytic"),
+            ("analytic", "model-2d"),
+            ("model-2d", "model-3d"),
+            ("model-3d", "control"),
+        ] {
+            assert!(
+                at(&format!("<h2 id=\"{a}\"")) < at(&format!("<h2 id=\"{b}\"")),
+                "{a} before {b}"
+            );
+        }
+        assert!(at("src=\"fig2.svg\"") < at("src=\"fig7a.svg\""));
+        assert!(at("src=\"fig7a.svg\"") < at("src=\"fig15.svg\""));
+    }
+
+    #[test]
+    fn every_figure_has_its_caption_and_text_is_escaped() {
+        let h = report_html(&study());
+        for n in ["fig15", "fig2", "fig7a"] {
+            assert!(h.contains(&format!("caption of {n}: Gr = 8.6e-6")), "{n}");
+        }
+        assert!(h.contains("a &lt;note&gt; &amp; more") && !h.contains("<note>"));
+        assert!(h.contains("grid cut short"));
+        // Readable on a phone: the viewport is the device's, images scale to it.
+        assert!(h.contains("width=device-width") && h.contains("img{display:block;width:100%"));
+    }
+
+    #[test]
+    fn the_page_loads_nothing_from_elsewhere() {
+        let h = report_html(&study());
+        assert!(!h.contains("http://") && !h.contains("https://") && !h.contains("<script"));
+    }
+}

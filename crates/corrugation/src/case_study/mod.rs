@@ -234,3 +234,60 @@ pub fn csv(rows: &[Row]) -> String {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::Mutex;
+
+    /// Records the stages and cancels once `stop_at` has been announced.
+    struct Recorder {
+        stages: Mutex<Vec<Stage>>,
+        stop_at: usize,
+    }
+
+    impl Observer for Recorder {
+        fn stage(&self, stage: Stage) {
+            self.stages.lock().unwrap().push(stage);
+        }
+        fn cancelled(&self) -> bool {
+            self.stages
+                .lock()
+                .unwrap()
+                .last()
+                .is_some_and(|s| s.index >= self.stop_at)
+        }
+    }
+
+    #[test]
+    fn stages_are_announced_in_order_and_a_cancel_stops_the_run() {
+        let r = Recorder {
+            stages: Mutex::new(Vec::new()),
+            stop_at: 1,
+        };
+        // Stage 1 (field, about a second) runs; the check before stage 2 sees the cancel.
+        match run(&r) {
+            Err(Error::Cancelled) => {}
+            other => panic!("expected Cancelled, got {:?}", other.map(|c| c.rows.len())),
+        }
+        let stages = r.stages.lock().unwrap();
+        assert_eq!(stages[0].index, 1);
+        assert_eq!(stages[0].total, STAGES.len());
+        assert_eq!(stages[0].name, STAGES[0]);
+        assert_eq!(stages.len(), 1, "no stage after the cancel");
+    }
+
+    #[test]
+    fn relative_difference_is_against_the_paper() {
+        let r = Row::new("x", 1.1, Some(1.0), "-", "");
+        assert!((r.relative_difference().unwrap() - 0.1).abs() < 1e-12);
+        assert_eq!(
+            Row::new("x", 1.0, Some(0.0), "-", "").relative_difference(),
+            None
+        );
+        assert_eq!(
+            Row::new("x", 1.0, None, "-", "").relative_difference(),
+            None
+        );
+    }
+}
