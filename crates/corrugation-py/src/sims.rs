@@ -168,7 +168,8 @@ pub fn simulate_2d(
     let config = RunConfig {
         passes: simulated,
         accel,
-        snapshot_every: snapshot_every.unwrap_or((simulated / 20).max(1)),
+        // As `simulate-2d`: 20 snapshots over the run.
+        snapshot_every: snapshot_every.unwrap_or(simulated.div_ceil(20).max(1)),
         method,
         band_m: (band_min_mm * 1e-3, band_max_mm * 1e-3),
     };
