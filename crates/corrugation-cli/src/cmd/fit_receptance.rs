@@ -6,7 +6,6 @@ use crate::common::{print_json, print_table, sci, OutputArg};
 use anyhow::{Context, Result};
 use corrugation::dynamics::MeasuredReceptance;
 use corrugation::fit::{fit_receptance, ReceptanceFit};
-use serde_json::json;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]

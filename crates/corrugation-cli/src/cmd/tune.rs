@@ -10,7 +10,6 @@ use corrugation::field::analysis::FieldAnalysis;
 use corrugation::fit::tune::{Estimate, FieldData, Tuning};
 use corrugation::growth::WavelengthRange;
 use corrugation::site::Site;
-use serde_json::json;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
