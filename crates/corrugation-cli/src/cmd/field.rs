@@ -3,7 +3,7 @@
 
 use crate::common::{print_json, print_table, sci, OutputArg, SiteArg};
 use anyhow::{Context, Result};
-use corrugation::field::analysis::FieldAnalysis;
+use corrugation::field::analysis::{FieldAnalysis, MethodResult};
 use corrugation::field::{analyse_campaign, load_campaign, FieldOptions, ProfileOptions};
 use corrugation::io::Campaign;
 use corrugation::plot::Chart;

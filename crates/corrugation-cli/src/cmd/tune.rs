@@ -127,4 +127,4 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-pub use corrugation::output::{not_identified, tune_json};
+pub use corrugation::output::tune_json;
