@@ -312,6 +312,7 @@ pub fn simulate_3d(
             (vec![], vec![]),
             &counter,
             |_| {},
+            |_| {},
             || stop.load(Ordering::Relaxed),
         )?;
         if !unfinished.is_empty() {

@@ -3,13 +3,8 @@
 use crate::common::{print_json, print_table, sci, write_text, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::control::spread_scaled;
-<<<<<<< HEAD
 use corrugation::growth::{GrowthModel, GrowthRate, WavelengthRange};
-use corrugation::plot::{Chart, Series};
-=======
-use corrugation::growth::{GrowthModel, WavelengthRange};
 use corrugation::plot::Chart;
->>>>>>> 0052697 (Library owns the case study (corrugation::case_study: typed rows, figures as data, stages/progress observer, report.html); report module with the commands' charts; JSON objects in corrugation::output; wavelength and tune workflows in the library; corrugation-py: PyO3 + maturin abi3 package with dataclass results, GIL-free interruptible runs, stubs, pytest suite)
 use corrugation::speed::SpeedDistribution;
 use corrugation::units::ms_to_kmh;
 use serde_json::json;
@@ -110,7 +105,6 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-<<<<<<< HEAD
 /// A warning on stderr when the maximum of G(λ) lies on an end of the searched range
 /// (the true maximum is then outside it); `what` names the distribution if several.
 pub fn warn_if_on_range_edge(what: &str, gr: &GrowthRate, range: WavelengthRange) {
@@ -130,20 +124,7 @@ pub fn warn_if_on_range_edge(what: &str, gr: &GrowthRate, range: WavelengthRange
     );
 }
 
-/// (λ, G(λ)) on a log grid.
-pub fn spectrum(
-    model: &GrowthModel,
-    dist: &SpeedDistribution,
-    range: WavelengthRange,
-    n: usize,
-) -> Vec<(f64, f64)> {
-    let grid = range.log_grid(n);
-    let g = model.growth_spectrum(dist, &grid);
-    grid.into_iter().zip(g).collect()
-}
-=======
 pub use corrugation::report::spectrum;
->>>>>>> 0052697 (Library owns the case study (corrugation::case_study: typed rows, figures as data, stages/progress observer, report.html); report module with the commands' charts; JSON objects in corrugation::output; wavelength and tune workflows in the library; corrugation-py: PyO3 + maturin abi3 package with dataclass results, GIL-free interruptible runs, stubs, pytest suite)
 
 /// The G(λ) figure for the existing and a controlled distribution.
 pub fn spectrum_chart(

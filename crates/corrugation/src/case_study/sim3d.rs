@@ -56,6 +56,7 @@ fn monte_carlo(
         (vec![], vec![]),
         progress,
         |_| {},
+        |_| {},
         stop,
     )?;
     if !unfinished.is_empty() {
