@@ -45,10 +45,11 @@ pub fn field_data(analysis: &FieldAnalysis, modes: usize) -> Result<FieldData> {
 
 /// Analyses the campaign (`None`: embedded examples).
 pub fn analyse(campaign: &Option<PathBuf>, site: &Site) -> Result<FieldAnalysis> {
-    corrugation::fit::workflow::analyse_in(campaign.as_deref(), site, crate::common::data_root()).with_context(|| match campaign {
-        Some(p) => format!("cannot read campaign {}", p.display()),
-        None => "embedded example campaign".to_string(),
-    })
+    corrugation::fit::workflow::analyse_in(campaign.as_deref(), site, crate::common::data_root())
+        .with_context(|| match campaign {
+            Some(p) => format!("cannot read campaign {}", p.display()),
+            None => "embedded example campaign".to_string(),
+        })
 }
 
 /// The site with its [model] replaced by the tuned one.

@@ -96,8 +96,18 @@ pub fn predict(args: &Args, mean_speed_m_s: f64) -> Result<Prediction> {
         mean_speed_m_s / (args.min_wavelength_mm * 1e-3),
     );
     let options = WavelengthOptions {
-        vertical: Some(load(&args.vertical_receptance, true, &args.position, band_hz)?),
-        lateral: Some(load(&args.lateral_receptance, false, &args.position, band_hz)?),
+        vertical: Some(load(
+            &args.vertical_receptance,
+            true,
+            &args.position,
+            band_hz,
+        )?),
+        lateral: Some(load(
+            &args.lateral_receptance,
+            false,
+            &args.position,
+            band_hz,
+        )?),
         position: args.position.clone(),
         unsprung_mass_kg: args.unsprung_mass_kg,
         contact_stiffness_n_per_m: args.contact_stiffness_n_per_m,
