@@ -58,6 +58,10 @@ enum Command {
     Screen(cmd::screen::Args),
     /// Write a seeded synthetic network (for tests and benchmarks).
     GenerateNetwork(cmd::generate_network::Args),
+    /// Optimal speed strategy under operating limits, with its Pareto front.
+    Design(cmd::design::Args),
+    /// Grinding plan with uncertainty: grind dates, bands, annual cost per strategy.
+    Plan(cmd::plan::Args),
 }
 
 fn main() {
@@ -90,6 +94,8 @@ fn main() {
         Command::Tune(a) => cmd::tune::run(a),
         Command::Screen(a) => cmd::screen::run(a),
         Command::GenerateNetwork(a) => cmd::generate_network::run(a),
+        Command::Design(a) => cmd::design::run(a),
+        Command::Plan(a) => cmd::plan::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -9,12 +9,14 @@
 
 pub mod contact;
 pub mod control;
+pub mod design;
 pub mod dynamics;
 pub mod error;
 pub mod field;
 pub mod fit;
 pub mod growth;
 pub mod io;
+pub mod plan;
 pub mod plot;
 pub mod reference;
 pub mod roots;
