@@ -7,7 +7,9 @@ use corrugation::design::{
     design, Baseline, DesignOptions, DesignProblem, Family, Limits, TractionSetup,
 };
 use corrugation::growth::WavelengthRange;
-use corrugation::plan::{plan, strategy_effect, FieldRate, ModelUncertainty, PlanInputs, StrategyEffect};
+use corrugation::plan::{
+    plan, strategy_effect, FieldRate, ModelUncertainty, PlanInputs, StrategyEffect,
+};
 use corrugation::site::Site;
 use corrugation::units::kmh_to_ms;
 
@@ -15,7 +17,11 @@ fn main() {
     divan::main();
 }
 
-fn problem<'a>(site: &'a Site, raw: &'a corrugation::site::RawSpeed, family: Family) -> DesignProblem<'a> {
+fn problem<'a>(
+    site: &'a Site,
+    raw: &'a corrugation::site::RawSpeed,
+    family: Family,
+) -> DesignProblem<'a> {
     let dist = site.speed().unwrap();
     DesignProblem {
         model: site.model().unwrap(),
@@ -63,7 +69,15 @@ fn plan_with_strategy(bencher: divan::Bencher) {
     let ctrl = spread_scaled(dist, 2.0).unwrap();
     bencher.bench(|| {
         let unc = ModelUncertainty::uniform(0.1);
-        let s = strategy_effect("sd x2", model, dist, &ctrl, WavelengthRange::default(), &unc).unwrap();
+        let s = strategy_effect(
+            "sd x2",
+            model,
+            dist,
+            &ctrl,
+            WavelengthRange::default(),
+            &unc,
+        )
+        .unwrap();
         plan(&PlanInputs {
             field: FieldRate::from_ci95(8.77e-6, 7.0e-6, 1.05e-5).unwrap(),
             strategies: vec![StrategyEffect::measured(), s],

@@ -56,7 +56,8 @@ impl FieldRate {
     /// se = (ln(1 + hi) − ln(1 + lo)) / (2 · 1.96).
     pub fn from_ci95(growth_rate: f64, lo: f64, hi: f64) -> Result<Self> {
         require_positive("growth_rate", growth_rate)?;
-        if !(lo.is_finite() && hi.is_finite() && lo < growth_rate && growth_rate < hi && lo > -1.0) {
+        if !(lo.is_finite() && hi.is_finite() && lo < growth_rate && growth_rate < hi && lo > -1.0)
+        {
             return Err(Error::param(
                 "growth_rate_ci95",
                 format!("need lo < Gr < hi, got [{lo}, {hi}] around {growth_rate}"),
@@ -120,7 +121,14 @@ fn perturbed(model: &GrowthModel, j: usize, eps: f64) -> Result<GrowthModel> {
         .modes
         .iter()
         .enumerate()
-        .map(|(i, m)| Mode::new(i, m.kc * f(1 + 3 * i), m.omega * f(2 + 3 * i), m.zeta * f(3 + 3 * i)))
+        .map(|(i, m)| {
+            Mode::new(
+                i,
+                m.kc * f(1 + 3 * i),
+                m.omega * f(2 + 3 * i),
+                m.zeta * f(3 + 3 * i),
+            )
+        })
         .collect::<Result<Vec<_>>>()?;
     GrowthModel::new(model.kb * f(0), modes)
 }
@@ -180,7 +188,9 @@ pub fn model_rate(
     range: WavelengthRange,
     unc: &ModelUncertainty,
 ) -> Result<FieldRate> {
-    let log_b = |m: &GrowthModel| -> Result<f64> { Ok(m.growth_rate(dist, range)?.growth_rate.ln_1p().ln()) };
+    let log_b = |m: &GrowthModel| -> Result<f64> {
+        Ok(m.growth_rate(dist, range)?.growth_rate.ln_1p().ln())
+    };
     let b = log_b(model)?.exp();
     Ok(FieldRate {
         log_slope: b,
@@ -276,8 +286,9 @@ fn quantile_sorted(sorted: &[f64], p: f64) -> f64 {
         return a;
     }
     let b = sorted[i + 1];
-    if a.is_infinite() || b.is_infinite() {
-        return if f < 1.0 && a.is_finite() { b } else { b };
+    if b.is_infinite() {
+        // Between a finite and an unbounded draw: unbounded (conservative).
+        return b;
     }
     a + f * (b - a)
 }
@@ -298,7 +309,9 @@ fn field_draws(f: &FieldRate, n: usize, rng: &mut rand_pcg::Pcg64Mcg) -> Result<
     match f.dof {
         Some(dof) => {
             let t = StudentT::new(dof).map_err(|e| Error::Numerical(format!("Student t: {e}")))?;
-            Ok((0..n).map(|_| f.log_slope + f.log_slope_se * t.sample(rng)).collect())
+            Ok((0..n)
+                .map(|_| f.log_slope + f.log_slope_se * t.sample(rng))
+                .collect())
         }
         None => Ok((0..n)
             .map(|_| {
@@ -324,7 +337,10 @@ pub fn plan(inputs: &PlanInputs) -> Result<Plan> {
     require_positive("horizon_years", inputs.horizon_years)?;
     crate::error::require_finite("growth_rate", inputs.field.log_slope)?;
     if !(inputs.field.log_slope_se >= 0.0 && inputs.field.log_slope_se.is_finite()) {
-        return Err(Error::param("growth_rate_ci95", "standard error must be finite and ≥ 0"));
+        return Err(Error::param(
+            "growth_rate_ci95",
+            "standard error must be finite and ≥ 0",
+        ));
     }
     if inputs.strategies.is_empty() {
         return Err(Error::param("strategies", "need at least one strategy"));
@@ -345,8 +361,16 @@ pub fn plan(inputs: &PlanInputs) -> Result<Plan> {
             f64::INFINITY
         }
     };
-    let cost = |t: f64| if t.is_finite() { inputs.cost_per_grind / t } else { 0.0 };
-    let reference: Vec<f64> = (0..n).map(|i| interval(b[i], &inputs.strategies[0], z[i])).collect();
+    let cost = |t: f64| {
+        if t.is_finite() {
+            inputs.cost_per_grind / t
+        } else {
+            0.0
+        }
+    };
+    let reference: Vec<f64> = (0..n)
+        .map(|i| interval(b[i], &inputs.strategies[0], z[i]))
+        .collect();
     let mut out = Vec::with_capacity(inputs.strategies.len());
     for s in &inputs.strategies {
         let t: Vec<f64> = (0..n).map(|i| interval(b[i], s, z[i])).collect();
@@ -361,7 +385,13 @@ pub fn plan(inputs: &PlanInputs) -> Result<Plan> {
         let base_cost = reference.iter().map(|&r| cost(r)).sum::<f64>() / n as f64;
         let grinds = t
             .iter()
-            .map(|&x| if x.is_finite() { (inputs.horizon_years / x).floor() } else { 0.0 })
+            .map(|&x| {
+                if x.is_finite() {
+                    (inputs.horizon_years / x).floor()
+                } else {
+                    0.0
+                }
+            })
             .sum::<f64>()
             / n as f64;
         let mut sorted = t.clone();
@@ -392,7 +422,11 @@ pub fn plan(inputs: &PlanInputs) -> Result<Plan> {
             annual_cost,
             annual_cost_quantiles: quantiles(&sorted_cost),
             annual_saving,
-            saving_fraction: if base_cost > 0.0 { annual_saving / base_cost } else { 0.0 },
+            saving_fraction: if base_cost > 0.0 {
+                annual_saving / base_cost
+            } else {
+                0.0
+            },
             grinds_in_horizon: grinds,
             amplitude: amplitude_bands(inputs, &t),
         });
@@ -415,7 +449,11 @@ fn amplitude_bands(inputs: &PlanInputs, t: &[f64]) -> Vec<AmplitudeBand> {
         .map(|i| {
             let years = inputs.horizon_years * i as f64 / (points - 1) as f64;
             for (ai, &ti) in a.iter_mut().zip(&draws) {
-                let phase = if ti.is_finite() { (years / ti).fract() } else { 0.0 };
+                let phase = if ti.is_finite() {
+                    (years / ti).fract()
+                } else {
+                    0.0
+                };
                 *ai = inputs.initial_amplitude * ratio.powf(phase);
             }
             a.sort_by(f64::total_cmp);
@@ -441,12 +479,21 @@ pub fn amplitude_chart(plan: &Plan, limit_amplitude: f64) -> crate::plot::Chart 
         let median = s.amplitude.iter().map(|b| (b.years, um(b.p50))).collect();
         series.push(Series::line(format!("{}: median", s.name), median));
         for (label, lo, hi) in [
-            ("50 % band", (|b: &AmplitudeBand| b.p25) as fn(&AmplitudeBand) -> f64, (|b: &AmplitudeBand| b.p75) as fn(&AmplitudeBand) -> f64),
-            ("90 % band", |b: &AmplitudeBand| b.p05, |b: &AmplitudeBand| b.p95),
+            (
+                "50 % band",
+                (|b: &AmplitudeBand| b.p25) as fn(&AmplitudeBand) -> f64,
+                (|b: &AmplitudeBand| b.p75) as fn(&AmplitudeBand) -> f64,
+            ),
+            (
+                "90 % band",
+                |b: &AmplitudeBand| b.p05,
+                |b: &AmplitudeBand| b.p95,
+            ),
         ] {
             // One outline per band (up along the upper edge, back along the lower):
             // one legend entry each.
-            let mut pts: Vec<(f64, f64)> = s.amplitude.iter().map(|b| (b.years, um(hi(b)))).collect();
+            let mut pts: Vec<(f64, f64)> =
+                s.amplitude.iter().map(|b| (b.years, um(hi(b)))).collect();
             pts.extend(s.amplitude.iter().rev().map(|b| (b.years, um(lo(b)))));
             series.push(Series::dashed(format!("{}: {label}", s.name), pts));
         }
@@ -511,7 +558,12 @@ mod tests {
                 .map(|n| (5e-6f64).ln() + true_b * n + noise.sample(&mut rng))
                 .collect();
             let fit = fit_log_linear(&passes, &logs).unwrap();
-            let p = plan(&inputs(FieldRate::from_fit(&fit).unwrap(), vec![StrategyEffect::measured()], trial)).unwrap();
+            let p = plan(&inputs(
+                FieldRate::from_fit(&fit).unwrap(),
+                vec![StrategyEffect::measured()],
+                trial,
+            ))
+            .unwrap();
             let q = p.strategies[0].grind_interval_years;
             let inside = |lo: Option<f64>, hi: Option<f64>| {
                 lo.is_none_or(|l| l <= truth) && hi.is_none_or(|h| truth <= h)
@@ -523,8 +575,14 @@ mod tests {
         // 3.5 sd (two-sided, p ≈ 5e-4 of a false failure each) plus the Monte Carlo
         // error of the quantiles with 4000 draws (≈ 0.005).
         let (c90, c50) = (in90 as f64 / trials as f64, in50 as f64 / trials as f64);
-        assert!((c90 - 0.90).abs() < 3.5 * 0.015 + 0.005, "90 % band covered {c90}");
-        assert!((c50 - 0.50).abs() < 3.5 * 0.025 + 0.005, "50 % band covered {c50}");
+        assert!(
+            (c90 - 0.90).abs() < 3.5 * 0.015 + 0.005,
+            "90 % band covered {c90}"
+        );
+        assert!(
+            (c50 - 0.50).abs() < 3.5 * 0.025 + 0.005,
+            "50 % band covered {c50}"
+        );
     }
 
     #[test]
@@ -548,22 +606,50 @@ mod tests {
                 .map(|n| (5e-6f64).ln() + true_b * n + noise.sample(&mut rng))
                 .collect();
             let fit = fit_log_linear(&passes, &logs).unwrap();
-            let s = StrategyEffect { name: "s".into(), log_ratio: model_log_ratio, log_ratio_sd: 0.1 };
-            let p = plan(&inputs(FieldRate::from_fit(&fit).unwrap(), vec![StrategyEffect::measured(), s], trial + 1000)).unwrap();
+            let s = StrategyEffect {
+                name: "s".into(),
+                log_ratio: model_log_ratio,
+                log_ratio_sd: 0.1,
+            };
+            let p = plan(&inputs(
+                FieldRate::from_fit(&fit).unwrap(),
+                vec![StrategyEffect::measured(), s],
+                trial + 1000,
+            ))
+            .unwrap();
             let q = p.strategies[1].grind_interval_years;
-            in90 += (q.p05.unwrap() <= truth && truth <= q.p95.unwrap()) as usize;
-            in50 += (q.p25.unwrap() <= truth && truth <= q.p75.unwrap()) as usize;
+            // An unbounded quantile (None: too many draws without growth) contains
+            // every finite truth.
+            let inside = |lo: Option<f64>, hi: Option<f64>| {
+                lo.is_none_or(|l| l <= truth) && hi.is_none_or(|h| truth <= h)
+            };
+            in90 += inside(q.p05, q.p95) as usize;
+            in50 += inside(q.p25, q.p75) as usize;
         }
         // sd 0.017 (90 %) and 0.029 (50 %) at 300 trials; 3.5 sd + MC error.
         let (c90, c50) = (in90 as f64 / trials as f64, in50 as f64 / trials as f64);
-        assert!((c90 - 0.90).abs() < 3.5 * 0.017 + 0.005, "90 % band covered {c90}");
-        assert!((c50 - 0.50).abs() < 3.5 * 0.029 + 0.005, "50 % band covered {c50}");
+        assert!(
+            (c90 - 0.90).abs() < 3.5 * 0.017 + 0.005,
+            "90 % band covered {c90}"
+        );
+        assert!(
+            (c50 - 0.50).abs() < 3.5 * 0.029 + 0.005,
+            "50 % band covered {c50}"
+        );
     }
 
     #[test]
     fn no_uncertainty_gives_the_closed_form_interval_and_cost() {
-        let f = FieldRate { log_slope: 8.77e-6f64.ln_1p(), log_slope_se: 0.0, dof: None };
-        let s = StrategyEffect { name: "half".into(), log_ratio: 0.5f64.ln(), log_ratio_sd: 0.0 };
+        let f = FieldRate {
+            log_slope: 8.77e-6f64.ln_1p(),
+            log_slope_se: 0.0,
+            dof: None,
+        };
+        let s = StrategyEffect {
+            name: "half".into(),
+            log_ratio: 0.5f64.ln(),
+            log_ratio_sd: 0.0,
+        };
         let p = plan(&inputs(f, vec![StrategyEffect::measured(), s], 1)).unwrap();
         let t0 = crate::control::passes_to_limit(8.77e-6, 5.0, 100.0).unwrap() / 353_000.0;
         let q = p.strategies[0].grind_interval_years;
@@ -589,7 +675,8 @@ mod tests {
         // sd of ln r from the delta method against a brute-force Monte Carlo over
         // the model parameters (small sds: first order holds; 200 draws → the MC sd
         // has ~5 % relative error, so 20 % tolerance).
-        let model = GrowthModel::new(2.4e-6, vec![Mode::new(0, 0.785, 850.0, 0.014).unwrap()]).unwrap();
+        let model =
+            GrowthModel::new(2.4e-6, vec![Mode::new(0, 0.785, 850.0, 0.014).unwrap()]).unwrap();
         let d = SpeedDistribution::normal(15.19, 1.278).unwrap();
         let c = crate::control::spread_scaled(&d, 2.0).unwrap();
         let range = WavelengthRange::default();
@@ -598,24 +685,43 @@ mod tests {
         let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(5);
         let mut xs = Vec::new();
         for _ in 0..200 {
-            let mut z = || 1.0 + 0.03 * StandardNormal.sample(&mut rng) as f64;
-            let m = GrowthModel::new(2.4e-6 * z(), vec![Mode::new(0, 0.785 * z(), 850.0 * z(), 0.014 * z()).unwrap()]).unwrap();
+            let mut z = || {
+                let n: f64 = StandardNormal.sample(&mut rng);
+                1.0 + 0.03 * n
+            };
+            let m = GrowthModel::new(
+                2.4e-6 * z(),
+                vec![Mode::new(0, 0.785 * z(), 850.0 * z(), 0.014 * z()).unwrap()],
+            )
+            .unwrap();
             let b0 = m.growth_rate(&d, range).unwrap().growth_rate.ln_1p();
             let b1 = m.growth_rate(&c, range).unwrap().growth_rate.ln_1p();
             xs.push((b1 / b0).ln());
         }
         let mean = xs.iter().sum::<f64>() / xs.len() as f64;
-        let sd = (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (xs.len() - 1) as f64).sqrt();
-        assert!((e.log_ratio_sd / sd - 1.0).abs() < 0.2, "delta {} vs MC {sd}", e.log_ratio_sd);
+        let sd =
+            (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (xs.len() - 1) as f64).sqrt();
+        assert!(
+            (e.log_ratio_sd / sd - 1.0).abs() < 0.2,
+            "delta {} vs MC {sd}",
+            e.log_ratio_sd
+        );
         assert!((mean - e.log_ratio).abs() < 3.0 * sd / (xs.len() as f64).sqrt() + 0.1 * sd);
     }
 
     #[test]
     fn invalid_inputs_are_errors() {
-        let f = FieldRate { log_slope: 1e-5, log_slope_se: 1e-6, dof: Some(3.0) };
+        let f = FieldRate {
+            log_slope: 1e-5,
+            log_slope_se: 1e-6,
+            dof: Some(3.0),
+        };
         let mut i = inputs(f, vec![StrategyEffect::measured()], 1);
         i.limit_amplitude = 1e-6;
-        assert!(plan(&i).unwrap_err().to_string().contains("limit_amplitude_um"));
+        assert!(plan(&i)
+            .unwrap_err()
+            .to_string()
+            .contains("limit_amplitude_um"));
         assert!(FieldRate::from_ci95(8e-6, 9e-6, 1e-5).is_err());
         assert!(FieldRate::from_ci95(8e-6, 7e-6, 9e-6).is_ok());
     }

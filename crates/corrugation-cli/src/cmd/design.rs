@@ -103,7 +103,10 @@ pub fn run(args: Args) -> Result<()> {
         .and_then(Path::parent)
         .unwrap_or(Path::new("."));
     let raw = absolute_files(
-        site.raw.speed.as_ref().context("the site has no [speed] section")?,
+        site.raw
+            .speed
+            .as_ref()
+            .context("the site has no [speed] section")?,
         base_dir,
     );
     let family = match args.family {
@@ -118,8 +121,14 @@ pub fn run(args: Args) -> Result<()> {
     };
     let defaults = Limits::around(dist);
     let limits = Limits {
-        line_speed: args.line_speed_kmh.map(kmh_to_ms).unwrap_or(defaults.line_speed),
-        min_speed: args.min_speed_kmh.map(kmh_to_ms).unwrap_or(defaults.min_speed),
+        line_speed: args
+            .line_speed_kmh
+            .map(kmh_to_ms)
+            .unwrap_or(defaults.line_speed),
+        min_speed: args
+            .min_speed_kmh
+            .map(kmh_to_ms)
+            .unwrap_or(defaults.min_speed),
         site_length: args.site_length_m,
         journey_time_budget: args.journey_time_budget_s,
         max_traction_increase: args.max_traction_increase,
@@ -130,7 +139,10 @@ pub fn run(args: Args) -> Result<()> {
         baseline: Baseline { dist, raw: &raw },
         range: args.range.range()?,
         family,
-        driver_sd: args.driver_sd_kmh.map(kmh_to_ms).unwrap_or_else(|| dist.sd()),
+        driver_sd: args
+            .driver_sd_kmh
+            .map(kmh_to_ms)
+            .unwrap_or_else(|| dist.sd()),
         limits,
         traction: TractionSetup {
             station: StationSpeeds {
@@ -198,7 +210,11 @@ struct BudgetRow {
     eval: std::result::Result<Evaluation, String>,
 }
 
-fn budget_rows(problem: &DesignProblem<'_>, budgets: &[f64], search: SearchOptions) -> Result<Vec<BudgetRow>> {
+fn budget_rows(
+    problem: &DesignProblem<'_>,
+    budgets: &[f64],
+    search: SearchOptions,
+) -> Result<Vec<BudgetRow>> {
     let mut rows: Vec<BudgetRow> = design_for_budgets(problem, budgets, search)?
         .into_iter()
         .map(|(b, e)| BudgetRow {
@@ -208,7 +224,10 @@ fn budget_rows(problem: &DesignProblem<'_>, budgets: &[f64], search: SearchOptio
         })
         .collect();
     // The paper's scenarios evaluated under the same site length and traction setup.
-    for (label, c) in [("paper: sd ×2 (Section 5)", 1.0), ("paper: sd ×2, 50 % compliance (Section 6.2)", 0.5)] {
+    for (label, c) in [
+        ("paper: sd ×2 (Section 5)", 1.0),
+        ("paper: sd ×2, 50 % compliance (Section 6.2)", 0.5),
+    ] {
         rows.push(BudgetRow {
             label: label.into(),
             budget_s: None,
@@ -236,7 +255,13 @@ fn evaluation_json(e: &Evaluation) -> Result<Value> {
     }))
 }
 
-fn to_json(name: &str, family: Family, limits: &Limits, r: &DesignResult, budgets: &[BudgetRow]) -> Result<Value> {
+fn to_json(
+    name: &str,
+    family: Family,
+    limits: &Limits,
+    r: &DesignResult,
+    budgets: &[BudgetRow],
+) -> Result<Value> {
     Ok(json!({
         "site": name,
         "family": family_name(family),
@@ -279,7 +304,11 @@ fn print_summary(name: &str, family: Family, l: &Limits, r: &DesignResult, budge
     print_table(
         &["quantity", "measured", "best"],
         &[
-            vec!["growth rate Gr (per pass)".into(), sci(r.baseline.growth_rate), sci(b.growth.growth_rate)],
+            vec![
+                "growth rate Gr (per pass)".into(),
+                sci(r.baseline.growth_rate),
+                sci(b.growth.growth_rate),
+            ],
             vec![
                 "dominant wavelength (mm)".into(),
                 sci(1e3 * r.baseline.dominant_wavelength_m),
@@ -288,9 +317,16 @@ fn print_summary(name: &str, family: Family, l: &Limits, r: &DesignResult, budge
             vec![
                 "mean journey time over the site (s)".into(),
                 format!("{:.2}", r.baseline_journey_time_s),
-                format!("{:.2}", r.baseline_journey_time_s + b.journey_time_penalty_s),
+                format!(
+                    "{:.2}",
+                    r.baseline_journey_time_s + b.journey_time_penalty_s
+                ),
             ],
-            vec!["grind-interval factor".into(), "1".into(), format!("{:.3}", b.grind_interval_factor)],
+            vec![
+                "grind-interval factor".into(),
+                "1".into(),
+                format!("{:.3}", b.grind_interval_factor),
+            ],
             vec![
                 "grinding cost saving (%)".into(),
                 "0".into(),
@@ -309,12 +345,20 @@ fn print_summary(name: &str, family: Family, l: &Limits, r: &DesignResult, budge
             &["journey-time penalty (s)", "Gr (per pass)"],
             &r.pareto
                 .iter()
-                .map(|p| vec![format!("{:.2}", p.journey_time_penalty_s), sci(p.growth_rate)])
+                .map(|p| {
+                    vec![
+                        format!("{:.2}", p.journey_time_penalty_s),
+                        sci(p.growth_rate),
+                    ]
+                })
                 .collect::<Vec<_>>(),
         );
     }
     if !budgets.is_empty() {
-        println!("\nBest strategy per journey-time budget (site {} m):", l.site_length);
+        println!(
+            "\nBest strategy per journey-time budget (site {} m):",
+            l.site_length
+        );
         let rows: Vec<Vec<String>> = budgets
             .iter()
             .map(|b| match &b.eval {
@@ -332,7 +376,16 @@ fn print_summary(name: &str, family: Family, l: &Limits, r: &DesignResult, budge
             })
             .collect();
         print_table(
-            &["case", "Gr", "interval factor", "saving (%)", "penalty (s)", "traction (%)", "within limits", "strategy"],
+            &[
+                "case",
+                "Gr",
+                "interval factor",
+                "saving (%)",
+                "penalty (s)",
+                "traction (%)",
+                "within limits",
+                "strategy",
+            ],
             &rows,
         );
     }
@@ -340,22 +393,34 @@ fn print_summary(name: &str, family: Family, l: &Limits, r: &DesignResult, budge
 
 fn write_figures(problem: &DesignProblem<'_>, r: &DesignResult, stem: &Path) -> Result<()> {
     let with_suffix = |s: &str| {
-        let mut name = stem.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+        let mut name = stem
+            .file_name()
+            .map(|n| n.to_os_string())
+            .unwrap_or_default();
         name.push(s);
         stem.with_file_name(name)
     };
     let pareto = Chart {
         title: "Pareto front: growth rate against journey-time penalty".into(),
-        x_label: format!("mean journey-time penalty over {} m (s per train)", problem.limits.site_length),
+        x_label: format!(
+            "mean journey-time penalty over {} m (s per train)",
+            problem.limits.site_length
+        ),
         y_label: "growth rate Gr (×10⁻⁶ per pass)".into(),
         series: vec![
             Series::line(
                 "minimum Gr for the penalty",
-                r.pareto.iter().map(|p| (p.journey_time_penalty_s, p.growth_rate * 1e6)).collect(),
+                r.pareto
+                    .iter()
+                    .map(|p| (p.journey_time_penalty_s, p.growth_rate * 1e6))
+                    .collect(),
             ),
             Series::points(
                 "best under the limits",
-                vec![(r.best.journey_time_penalty_s, r.best.growth.growth_rate * 1e6)],
+                vec![(
+                    r.best.journey_time_penalty_s,
+                    r.best.growth.growth_rate * 1e6,
+                )],
             ),
             Series::points("measured", vec![(0.0, r.baseline.growth_rate * 1e6)]),
         ],
@@ -363,7 +428,9 @@ fn write_figures(problem: &DesignProblem<'_>, r: &DesignResult, stem: &Path) -> 
         y_log: false,
     };
     let p = with_suffix("_pareto");
-    pareto.write(&p).with_context(|| format!("cannot write figure {}", p.display()))?;
+    pareto
+        .write(&p)
+        .with_context(|| format!("cannot write figure {}", p.display()))?;
     let best = speed_from_raw(&r.best.speed, "speed", Path::new("."))?;
     let to_plot = |d| -> Vec<(f64, f64)> {
         spectrum(problem.model, d, problem.range, 600)
@@ -377,12 +444,16 @@ fn write_figures(problem: &DesignProblem<'_>, r: &DesignResult, stem: &Path) -> 
         y_label: "growth per pass G (×10⁻⁶)".into(),
         series: vec![
             Series::line("measured speeds", to_plot(problem.baseline.dist)),
-            Series::dashed(format!("best: {}", r.best.strategy.describe()), to_plot(&best)),
+            Series::dashed(
+                format!("best: {}", r.best.strategy.describe()),
+                to_plot(&best),
+            ),
         ],
         x_log: true,
         y_log: false,
     };
     let s = with_suffix("_spectrum");
-    spec.write(&s).with_context(|| format!("cannot write figure {}", s.display()))?;
+    spec.write(&s)
+        .with_context(|| format!("cannot write figure {}", s.display()))?;
     Ok(())
 }

@@ -25,7 +25,7 @@ pub struct Args {
     #[arg(long)]
     pub growth_rate: Option<f64>,
     /// 95 % interval of --growth-rate: LOW,HIGH.
-    #[arg(long, value_delimiter = ',', num_args = 2)]
+    #[arg(long, value_delimiter = ',')]
     pub growth_rate_ci95: Vec<f64>,
     /// A site whose [speed] section is the strategy (e.g. from `design --write-site`).
     #[arg(long, value_name = "FILE")]
@@ -69,24 +69,38 @@ pub fn run(args: Args) -> Result<()> {
     let measured = site.speed()?;
     let range = args.range.range()?;
     if !(0.0..=1.0).contains(&args.tuning_rel_sd) {
-        bail!("--tuning-rel-sd must be in [0, 1], got {}", args.tuning_rel_sd);
+        bail!(
+            "--tuning-rel-sd must be in [0, 1], got {}",
+            args.tuning_rel_sd
+        );
     }
     let unc = ModelUncertainty::uniform(args.tuning_rel_sd);
     let passes_per_year = match args.passes_per_year {
         Some(n) => n,
-        None => site.passes_per_year().context("give --passes-per-year or a site with [traffic]")?,
+        None => site
+            .passes_per_year()
+            .context("give --passes-per-year or a site with [traffic]")?,
     };
     let (field, source, fitted_a0) = field_rate(&args, &site, &unc)?;
     let mut strategies = vec![StrategyEffect::measured()];
     if let Some(p) = &args.strategy_site {
-        let s = Site::from_file(p).with_context(|| format!("cannot load strategy site {}", p.display()))?;
-        let d = s.speed().with_context(|| format!("strategy site {}", p.display()))?;
-        strategies.push(strategy_effect("strategy", model, measured, d, range, &unc)?);
+        let s = Site::from_file(p)
+            .with_context(|| format!("cannot load strategy site {}", p.display()))?;
+        let d = s
+            .speed()
+            .with_context(|| format!("strategy site {}", p.display()))?;
+        strategies.push(strategy_effect(
+            "strategy", model, measured, d, range, &unc,
+        )?);
     }
     let inputs = PlanInputs {
         field,
         strategies,
-        initial_amplitude: args.initial_amplitude_um.map(|a| a * 1e-6).or(fitted_a0).unwrap_or(5e-6),
+        initial_amplitude: args
+            .initial_amplitude_um
+            .map(|a| a * 1e-6)
+            .or(fitted_a0)
+            .unwrap_or(5e-6),
         limit_amplitude: args.limit_amplitude_um * 1e-6,
         passes_per_year,
         cost_per_grind: args.cost_per_grind,
@@ -126,17 +140,28 @@ pub fn run(args: Args) -> Result<()> {
 
 /// The measured rate: a campaign fit, a given Gr with its interval, or the site
 /// model's Gr with the tuning uncertainty. Also the campaign's fitted start amplitude.
-fn field_rate(args: &Args, site: &Site, unc: &ModelUncertainty) -> Result<(FieldRate, String, Option<f64>)> {
+fn field_rate(
+    args: &Args,
+    site: &Site,
+    unc: &ModelUncertainty,
+) -> Result<(FieldRate, String, Option<f64>)> {
     if let Some(path) = &args.campaign {
-        let campaign = Campaign::from_file(path).with_context(|| format!("cannot read campaign {}", path.display()))?;
+        let campaign = Campaign::from_file(path)
+            .with_context(|| format!("cannot read campaign {}", path.display()))?;
         let measurements = load_campaign(&campaign)?;
         let options = FieldOptions {
             limit_amplitude_m: args.limit_amplitude_um * 1e-6,
             ..FieldOptions::default()
         };
-        let a = analyse_campaign(&measurements, options).with_context(|| format!("cannot analyse campaign {}", path.display()))?;
-        let f = FieldRate::from_fit(&a.fft.fit).with_context(|| format!("campaign {}", path.display()))?;
-        return Ok((f, format!("campaign {} (FFT fit)", path.display()), Some(a.fft.fit.initial_amplitude)));
+        let a = analyse_campaign(&measurements, options)
+            .with_context(|| format!("cannot analyse campaign {}", path.display()))?;
+        let f = FieldRate::from_fit(&a.fft.fit)
+            .with_context(|| format!("campaign {}", path.display()))?;
+        return Ok((
+            f,
+            format!("campaign {} (FFT fit)", path.display()),
+            Some(a.fft.fit.initial_amplitude),
+        ));
     }
     if let Some(g) = args.growth_rate {
         if args.growth_rate_ci95.len() != 2 {
@@ -146,15 +171,24 @@ fn field_rate(args: &Args, site: &Site, unc: &ModelUncertainty) -> Result<(Field
         return Ok((f, "given growth rate and 95 % interval".into(), None));
     }
     let f = model_rate(site.model()?, site.speed()?, args.range.range()?, unc)?;
-    Ok((f, format!("site model, tuning sd {} per parameter", args.tuning_rel_sd), None))
+    Ok((
+        f,
+        format!("site model, tuning sd {} per parameter", args.tuning_rel_sd),
+        None,
+    ))
 }
 
 fn q(v: Option<f64>) -> String {
-    v.map(|x| format!("{x:.2}")).unwrap_or_else(|| "never".into())
+    v.map(|x| format!("{x:.2}"))
+        .unwrap_or_else(|| "never".into())
 }
 
 fn band(x: &Quantiles) -> (String, String, String) {
-    (q(x.p50), format!("{} – {}", q(x.p25), q(x.p75)), format!("{} – {}", q(x.p05), q(x.p95)))
+    (
+        q(x.p50),
+        format!("{} – {}", q(x.p25), q(x.p75)),
+        format!("{} – {}", q(x.p05), q(x.p95)),
+    )
 }
 
 fn print_summary(p: &Plan, i: &PlanInputs, source: &str) {
@@ -182,7 +216,15 @@ fn print_summary(p: &Plan, i: &PlanInputs, source: &str) {
         })
         .collect();
     print_table(
-        &["strategy", "interval p50 (y)", "50 % band (y)", "90 % band (y)", "annual cost", "annual saving", "saving (%)"],
+        &[
+            "strategy",
+            "interval p50 (y)",
+            "50 % band (y)",
+            "90 % band (y)",
+            "annual cost",
+            "annual saving",
+            "saving (%)",
+        ],
         &rows,
     );
     for s in &p.strategies {
@@ -196,7 +238,10 @@ fn print_summary(p: &Plan, i: &PlanInputs, source: &str) {
                 vec![format!("grind {}", k + 1), m, b50, b90]
             })
             .collect();
-        print_table(&["grind", "p50 (y)", "50 % band (y)", "90 % band (y)"], &rows);
+        print_table(
+            &["grind", "p50 (y)", "50 % band (y)", "90 % band (y)"],
+            &rows,
+        );
     }
     println!("\nAssumptions:");
     for a in &p.assumptions {

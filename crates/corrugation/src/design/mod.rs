@@ -21,14 +21,17 @@
 pub mod optimise;
 pub mod strategy;
 
-use crate::control::{grind_interval_factor, grinding_cost_saving, mean_abs_acceleration, StationSpeeds};
+use crate::control::{
+    grind_interval_factor, grinding_cost_saving, mean_abs_acceleration, StationSpeeds,
+};
 use crate::error::{require_in_range, require_positive, Error, Result};
 use crate::growth::{GrowthModel, GrowthRate, WavelengthRange};
 use crate::site::{speed_from_raw, RawSpeed};
 use crate::speed::SpeedDistribution;
 pub use optimise::SearchOptions;
-pub use strategy::{Baseline, Family, SpeedClass, Strategy};
+use rayon::prelude::*;
 use std::path::Path;
+pub use strategy::{Baseline, Family, SpeedClass, Strategy};
 
 /// Operating limits (SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,7 +69,10 @@ impl Limits {
         require_positive("line_speed_kmh", self.line_speed)?;
         require_positive("min_speed_kmh", self.min_speed)?;
         if !(self.min_speed < self.line_speed) {
-            return Err(Error::param("min_speed_kmh", "must be below the line speed"));
+            return Err(Error::param(
+                "min_speed_kmh",
+                "must be below the line speed",
+            ));
         }
         require_positive("site_length_m", self.site_length)?;
         if let Some(b) = self.journey_time_budget {
@@ -77,7 +83,10 @@ impl Limits {
         }
         require_in_range("compliance", self.compliance, 0.0, 1.0)?;
         if self.compliance == 0.0 {
-            return Err(Error::param("compliance", "must be > 0: nobody would follow the advice"));
+            return Err(Error::param(
+                "compliance",
+                "must be > 0: nobody would follow the advice",
+            ));
         }
         Ok(())
     }
@@ -117,6 +126,8 @@ pub struct Evaluation {
     pub grinding_cost_saving_fraction: f64,
     /// Every limit holds.
     pub feasible: bool,
+    /// The optimiser's decision vector (empty for strategies evaluated directly).
+    pub decision: Vec<f64>,
 }
 
 /// One point of the Pareto front.
@@ -155,7 +166,7 @@ struct Reference {
     accel: f64,
 }
 
-impl<'a> DesignProblem<'a> {
+impl DesignProblem<'_> {
     fn validate(&self) -> Result<()> {
         self.limits.validate()?;
         require_positive("driver_sd_kmh", self.driver_sd)?;
@@ -182,12 +193,21 @@ impl<'a> DesignProblem<'a> {
     }
 
     /// As [`Self::evaluate`] with another compliance (for reference scenarios).
-    pub fn evaluate_at_compliance(&self, strategy: &Strategy, compliance: f64) -> Result<Evaluation> {
+    pub fn evaluate_at_compliance(
+        &self,
+        strategy: &Strategy,
+        compliance: f64,
+    ) -> Result<Evaluation> {
         require_in_range("compliance", compliance, 0.0, 1.0)?;
         self.evaluate_with(&self.reference()?, strategy, compliance)
     }
 
-    fn evaluate_with(&self, r: &Reference, strategy: &Strategy, compliance: f64) -> Result<Evaluation> {
+    fn evaluate_with(
+        &self,
+        r: &Reference,
+        strategy: &Strategy,
+        compliance: f64,
+    ) -> Result<Evaluation> {
         let raw = strategy::raw_speed(strategy, self.baseline.clone(), self.driver_sd, compliance)?;
         let dist = speed_from_raw(&raw, "speed", Path::new("."))?;
         let growth = self.model.growth_rate(&dist, self.range)?;
@@ -207,6 +227,7 @@ impl<'a> DesignProblem<'a> {
             grind_interval_factor: factor,
             grinding_cost_saving_fraction: grinding_cost_saving(factor),
             feasible,
+            decision: Vec::new(),
         })
     }
 
@@ -228,7 +249,11 @@ impl<'a> DesignProblem<'a> {
                 v += out(m - half) + out(m + half);
             }
             Strategy::Classes { classes } => {
-                v += classes.iter().filter(|c| c.share > 0.0).map(|c| out(c.target_m_s)).sum::<f64>();
+                v += classes
+                    .iter()
+                    .filter(|c| c.share > 0.0)
+                    .map(|c| out(c.target_m_s))
+                    .sum::<f64>();
             }
             Strategy::Band { low_m_s, high_m_s } => v += out(*low_m_s) + out(*high_m_s),
         }
@@ -239,7 +264,12 @@ impl<'a> DesignProblem<'a> {
     /// computed on the distribution directly (no table round trip: faster).
     fn cost(&self, r: &Reference, p1: &SpeedDistribution, budget: Option<f64>, x: &[f64]) -> f64 {
         let s = strategy::decode(self.family, x);
-        let Ok(dist) = strategy::distribution(&s, self.baseline.dist, self.driver_sd, self.limits.compliance) else {
+        let Ok(dist) = strategy::distribution(
+            &s,
+            self.baseline.dist,
+            self.driver_sd,
+            self.limits.compliance,
+        ) else {
             return f64::INFINITY;
         };
         let penalty = match budget {
@@ -253,7 +283,10 @@ impl<'a> DesignProblem<'a> {
             },
             None => 0.0,
         };
-        let limits = Limits { journey_time_budget: budget, ..self.limits };
+        let limits = Limits {
+            journey_time_budget: budget,
+            ..self.limits
+        };
         let v = self.violation(&limits, &s, penalty, traction);
         if v > 0.0 {
             return 1e3 + v;
@@ -265,14 +298,37 @@ impl<'a> DesignProblem<'a> {
     }
 
     /// Minimises Gr with the journey-time budget `budget` (the other limits as set).
-    fn solve(&self, r: &Reference, budget: Option<f64>, options: SearchOptions) -> Result<(Evaluation, usize)> {
-        let (lo, hi) = strategy::decision_box(self.family, self.baseline.dist, self.limits.min_speed, self.limits.line_speed)?;
+    fn solve(
+        &self,
+        r: &Reference,
+        budget: Option<f64>,
+        options: SearchOptions,
+    ) -> Result<(Evaluation, usize)> {
+        self.solve_from(r, budget, options, &[])
+    }
+
+    fn solve_from(
+        &self,
+        r: &Reference,
+        budget: Option<f64>,
+        options: SearchOptions,
+        warm: &[Vec<f64>],
+    ) -> Result<(Evaluation, usize)> {
+        let (lo, hi) = strategy::decision_box(
+            self.family,
+            self.baseline.dist,
+            self.limits.min_speed,
+            self.limits.line_speed,
+        )?;
         let p1 = self.traction.station.distribution()?;
         let f = |x: &[f64]| self.cost(r, &p1, budget, x);
-        let m = optimise::minimise(&f, &lo, &hi, options)?;
+        let m = optimise::minimise_from(&f, &lo, &hi, options, warm)?;
         let strategy = strategy::decode(self.family, &m.x);
         let scoped = DesignProblem {
-            limits: Limits { journey_time_budget: budget, ..self.limits },
+            limits: Limits {
+                journey_time_budget: budget,
+                ..self.limits
+            },
             ..self.clone()
         };
         let exact = scoped.evaluate_with(r, &strategy, self.limits.compliance)?;
@@ -293,10 +349,21 @@ impl<'a> DesignProblem<'a> {
                 ),
             ));
         }
-        Ok((best, m.evaluations))
+        Ok((
+            Evaluation {
+                decision: m.x,
+                ..best
+            },
+            m.evaluations,
+        ))
     }
 
-    fn evaluate_rounded(&self, r: &Reference, exact: &Evaluation, raw: RawSpeed) -> Option<Evaluation> {
+    fn evaluate_rounded(
+        &self,
+        r: &Reference,
+        exact: &Evaluation,
+        raw: RawSpeed,
+    ) -> Option<Evaluation> {
         let dist = speed_from_raw(&raw, "speed", Path::new(".")).ok()?;
         let growth = self.model.growth_rate(&dist, self.range).ok()?;
         let penalty = mean_journey_time(&dist, self.limits.site_length) - r.journey_time;
@@ -325,13 +392,21 @@ impl<'a> DesignProblem<'a> {
     fn fastest(&self) -> Strategy {
         let v = self.limits.line_speed;
         match self.family {
-            Family::Spread => Strategy::Spread { sd_scale: strategy::MIN_SD_SCALE },
+            Family::Spread => Strategy::Spread {
+                sd_scale: strategy::MIN_SD_SCALE,
+            },
             Family::Classes(k) => Strategy::Classes {
                 classes: (0..k)
-                    .map(|i| SpeedClass { share: if i == 0 { 1.0 } else { 0.0 }, target_m_s: v })
+                    .map(|i| SpeedClass {
+                        share: if i == 0 { 1.0 } else { 0.0 },
+                        target_m_s: v,
+                    })
                     .collect(),
             },
-            Family::Band => Strategy::Band { low_m_s: v, high_m_s: v },
+            Family::Band => Strategy::Band {
+                low_m_s: v,
+                high_m_s: v,
+            },
         }
     }
 }
@@ -364,26 +439,38 @@ pub fn design(problem: &DesignProblem<'_>, options: DesignOptions) -> Result<Des
     let (best, mut evaluations) = problem.solve(&r, budget, options.search)?;
     let mut pareto = Vec::new();
     if options.pareto_points > 0 {
+        // One swarm per point, warm-started from the best; the points in parallel
+        // (independent seeds, results in budget order: same bits on any threads).
         let light = SearchOptions {
-            starts: options.search.starts.div_ceil(2),
+            starts: 1,
             ..options.search
         };
+        let warm = vec![best.decision.clone()];
         let (free, n) = if budget.is_none() {
             (best.clone(), 0)
         } else {
-            problem.solve(&r, None, light)?
+            problem.solve_from(&r, None, light, &warm)?
         };
         evaluations += n;
         let fastest = problem.evaluate_with(&r, &problem.fastest(), problem.limits.compliance)?;
         let (p0, p1) = (fastest.journey_time_penalty_s, free.journey_time_penalty_s);
         let mut points = vec![best.clone(), free.clone()];
         let steps = options.pareto_points.max(2);
-        for i in 0..steps - 1 {
-            let b = p0 + (p1 - p0) * i as f64 / (steps - 1) as f64;
-            if let Ok((e, n)) = problem.solve(&r, Some(b), light) {
-                evaluations += n;
-                points.push(e);
-            }
+        let warm = vec![best.decision.clone(), free.decision.clone()];
+        let solved: Vec<Result<(Evaluation, usize)>> = (0..steps - 1)
+            .into_par_iter()
+            .map(|i| {
+                let b = p0 + (p1 - p0) * i as f64 / (steps - 1) as f64;
+                let seeded = SearchOptions {
+                    seed: light.seed.wrapping_add(1 + i as u64),
+                    ..light
+                };
+                problem.solve_from(&r, Some(b), seeded, &warm)
+            })
+            .collect();
+        for (e, n) in solved.into_iter().flatten() {
+            evaluations += n;
+            points.push(e);
         }
         pareto = non_dominated(
             points

@@ -81,6 +81,21 @@ pub fn minimise<F>(f: &F, lo: &[f64], hi: &[f64], options: SearchOptions) -> Res
 where
     F: Fn(&[f64]) -> f64 + Sync,
 {
+    minimise_from(f, lo, hi, options, &[])
+}
+
+/// As [`minimise`], with warm-start points (e.g. the solutions of neighbouring
+/// problems): each start refines the best of its swarm's optimum and these points.
+pub fn minimise_from<F>(
+    f: &F,
+    lo: &[f64],
+    hi: &[f64],
+    options: SearchOptions,
+    warm: &[Vec<f64>],
+) -> Result<Minimum>
+where
+    F: Fn(&[f64]) -> f64 + Sync,
+{
     if lo.len() != hi.len() || lo.is_empty() || lo.iter().zip(hi).any(|(a, b)| !(a < b)) {
         return Err(Error::Numerical(
             "optimiser: empty or degenerate search box".into(),
@@ -88,7 +103,7 @@ where
     }
     let runs: Vec<Result<Minimum>> = (0..options.starts.max(1))
         .into_par_iter()
-        .map(|start| one_start(f, lo, hi, options, start as u64))
+        .map(|start| one_start(f, lo, hi, options, start as u64, warm))
         .collect();
     let mut best: Option<Minimum> = None;
     let mut evaluations = 0;
@@ -104,7 +119,14 @@ where
     Ok(best)
 }
 
-fn one_start<F>(f: &F, lo: &[f64], hi: &[f64], options: SearchOptions, start: u64) -> Result<Minimum>
+fn one_start<F>(
+    f: &F,
+    lo: &[f64],
+    hi: &[f64],
+    options: SearchOptions,
+    start: u64,
+    warm: &[Vec<f64>],
+) -> Result<Minimum>
 where
     F: Fn(&[f64]) -> f64 + Sync,
 {
@@ -129,14 +151,26 @@ where
         .state()
         .get_best_param()
         .ok_or_else(|| Error::Numerical("optimiser: swarm found no point".into()))?;
-    let x0 = clamp(&particle.position, lo, hi);
+    let mut x0 = clamp(&particle.position, lo, hi);
+    let mut c0 = particle.cost;
+    for w in warm.iter().filter(|w| w.len() == lo.len()) {
+        let w = clamp(w, lo, hi);
+        let c = f(&w);
+        if c < c0 {
+            (x0, c0) = (w, c);
+        }
+    }
     // Simplex of 5 % of the box around the swarm's best, pointing inwards at the
     // bounds so that every vertex is inside.
     let mut simplex = vec![x0.clone()];
     for i in 0..x0.len() {
         let mut v = x0.clone();
         let step = 0.05 * (hi[i] - lo[i]);
-        v[i] = if v[i] + step <= hi[i] { v[i] + step } else { v[i] - step };
+        v[i] = if v[i] + step <= hi[i] {
+            v[i] + step
+        } else {
+            v[i] - step
+        };
         simplex.push(v);
     }
     let nm = NelderMead::new(simplex)
@@ -156,7 +190,7 @@ where
     Ok(Minimum {
         x,
         cost,
-        evaluations: swarm_evals + nm_evals + 1,
+        evaluations: swarm_evals + nm_evals + 1 + warm.len(),
     })
 }
 
@@ -196,7 +230,10 @@ mod tests {
         let (lo, hi) = (vec![-1.0, -1.0], vec![1.0, 1.0]);
         let o = SearchOptions::default();
         let a = minimise(&f, &lo, &hi, o).unwrap();
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
         let b = pool.install(|| minimise(&f, &lo, &hi, o).unwrap());
         assert_eq!(a.x, b.x);
         assert_eq!(a.cost.to_bits(), b.cost.to_bits());

@@ -8,7 +8,7 @@ use crate::control::spread_scaled;
 use crate::error::{Error, Result};
 use crate::site::RawSpeed;
 use crate::speed::SpeedDistribution;
-use crate::units::{kmh_to_ms, ms_to_kmh};
+use crate::units::ms_to_kmh;
 use std::path::Path;
 
 /// A family of speed advice.
@@ -109,6 +109,8 @@ pub fn decode(family: Family, x: &[f64]) -> Strategy {
                     target_m_s: x[i],
                 });
             }
+            // Slowest first (the classes are interchangeable; this orders the output).
+            classes.sort_by(|a, b| a.target_m_s.total_cmp(&b.target_m_s));
             Strategy::Classes { classes }
         }
         Family::Band => Strategy::Band {
@@ -249,7 +251,11 @@ fn raw_scaled(raw: &RawSpeed, centre_kmh: f64, scale: f64) -> Result<RawSpeed> {
             out.components = raw
                 .components
                 .as_ref()
-                .map(|cs| cs.iter().map(|c| raw_scaled(c, centre_kmh, scale)).collect())
+                .map(|cs| {
+                    cs.iter()
+                        .map(|c| raw_scaled(c, centre_kmh, scale))
+                        .collect()
+                })
                 .transpose()?;
         }
         other => {
@@ -316,7 +322,13 @@ impl Strategy {
             Strategy::Spread { sd_scale } => format!("speed spread ×{sd_scale:.3}"),
             Strategy::Classes { classes } => classes
                 .iter()
-                .map(|c| format!("{:.1} % at {:.1} km/h", 100.0 * c.share, ms_to_kmh(c.target_m_s)))
+                .map(|c| {
+                    format!(
+                        "{:.1} % at {:.1} km/h",
+                        100.0 * c.share,
+                        ms_to_kmh(c.target_m_s)
+                    )
+                })
                 .collect::<Vec<_>>()
                 .join(", "),
             Strategy::Band { low_m_s, high_m_s } => format!(
@@ -330,7 +342,9 @@ impl Strategy {
     /// The strategy as JSON with units in the keys.
     pub fn to_json(&self) -> serde_json::Value {
         match self {
-            Strategy::Spread { sd_scale } => serde_json::json!({"family": "spread", "sd_scale": sd_scale}),
+            Strategy::Spread { sd_scale } => {
+                serde_json::json!({"family": "spread", "sd_scale": sd_scale})
+            }
             Strategy::Classes { classes } => serde_json::json!({
                 "family": "classes",
                 "classes": classes.iter().map(|c| serde_json::json!({
@@ -342,11 +356,6 @@ impl Strategy {
             }),
         }
     }
-}
-
-/// km/h → m/s re-exported for the callers of this module.
-pub fn target_from_kmh(v: f64) -> f64 {
-    kmh_to_ms(v)
 }
 
 #[cfg(test)]
@@ -390,27 +399,50 @@ mod tests {
             sd_kmh: Some(ms_to_kmh(1.28)),
             ..RawSpeed::default()
         };
-        let b = Baseline { dist: &base, raw: &raw };
+        let b = Baseline {
+            dist: &base,
+            raw: &raw,
+        };
         for (s, c) in [
             (Strategy::Spread { sd_scale: 2.0 }, 1.0),
             (Strategy::Spread { sd_scale: 1.5 }, 0.5),
             (
                 Strategy::Classes {
                     classes: vec![
-                        SpeedClass { share: 0.3, target_m_s: 12.0 },
-                        SpeedClass { share: 0.7, target_m_s: 18.0 },
+                        SpeedClass {
+                            share: 0.3,
+                            target_m_s: 12.0,
+                        },
+                        SpeedClass {
+                            share: 0.7,
+                            target_m_s: 18.0,
+                        },
                     ],
                 },
                 0.8,
             ),
-            (Strategy::Band { low_m_s: 13.0, high_m_s: 17.0 }, 1.0),
+            (
+                Strategy::Band {
+                    low_m_s: 13.0,
+                    high_m_s: 17.0,
+                },
+                1.0,
+            ),
         ] {
             let d = distribution(&s, &base, 1.28, c).unwrap();
-            let parsed = speed_from_raw(&raw_speed(&s, b.clone(), 1.28, c).unwrap(), "speed", Path::new(".")).unwrap();
+            let parsed = speed_from_raw(
+                &raw_speed(&s, b.clone(), 1.28, c).unwrap(),
+                "speed",
+                Path::new("."),
+            )
+            .unwrap();
             let (m1, v1) = d.mean_variance();
             let (m2, v2) = parsed.mean_variance();
             // km/h ↔ m/s conversion rounding only.
-            assert!((m1 - m2).abs() < 1e-12 * m1 && (v1 - v2).abs() < 1e-10 * v1, "{s:?}");
+            assert!(
+                (m1 - m2).abs() < 1e-12 * m1 && (v1 - v2).abs() < 1e-10 * v1,
+                "{s:?}"
+            );
             for v in [10.0, 14.0, 15.5, 19.0] {
                 assert!((d.pdf(v) - parsed.pdf(v)).abs() < 1e-10, "{s:?} at {v}");
             }
@@ -420,8 +452,16 @@ mod tests {
     #[test]
     fn stick_breaking_shares_sum_to_one() {
         let s = decode(Family::Classes(3), &[10.0, 12.0, 14.0, 0.2, 0.5]);
-        let Strategy::Classes { classes } = s else { panic!() };
+        let Strategy::Classes { classes } = s else {
+            panic!()
+        };
         let shares: Vec<f64> = classes.iter().map(|c| c.share).collect();
         assert_eq!(shares, vec![0.2, 0.4, 0.4]);
+        // Sorted by target.
+        let s = decode(Family::Classes(2), &[14.0, 12.0, 0.3]);
+        let Strategy::Classes { classes } = s else {
+            panic!()
+        };
+        assert_eq!((classes[0].target_m_s, classes[0].share), (12.0, 0.7));
     }
 }

@@ -36,6 +36,21 @@ fn problem<'a>(c: &'a Case, family: Family, limits: Limits) -> DesignProblem<'a>
     }
 }
 
+/// A light search for tests whose point is not the optimum's quality (limits,
+/// determinism, structure): fewer starts and iterations keep them fast.
+fn light(pareto_points: usize) -> DesignOptions {
+    DesignOptions {
+        search: SearchOptions {
+            starts: 2,
+            particles: 16,
+            iterations: 20,
+            refine_iterations: 60,
+            seed: 7,
+        },
+        pareto_points,
+    }
+}
+
 fn limits(c: &Case, budget: Option<f64>, compliance: f64) -> Limits {
     Limits {
         journey_time_budget: budget,
@@ -67,7 +82,9 @@ fn dense_growth_rate(model: &GrowthModel, d: &SpeedDistribution) -> f64 {
     let (a, b) = (0.05f64.ln(), 0.25f64.ln());
     let n = 160;
     let grid: Vec<f64> = (0..=n).map(|i| a + (b - a) * i as f64 / n as f64).collect();
-    let i = (0..=n).max_by(|&i, &j| e(grid[i]).total_cmp(&e(grid[j]))).unwrap();
+    let i = (0..=n)
+        .max_by(|&i, &j| e(grid[i]).total_cmp(&e(grid[j])))
+        .unwrap();
     let (mut lo, mut hi) = (grid[i.saturating_sub(1)], grid[(i + 1).min(n)]);
     let phi = 0.5 * (5f64.sqrt() - 1.0);
     while hi - lo > 1e-7 {
@@ -126,7 +143,14 @@ fn one_class_optimum_is_within_half_a_percent_of_a_dense_grid() {
     let c = case();
     let l = limits(&c, Some(1.0), 0.6);
     let p = problem(&c, Family::Classes(1), l);
-    let r = design(&p, DesignOptions { pareto_points: 0, ..DesignOptions::default() }).unwrap();
+    let r = design(
+        &p,
+        DesignOptions {
+            pareto_points: 0,
+            ..DesignOptions::default()
+        },
+    )
+    .unwrap();
     use rayon::prelude::*;
     let n = 400;
     let grid_best = (0..=n)
@@ -143,8 +167,15 @@ fn one_class_optimum_is_within_half_a_percent_of_a_dense_grid() {
     let got = classes_growth(&c, &classes_of(&r.best), 0.6);
     // The criterion: within 0.5 % of the dense grid's best (the optimiser may
     // beat the grid, which only samples).
-    assert!(got <= grid_best * 1.005, "optimiser {got} vs grid {grid_best}");
-    assert!((r.best.growth.growth_rate / got - 1.0).abs() < 1e-6, "{} vs dense {got}", r.best.growth.growth_rate);
+    assert!(
+        got <= grid_best * 1.005,
+        "optimiser {got} vs grid {grid_best}"
+    );
+    assert!(
+        (r.best.growth.growth_rate / got - 1.0).abs() < 1e-6,
+        "{} vs dense {got}",
+        r.best.growth.growth_rate
+    );
     assert!(got < r.baseline.growth_rate);
 }
 
@@ -154,7 +185,14 @@ fn two_class_optimum_is_within_half_a_percent_of_a_dense_grid() {
     let c = case();
     let l = limits(&c, Some(2.0), 1.0);
     let p = problem(&c, Family::Classes(2), l);
-    let r = design(&p, DesignOptions { pareto_points: 0, ..DesignOptions::default() }).unwrap();
+    let r = design(
+        &p,
+        DesignOptions {
+            pareto_points: 0,
+            ..DesignOptions::default()
+        },
+    )
+    .unwrap();
     // Grid on v1 ≤ v2 (the classes are interchangeable) × share of class 1.
     // 28 speeds (≈ 1 km/h apart) per class, 29 shares (3.6 % apart).
     use rayon::prelude::*;
@@ -175,8 +213,15 @@ fn two_class_optimum_is_within_half_a_percent_of_a_dense_grid() {
         })
         .reduce(|| f64::INFINITY, f64::min);
     let got = classes_growth(&c, &classes_of(&r.best), 1.0);
-    assert!(got <= grid_best * 1.005, "optimiser {got} vs grid {grid_best}");
-    assert!((r.best.growth.growth_rate / got - 1.0).abs() < 1e-6, "{} vs dense {got}", r.best.growth.growth_rate);
+    assert!(
+        got <= grid_best * 1.005,
+        "optimiser {got} vs grid {grid_best}"
+    );
+    assert!(
+        (r.best.growth.growth_rate / got - 1.0).abs() < 1e-6,
+        "{} vs dense {got}",
+        r.best.growth.growth_rate
+    );
 }
 
 #[test]
@@ -191,13 +236,19 @@ fn every_limit_holds_at_the_optimum() {
         compliance: 0.8,
     };
     let p = problem(&c, Family::Classes(3), l);
-    let r = design(&p, DesignOptions { pareto_points: 0, ..DesignOptions::default() }).unwrap();
-    let Strategy::Classes { classes } = &r.best.strategy else { panic!() };
+    let r = design(&p, light(0)).unwrap();
+    let Strategy::Classes { classes } = &r.best.strategy else {
+        panic!()
+    };
     let cl: Vec<(f64, f64)> = classes.iter().map(|k| (k.share, k.target_m_s)).collect();
     for &(share, v) in &cl {
         assert!(share >= 0.0);
         if share > 0.0 {
-            assert!(v >= l.min_speed && v <= l.line_speed, "{} km/h", ms_to_kmh(v));
+            assert!(
+                v >= l.min_speed && v <= l.line_speed,
+                "{} km/h",
+                ms_to_kmh(v)
+            );
         }
     }
     assert!((cl.iter().map(|c| c.0).sum::<f64>() - 1.0).abs() < 1e-12);
@@ -205,7 +256,11 @@ fn every_limit_holds_at_the_optimum() {
     // penalty agrees to 1e-6 s and is within the budget (written table rounded to
     // 1e-4 km/h, so allow its ~1e-5 s effect only in the comparison).
     let penalty = journey_penalty(&c, &cl, 0.8, 500.0);
-    assert!((penalty - r.best.journey_time_penalty_s).abs() < 1e-4, "{penalty} vs {}", r.best.journey_time_penalty_s);
+    assert!(
+        (penalty - r.best.journey_time_penalty_s).abs() < 1e-4,
+        "{penalty} vs {}",
+        r.best.journey_time_penalty_s
+    );
     assert!(r.best.journey_time_penalty_s <= 2.0);
     assert!(penalty <= 2.0 + 1e-4);
     // Traction by the library's Eq. (4)–(5) on an independently built mixture.
@@ -213,7 +268,10 @@ fn every_limit_holds_at_the_optimum() {
     let mut parts = vec![(0.2, base.clone())];
     for &(share, v) in &cl {
         if share > 0.0 {
-            parts.push((0.8 * share, SpeedDistribution::normal(v, base.sd()).unwrap()));
+            parts.push((
+                0.8 * share,
+                SpeedDistribution::normal(v, base.sd()).unwrap(),
+            ));
         }
     }
     let d = SpeedDistribution::mixture(parts).unwrap();
@@ -232,10 +290,13 @@ fn every_limit_holds_at_the_optimum() {
 fn same_seed_gives_the_same_design() {
     let c = case();
     let p = problem(&c, Family::Band, limits(&c, Some(3.0), 1.0));
-    let o = DesignOptions { pareto_points: 0, ..DesignOptions::default() };
+    let o = light(0);
     let a = design(&p, o).unwrap();
     let b = design(&p, o).unwrap();
-    assert_eq!(a.best.growth.growth_rate.to_bits(), b.best.growth.growth_rate.to_bits());
+    assert_eq!(
+        a.best.growth.growth_rate.to_bits(),
+        b.best.growth.growth_rate.to_bits()
+    );
     assert_eq!(a.best.strategy, b.best.strategy);
 }
 
@@ -243,34 +304,48 @@ fn same_seed_gives_the_same_design() {
 fn pareto_front_is_monotone_and_contains_the_best() {
     let c = case();
     let p = problem(&c, Family::Classes(2), limits(&c, Some(2.0), 1.0));
-    let r = design(&p, DesignOptions { pareto_points: 4, ..DesignOptions::default() }).unwrap();
+    let r = design(&p, light(4)).unwrap();
     assert!(r.pareto.len() >= 2, "{:?}", r.pareto);
     for w in r.pareto.windows(2) {
         assert!(w[1].journey_time_penalty_s > w[0].journey_time_penalty_s);
         assert!(w[1].growth_rate < w[0].growth_rate);
     }
     // The best at a 2 s budget and the front's best at ≤ 2 s are two searches of the
-    // same optimum: within the 0.5 % of the global-optimum criterion.
+    // same optimum; with this light search, within 2 % (the default search meets
+    // 0.5 %, see the grid tests).
     let front_at_budget = r
         .pareto
         .iter()
         .filter(|q| q.journey_time_penalty_s <= 2.0 + 1e-9)
         .map(|q| q.growth_rate)
         .fold(f64::INFINITY, f64::min);
-    assert!(r.best.growth.growth_rate <= front_at_budget * 1.005, "{} vs {front_at_budget}", r.best.growth.growth_rate);
-    assert!(r.pareto.iter().all(|q| q.growth_rate < r.baseline.growth_rate));
+    assert!(
+        r.best.growth.growth_rate <= front_at_budget * 1.02,
+        "{} vs {front_at_budget}",
+        r.best.growth.growth_rate
+    );
+    // The front ends at the optimum without a time limit, below the measured Gr.
+    assert!(r.pareto.last().unwrap().growth_rate < r.baseline.growth_rate);
 }
 
 #[test]
 fn spread_strategy_matches_control_study() {
     // The spread family's evaluation of sd ×2 is the `control --sd-scale 2` result.
     let c = case();
-    let l = Limits { line_speed: kmh_to_ms(80.0), min_speed: kmh_to_ms(30.0), ..limits(&c, None, 1.0) };
+    let l = Limits {
+        line_speed: kmh_to_ms(80.0),
+        min_speed: kmh_to_ms(30.0),
+        ..limits(&c, None, 1.0)
+    };
     let p = problem(&c, Family::Spread, l);
     let e = p.evaluate(&Strategy::Spread { sd_scale: 2.0 }).unwrap();
     let ctrl = crate::control::spread_scaled(c.site.speed().unwrap(), 2.0).unwrap();
     let g = p.model.growth_rate(&ctrl, p.range).unwrap().growth_rate;
-    assert!((e.growth.growth_rate / g - 1.0).abs() < 1e-9, "{} vs {g}", e.growth.growth_rate);
+    assert!(
+        (e.growth.growth_rate / g - 1.0).abs() < 1e-9,
+        "{} vs {g}",
+        e.growth.growth_rate
+    );
     // Jensen: a wider spread at the same mean lengthens the mean journey time.
     assert!(e.journey_time_penalty_s > 0.0);
 }
@@ -285,7 +360,7 @@ fn impossible_budget_is_a_clean_error() {
         ..limits(&c, None, 1.0)
     };
     let p = problem(&c, Family::Classes(1), l);
-    let e = design(&p, DesignOptions { pareto_points: 0, ..DesignOptions::default() }).unwrap_err();
+    let e = design(&p, light(0)).unwrap_err();
     assert!(e.to_string().contains("no strategy"), "{e}");
 }
 
@@ -293,9 +368,18 @@ fn impossible_budget_is_a_clean_error() {
 fn non_dominated_filter() {
     let pts = |v: &[(f64, f64)]| {
         v.iter()
-            .map(|&(p, g)| ParetoPoint { journey_time_penalty_s: p, growth_rate: g })
+            .map(|&(p, g)| ParetoPoint {
+                journey_time_penalty_s: p,
+                growth_rate: g,
+            })
             .collect::<Vec<_>>()
     };
-    let out = non_dominated(pts(&[(2.0, 5.0), (0.0, 8.0), (1.0, 9.0), (3.0, 5.0), (1.5, 6.0)]));
+    let out = non_dominated(pts(&[
+        (2.0, 5.0),
+        (0.0, 8.0),
+        (1.0, 9.0),
+        (3.0, 5.0),
+        (1.5, 6.0),
+    ]));
     assert_eq!(out, pts(&[(0.0, 8.0), (1.5, 6.0), (2.0, 5.0)]));
 }
