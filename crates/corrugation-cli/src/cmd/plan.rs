@@ -120,7 +120,9 @@ pub fn run(args: Args) -> Result<()> {
         if let Some(arr) = v["strategies"].as_array_mut() {
             for (s, e) in arr.iter_mut().zip(&inputs.strategies) {
                 // The figure data is long; the bands are in grind_dates_years.
-                s.as_object_mut().map(|o| o.remove("amplitude"));
+                if let Some(o) = s.as_object_mut() {
+                    o.remove("amplitude");
+                }
                 s["growth_log_ratio"] = json!(e.log_ratio);
                 s["growth_log_ratio_sd"] = json!(e.log_ratio_sd);
             }

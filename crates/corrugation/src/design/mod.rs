@@ -334,10 +334,9 @@ impl DesignProblem<'_> {
         let exact = scoped.evaluate_with(r, &strategy, self.limits.compliance)?;
         // Round the written table for people; keep it only if every limit still holds.
         let rounded_raw = strategy::rounded(&exact.speed);
-        let best = match scoped.evaluate_rounded(r, &exact, rounded_raw) {
-            Some(e) => e,
-            None => exact,
-        };
+        let best = scoped
+            .evaluate_rounded(r, &exact, rounded_raw)
+            .unwrap_or(exact);
         if !best.feasible {
             return Err(Error::param(
                 "limits",
