@@ -10,6 +10,7 @@
 pub mod case_study;
 pub mod contact;
 pub mod control;
+pub mod design;
 pub mod dynamics;
 pub mod error;
 pub mod field;
@@ -17,6 +18,7 @@ pub mod fit;
 pub mod growth;
 pub mod io;
 pub mod output;
+pub mod plan;
 pub mod plot;
 pub mod reference;
 pub mod report;
