@@ -97,6 +97,13 @@ const OPTIONAL_KEYS: &[&str] = &[
     "kc_sd",
     "natural_frequency_rad_s_sd",
     "damping_ratio_sd",
+    // `screen`: no campaign for the site; Gr ≤ 0 (the limit is never reached, so no
+    // interval, time or factor); no price per metre given.
+    "field_growth_rate",
+    "grind_interval_years",
+    "time_to_limit_years",
+    "grind_interval_factor",
+    "annual_cost",
 ];
 
 /// Path (`a.b[2].c`) of the first `null` outside [`OPTIONAL_KEYS`].
