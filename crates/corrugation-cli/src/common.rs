@@ -97,6 +97,16 @@ const OPTIONAL_KEYS: &[&str] = &[
     "kc_sd",
     "natural_frequency_rad_s_sd",
     "damping_ratio_sd",
+    // `design`: a limit not set; `plan`: an unbounded quantile (draws without
+    // growth), a field rate known only by its 95 % interval (normal, no dof).
+    "journey_time_budget_s",
+    "max_traction_increase",
+    "p05",
+    "p25",
+    "p50",
+    "p75",
+    "p95",
+    "dof",
 ];
 
 /// Path (`a.b[2].c`) of the first `null` outside [`OPTIONAL_KEYS`].
