@@ -104,6 +104,16 @@ const OPTIONAL_KEYS: &[&str] = &[
     "time_to_limit_years",
     "grind_interval_factor",
     "annual_cost",
+    // `design`: a limit not set; `plan`: an unbounded quantile (draws without
+    // growth), a field rate known only by its 95 % interval (normal, no dof).
+    "journey_time_budget_s",
+    "max_traction_increase",
+    "p05",
+    "p25",
+    "p50",
+    "p75",
+    "p95",
+    "dof",
 ];
 
 /// Path (`a.b[2].c`) of the first `null` outside [`OPTIONAL_KEYS`].
