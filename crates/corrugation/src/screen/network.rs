@@ -86,7 +86,13 @@ impl Network {
     /// Parses network CSV text; `path` names it and its folder resolves file columns.
     pub fn from_csv_str(text: &str, path: &Path) -> Result<Self> {
         let base = path.parent().unwrap_or(Path::new("."));
-        let mut rdr = crate::io::csv_reader_from(text.as_bytes());
+        // Flexible: a row with the wrong number of fields is that site's error (checked
+        // below), not the file's.
+        let mut rdr = csv::ReaderBuilder::new()
+            .comment(Some(b'#'))
+            .trim(csv::Trim::All)
+            .flexible(true)
+            .from_reader(text.as_bytes());
         let header: Vec<String> = rdr
             .headers()
             .map_err(|e| Error::data(path, 1, format!("cannot read header: {e}")))?
