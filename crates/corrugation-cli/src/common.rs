@@ -77,17 +77,15 @@ pub fn print_table(header: &[&str], rows: &[Vec<String>]) {
     }
 }
 
-/// Engineering format with 4 significant digits.
+/// A computed value for a table or message: 5 significant digits, trailing zeros
+/// dropped, never `-0` (`corrugation::format::sig`).
 pub fn sci(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    let a = v.abs();
-    if (1e-2..1e5).contains(&a) {
-        format!("{:.4}", v)
-    } else {
-        format!("{v:.4e}")
-    }
+    corrugation::format::sig(v, 5)
+}
+
+/// A count (passes, points): an integer.
+pub fn count(v: f64) -> String {
+    corrugation::format::count(v)
 }
 
 /// Writes text atomically, with context.

@@ -12,6 +12,7 @@ pub mod control;
 pub mod dynamics;
 pub mod error;
 pub mod field;
+pub mod format;
 pub mod fit;
 pub mod growth;
 pub mod io;

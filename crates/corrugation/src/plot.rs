@@ -30,33 +30,112 @@ pub enum Style {
 /// One named series of (x, y) points.
 #[derive(Debug, Clone)]
 pub struct Series {
+    /// Legend entry; empty: no entry (a band's second edge, a guide line).
     pub label: String,
     pub points: Vec<(f64, f64)>,
     pub style: Style,
+    /// Palette index; `None`: the series' position in the chart.
+    pub color: Option<usize>,
 }
 
 impl Series {
     pub fn line(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Series {
-            label: label.into(),
-            points,
-            style: Style::Line,
-        }
+        Self::styled(label, points, Style::Line)
     }
     pub fn dashed(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Series {
-            label: label.into(),
-            points,
-            style: Style::Dashed,
-        }
+        Self::styled(label, points, Style::Dashed)
     }
     pub fn points(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self::styled(label, points, Style::Points)
+    }
+    fn styled(label: impl Into<String>, points: Vec<(f64, f64)>, style: Style) -> Self {
         Series {
             label: label.into(),
             points,
-            style: Style::Points,
+            style,
+            color: None,
         }
     }
+    /// The same series in palette colour `index` (a mean and its CI in one colour).
+    pub fn with_color(mut self, index: usize) -> Self {
+        self.color = Some(index);
+        self
+    }
+}
+
+/// `points` up to where they first exceed `y_max`, ending on `y_max` (interpolated
+/// linearly, or in ln y for a log axis): a curve that leaves the plotted range stops
+/// at its edge instead of stretching the axis.
+pub fn truncate_above(points: &[(f64, f64)], y_max: f64, log_y: bool) -> Vec<(f64, f64)> {
+    let t = |y: f64| if log_y { y.ln() } else { y };
+    let mut out = Vec::with_capacity(points.len());
+    for (i, &(x, y)) in points.iter().enumerate() {
+        if y <= y_max {
+            out.push((x, y));
+            continue;
+        }
+        if let Some(&(x0, y0)) = i.checked_sub(1).map(|j| &points[j]) {
+            let f = (t(y_max) - t(y0)) / (t(y) - t(y0));
+            out.push((x0 + f * (x - x0), y_max));
+        }
+        break;
+    }
+    out
+}
+
+/// Phase in degrees made continuous (no ±360° jumps between neighbours), as
+/// `numpy.unwrap`: a wrap at ±180° would otherwise draw a vertical line.
+pub fn unwrap_degrees(phase: &[f64]) -> Vec<f64> {
+    let mut out: Vec<f64> = Vec::with_capacity(phase.len());
+    let mut offset = 0.0f64;
+    for (i, &p) in phase.iter().enumerate() {
+        if i > 0 {
+            let d = p + offset - out[i - 1];
+            offset -= 360.0 * (d / 360.0).round();
+        }
+        out.push(p + offset);
+    }
+    out
+}
+
+/// Major ticks of a log axis over [lo, hi]: 1, 2, 5 × 10ᵏ when the axis spans up to
+/// 3.5 decades (20, 50, 100, 200, 500 mm), decades up to 8, every other decade beyond.
+pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let decades = (hi / lo).log10();
+    let (mantissas, step): (&[f64], i32) = if decades <= 3.5 {
+        (&[1.0, 2.0, 5.0], 1)
+    } else if decades <= 8.0 {
+        (&[1.0], 1)
+    } else {
+        (&[1.0], 2)
+    };
+    ticks(lo, hi, mantissas, step)
+}
+
+/// Minor grid lines of a log axis: 1..9 × 10ᵏ (none beyond 8 decades).
+fn log_minor(lo: f64, hi: f64) -> Vec<f64> {
+    if (hi / lo).log10() > 8.0 {
+        return vec![];
+    }
+    ticks(lo, hi, &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0], 1)
+}
+
+fn ticks(lo: f64, hi: f64, mantissas: &[f64], step: i32) -> Vec<f64> {
+    if !(lo > 0.0 && hi > lo && lo.is_finite() && hi.is_finite()) {
+        return vec![];
+    }
+    let (k0, k1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    let mut v = Vec::new();
+    for k in (k0..=k1).filter(|k| k.rem_euclid(step) == 0) {
+        for m in mantissas {
+            // Parsed from text, so 2e-2 is the float nearest 0.02 (no pow10 round-off).
+            let t: f64 = format!("{m}e{k}").parse().unwrap_or(f64::NAN);
+            if t >= lo && t <= hi {
+                v.push(t);
+            }
+        }
+    }
+    v
 }
 
 /// A chart: title, axis labels (with units), series, optional log axes.
@@ -82,6 +161,65 @@ const PALETTE: [RGBColor; 8] = [
 ];
 
 const SIZE: (u32, u32) = (960, 640);
+
+/// The plotting area inside SIZE (label areas, caption and margins off), px.
+const PLOT_AREA_PX: (f64, f64) = (830.0, 500.0);
+
+/// Gap between the data and the legend box, in fractions of the plotting area.
+const LEGEND_MARGIN: f64 = 0.03;
+
+/// Axis ranges and legend placement of a chart ([`Chart::layout`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Layout {
+    pub x_range: (f64, f64),
+    pub y_range: (f64, f64),
+    /// Corner and size (fractions of the plotting area) of the legend box.
+    pub legend: Option<(Corner, (f64, f64))>,
+}
+
+/// A corner of the plotting area.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Corner {
+    UpperRight,
+    UpperLeft,
+    LowerRight,
+    LowerLeft,
+}
+
+impl Corner {
+    /// Whether a box of `size` in this corner covers the point `(u, v)` (axis
+    /// fractions), with [`LEGEND_MARGIN`] around it.
+    pub fn covers(self, size: (f64, f64), (u, v): (f64, f64)) -> bool {
+        let (w, h) = (size.0 + LEGEND_MARGIN, size.1 + LEGEND_MARGIN);
+        let in_x = match self {
+            Corner::UpperLeft | Corner::LowerLeft => u <= w,
+            Corner::UpperRight | Corner::LowerRight => u >= 1.0 - w,
+        };
+        let in_y = match self {
+            Corner::UpperLeft | Corner::UpperRight => v >= 1.0 - h,
+            Corner::LowerLeft | Corner::LowerRight => v <= h,
+        };
+        in_x && in_y
+    }
+
+    fn position(self) -> SeriesLabelPosition {
+        match self {
+            Corner::UpperRight => SeriesLabelPosition::UpperRight,
+            Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Corner::LowerRight => SeriesLabelPosition::LowerRight,
+            Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+        }
+    }
+}
+
+/// Where `v` lies in `range` (0 at the low end, 1 at the high), in ln v on a log axis.
+fn fraction(v: f64, (lo, hi): (f64, f64), log: bool) -> f64 {
+    if log {
+        (v.ln() - lo.ln()) / (hi.ln() - lo.ln())
+    } else {
+        (v - lo) / (hi - lo)
+    }
+}
 
 impl Chart {
     /// Writes `stem.svg` and `stem.png`; returns both paths.
@@ -139,58 +277,123 @@ impl Chart {
         &self,
         root: DrawingArea<DB, plotters::coord::Shift>,
     ) -> std::result::Result<(), String> {
-        let (x0, x1) = self.bounds(self.x_log, |p| p.0);
-        let (y0, y1) = self.bounds(self.y_log, |p| p.1);
+        let l = self.layout();
+        let ((x0, x1), (y0, y1)) = (l.x_range, l.y_range);
+        let log = |lo: f64, hi: f64| {
+            (lo..hi)
+                .log_scale()
+                .with_key_points(log_ticks(lo, hi))
+                .with_light_points(log_minor(lo, hi))
+        };
         match (self.x_log, self.y_log) {
-            (false, false) => self.draw_in(root, x0..x1, y0..y1),
-            (true, false) => self.draw_in(root, (x0..x1).log_scale(), y0..y1),
-            (false, true) => self.draw_in(root, x0..x1, (y0..y1).log_scale()),
-            (true, true) => self.draw_in(root, (x0..x1).log_scale(), (y0..y1).log_scale()),
+            (false, false) => self.draw_in(root, &l, x0..x1, y0..y1),
+            (true, false) => self.draw_in(root, &l, log(x0, x1), y0..y1),
+            (false, true) => self.draw_in(root, &l, x0..x1, log(y0, y1)),
+            (true, true) => self.draw_in(root, &l, log(x0, x1), log(y0, y1)),
         }
     }
 
-    /// The legend corner that covers the fewest data points (in axis fractions,
-    /// log-scaled where the axis is), so the legend hides as little as possible.
-    fn emptiest_corner(&self) -> SeriesLabelPosition {
-        let (x0, x1) = self.bounds(self.x_log, |p| p.0);
-        let (y0, y1) = self.bounds(self.y_log, |p| p.1);
-        let frac = |v: f64, lo: f64, hi: f64, log: bool| {
-            if log {
-                (v.ln() - lo.ln()) / (hi.ln() - lo.ln())
-            } else {
-                (v - lo) / (hi - lo)
-            }
-        };
-        let pts: Vec<(f64, f64)> = self
-            .series
+    /// Legend entries (labelled series).
+    pub fn legend_entries(&self) -> Vec<&str> {
+        self.series
             .iter()
-            .flat_map(|s| s.points.iter())
-            .map(|&(x, y)| (frac(x, x0, x1, self.x_log), frac(y, y0, y1, self.y_log)))
-            .filter(|(u, v)| u.is_finite() && v.is_finite())
-            .collect();
-        let count = |right: bool, top: bool| {
-            pts.iter()
-                .filter(|(u, v)| {
-                    (if right { *u > 0.55 } else { *u < 0.45 })
-                        && (if top { *v > 0.65 } else { *v < 0.35 })
+            .filter(|s| !s.label.is_empty())
+            .map(|s| s.label.as_str())
+            .collect()
+    }
+
+    /// Major tick values of the x axis when it is logarithmic (empty otherwise:
+    /// plotters places linear ticks itself).
+    pub fn x_log_ticks(&self) -> Vec<f64> {
+        let (x0, x1) = self.layout().x_range;
+        if self.x_log {
+            log_ticks(x0, x1)
+        } else {
+            vec![]
+        }
+    }
+
+    /// Axis ranges and the legend's corner and box, so that the legend covers no
+    /// data: the emptiest corner if one is free, otherwise the y axis is extended
+    /// upwards until the data clear a top corner.
+    pub fn layout(&self) -> Layout {
+        let x_range = self.bounds(self.x_log, |p| p.0);
+        let mut y_range = self.bounds(self.y_log, |p| p.1);
+        let entries = self.legend_entries();
+        if entries.is_empty() {
+            return Layout {
+                x_range,
+                y_range,
+                legend: None,
+            };
+        }
+        // Legend box in fractions of the plotting area (about 830 × 500 px): 16 px
+        // text, rows of ~21 px plus padding; width from the longest label.
+        let longest = entries.iter().map(|e| e.chars().count()).max().unwrap_or(0);
+        let size = (
+            ((longest as f64 * 8.6 + 50.0) / PLOT_AREA_PX.0).min(0.95),
+            ((entries.len() as f64 * 21.0 + 20.0) / PLOT_AREA_PX.1).min(0.95),
+        );
+        let pts = |y_range: (f64, f64)| -> Vec<(f64, f64)> {
+            self.series
+                .iter()
+                .flat_map(|s| s.points.iter())
+                .map(|&(x, y)| {
+                    (
+                        fraction(x, x_range, self.x_log),
+                        fraction(y, y_range, self.y_log),
+                    )
                 })
-                .count()
+                .filter(|(u, v)| u.is_finite() && v.is_finite())
+                .collect()
         };
-        [
-            (SeriesLabelPosition::UpperRight, count(true, true)),
-            (SeriesLabelPosition::UpperLeft, count(false, true)),
-            (SeriesLabelPosition::LowerRight, count(true, false)),
-            (SeriesLabelPosition::LowerLeft, count(false, false)),
-        ]
-        .into_iter()
-        .min_by_key(|(_, n)| *n)
-        .map(|(p, _)| p)
-        .unwrap_or(SeriesLabelPosition::UpperRight)
+        let data = pts(y_range);
+        let corners = [
+            Corner::UpperRight,
+            Corner::UpperLeft,
+            Corner::LowerRight,
+            Corner::LowerLeft,
+        ];
+        let covered = |c: Corner| data.iter().filter(|p| c.covers(size, **p)).count();
+        if let Some(&free) = corners.iter().find(|c| covered(**c) == 0) {
+            return Layout {
+                x_range,
+                y_range,
+                legend: Some((free, size)),
+            };
+        }
+        // No free corner: lift the top of the axis so that the data under the
+        // lower-needing top corner end below the legend box.
+        let highest_under = |c: Corner| {
+            data.iter()
+                .filter(|(u, _)| c.covers((size.0, 1.0), (*u, 1.0)))
+                .map(|(_, v)| *v)
+                .fold(0.0f64, f64::max)
+        };
+        let (corner, top) = [Corner::UpperLeft, Corner::UpperRight]
+            .into_iter()
+            .map(|c| (c, highest_under(c)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap_or((Corner::UpperRight, 1.0));
+        // The data's top at fraction `top` must move to 1 − size.1 − margin.
+        let scale = top / (1.0 - size.1 - LEGEND_MARGIN).max(0.2);
+        y_range = if self.y_log {
+            let (lo, hi) = (y_range.0.ln(), y_range.1.ln());
+            (y_range.0, (lo + (hi - lo) * scale).exp())
+        } else {
+            (y_range.0, y_range.0 + (y_range.1 - y_range.0) * scale)
+        };
+        Layout {
+            x_range,
+            y_range,
+            legend: Some((corner, size)),
+        }
     }
 
     fn draw_in<DB, X, Y>(
         &self,
         root: DrawingArea<DB, plotters::coord::Shift>,
+        layout: &Layout,
         x: X,
         y: Y,
     ) -> std::result::Result<(), String>
@@ -233,7 +436,7 @@ impl Chart {
             .draw()
             .map_err(|x| e(&x))?;
         for (i, s) in self.series.iter().enumerate() {
-            let color = PALETTE[i % PALETTE.len()];
+            let color = PALETTE[s.color.unwrap_or(i) % PALETTE.len()];
             let pts = s
                 .points
                 .iter()
@@ -265,10 +468,10 @@ impl Chart {
                 });
             }
         }
-        if self.series.iter().any(|s| !s.label.is_empty()) {
+        if let Some((corner, _)) = layout.legend {
             chart
                 .configure_series_labels()
-                .position(self.emptiest_corner())
+                .position(corner.position())
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK)
                 .label_font(("sans-serif", 16))
@@ -280,32 +483,10 @@ impl Chart {
     }
 }
 
-/// A short tick label: up to 4 significant digits, trailing zeros dropped, and
-/// scientific notation outside 1e-3 ≤ |v| < 1e5 (log axes give values such as
-/// 4.000000004e-9 that must not print as such).
+/// A short tick label: 4 significant digits, trailing zeros dropped (log axes give
+/// values such as 4.000000004e-9 that must not print as such).
 fn tick_label(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    let a = v.abs();
-    if (1e-3..1e5).contains(&a) {
-        let decimals = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
-        let s = format!("{v:.decimals$}");
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    } else {
-        let s = format!("{v:.3e}");
-        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
-        let m = if m.contains('.') {
-            m.trim_end_matches('0').trim_end_matches('.')
-        } else {
-            m
-        };
-        format!("{m}e{e}")
-    }
+    crate::format::sig(v, 4)
 }
 
 #[cfg(test)]
@@ -342,5 +523,71 @@ mod tests {
         let png = std::fs::read(&files[1]).unwrap();
         assert_eq!(&png[1..4], b"PNG");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A log wavelength axis over 15–700 mm is labelled at 20, 50, 100, 200 and 500
+    /// mm (before: only at 100 mm and up, plotters' own choice).
+    #[test]
+    fn log_wavelength_axis_has_one_two_five_ticks() {
+        let chart = Chart {
+            x_log: true,
+            series: vec![Series::line("a", vec![(16.5, 1.0), (636.0, 2.0)])],
+            ..Chart::default()
+        };
+        let ticks = chart.x_log_ticks();
+        for t in [20.0, 50.0, 100.0, 200.0, 500.0] {
+            assert!(ticks.contains(&t), "{t} not in {ticks:?}");
+        }
+        assert_eq!(log_ticks(10.0, 2000.0), [10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 2000.0]);
+        // Wide axes fall back to decades.
+        assert_eq!(log_ticks(1e-12, 1e-5).len(), 8);
+    }
+
+    /// Fig. 3: oscillations over the whole width leave no free corner; the legend
+    /// must then sit above the data (before: it covered the first peaks).
+    #[test]
+    fn legend_covers_no_data() {
+        let wave = |a: f64| -> Vec<(f64, f64)> {
+            (0..2000)
+                .map(|i| {
+                    let x = 6.4 + i as f64 * 0.0005;
+                    (x, a * (2.0 * std::f64::consts::PI * x / 0.1).sin())
+                })
+                .collect()
+        };
+        let chart = Chart {
+            series: vec![
+                Series::line("88250 passes (3.0 months)", wave(15.0)),
+                Series::line("264750 passes (9.0 months)", wave(65.0)),
+            ],
+            ..Chart::default()
+        };
+        let l = chart.layout();
+        let (corner, size) = l.legend.expect("a legend");
+        let covered = chart
+            .series
+            .iter()
+            .flat_map(|s| &s.points)
+            .filter(|&&(x, y)| {
+                corner.covers(size, (fraction(x, l.x_range, false), fraction(y, l.y_range, false)))
+            })
+            .count();
+        assert_eq!(covered, 0, "{l:?}");
+        // Data away from a corner keep the plain range.
+        let free = Chart {
+            series: vec![Series::line("a", vec![(0.0, 0.0), (1.0, 0.5), (2.0, 0.0)])],
+            ..Chart::default()
+        };
+        assert_eq!(free.layout().y_range, free.bounds(false, |p| p.1));
+    }
+
+    #[test]
+    fn phase_unwrapped_and_curves_truncated() {
+        let u = unwrap_degrees(&[-170.0, -179.0, 179.0, 175.0, -178.0]);
+        assert_eq!(u, vec![-170.0, -179.0, -181.0, -185.0, -178.0]);
+        let t = truncate_above(&[(0.0, 10.0), (1.0, 50.0), (2.0, 150.0), (3.0, 400.0)], 100.0, false);
+        assert_eq!(t, vec![(0.0, 10.0), (1.0, 50.0), (1.5, 100.0)]);
+        let t = truncate_above(&[(0.0, 10.0), (1.0, 1000.0)], 100.0, true);
+        assert!((t[1].0 - 0.5).abs() < 1e-12 && t.len() == 2, "{t:?}");
     }
 }

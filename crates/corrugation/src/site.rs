@@ -188,7 +188,9 @@ impl Site {
 
     /// The site as TOML (for `--write-site`).
     pub fn to_toml(&self) -> Result<String> {
-        toml::to_string_pretty(&self.raw).map_err(|e| Error::Numerical(e.to_string()))
+        toml::to_string_pretty(&self.raw)
+            .map(|t| crate::format::tidy_toml_floats(&t))
+            .map_err(|e| Error::Numerical(e.to_string()))
     }
 }
 
@@ -317,6 +319,64 @@ pub fn speed_from_raw(s: &RawSpeed, key: &str, base: &Path) -> Result<SpeedDistr
     }
 }
 
+impl RawSite {
+    /// The site as written to a file in `to_dir`: every relative data path (an
+    /// empirical speed log's `file`), read so far from `from_dir`, rewritten to name
+    /// the same file from `to_dir` (absolute when no relative path exists).
+    pub fn relocated(&self, from_dir: &Path, to_dir: &Path) -> RawSite {
+        let mut raw = self.clone();
+        if let Some(speed) = raw.speed.as_mut() {
+            relocate_speed(speed, from_dir, to_dir);
+        }
+        raw
+    }
+}
+
+fn relocate_speed(s: &mut RawSpeed, from_dir: &Path, to_dir: &Path) {
+    if let Some(file) = s.file.as_mut() {
+        if Path::new(file.as_str()).is_relative() {
+            let target = absolute(&from_dir.join(file.as_str()));
+            *file = relative_path(&target, &absolute(to_dir))
+                .unwrap_or(target)
+                .to_string_lossy()
+                .into_owned();
+        }
+    }
+    for c in s.components.iter_mut().flatten() {
+        relocate_speed(c, from_dir, to_dir);
+    }
+}
+
+/// `p` absolute and without `.`/`..` where the file system can say (canonical), or
+/// joined to the working directory otherwise.
+fn absolute(p: &Path) -> PathBuf {
+    p.canonicalize().unwrap_or_else(|_| {
+        std::env::current_dir()
+            .map(|d| d.join(p))
+            .unwrap_or_else(|_| p.to_path_buf())
+    })
+}
+
+/// The path of `target` seen from the folder `from` (both absolute), `None` when they
+/// share no root (another drive).
+fn relative_path(target: &Path, from: &Path) -> Option<PathBuf> {
+    use std::path::Component;
+    let t: Vec<Component> = target.components().collect();
+    let f: Vec<Component> = from.components().collect();
+    let common = t.iter().zip(&f).take_while(|(a, b)| a == b).count();
+    if common == 0 {
+        return None;
+    }
+    let mut rel = PathBuf::new();
+    for _ in common..f.len() {
+        rel.push("..");
+    }
+    for c in &t[common..] {
+        rel.push(c);
+    }
+    Some(rel)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -392,5 +452,29 @@ mod tests {
     fn missing_section_is_named() {
         let s = parse("name = \"x\"\n").unwrap();
         assert!(s.model().unwrap_err().to_string().contains("[model]"));
+    }
+
+    /// A relative `file` (nested in a mixture) names the same file after relocation:
+    /// `a/speeds.csv` read from `a/` is `../a/speeds.csv` from `b/`.
+    #[test]
+    fn relocated_paths_name_the_same_file() {
+        let root = std::env::temp_dir().join(format!("corr-relocate-{}", std::process::id()));
+        let (a, b) = (root.join("a"), root.join("b"));
+        std::fs::create_dir_all(&a).unwrap();
+        std::fs::create_dir_all(&b).unwrap();
+        std::fs::write(a.join("speeds.csv"), "speed_kmh\n50\n55\n60\n52\n").unwrap();
+        let raw: RawSite = toml::from_str(
+            "[speed]\ndistribution = \"mixture\"\n[[speed.components]]\nweight = 1.0\n\
+             distribution = \"empirical\"\nfile = \"speeds.csv\"\n",
+        )
+        .unwrap();
+        let moved = raw.relocated(&a, &b);
+        let file = moved.speed.as_ref().unwrap().components.as_ref().unwrap()[0]
+            .file
+            .clone()
+            .unwrap();
+        assert_eq!(Path::new(&file), Path::new("../a/speeds.csv"));
+        assert!(Site::from_raw(moved, "t", &b).is_ok());
+        std::fs::remove_dir_all(&root).unwrap();
     }
 }

@@ -2,7 +2,7 @@
 //! cost saving, time to the limiting amplitude.
 
 use super::growth::RangeArg;
-use crate::common::{print_json, print_table, sci, OutputArg, SiteArg};
+use crate::common::{print_json, print_table, count, sci, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::control::{
     compliance_mixture, control_study, spread_scaled, ControlStudy, GrindAmplitudes,
@@ -114,8 +114,8 @@ fn rows(s: &ControlStudy) -> Vec<Vec<String>> {
         ],
         vec![
             "passes to limit".into(),
-            sci(s.baseline.passes_to_limit),
-            sci(s.controlled.passes_to_limit),
+            count(s.baseline.passes_to_limit),
+            count(s.controlled.passes_to_limit),
         ],
         vec![
             "years to limit".into(),

@@ -1,7 +1,7 @@
 //! `field --campaign F`: measured spectra, dominant wavelength and field growth rate
 //! (Section 3, Eq. 1, Figs. 2–5).
 
-use crate::common::{print_json, print_table, sci, OutputArg, SiteArg};
+use crate::common::{print_json, print_table, count, sci, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::field::analysis::{FieldAnalysis, MethodResult};
 use corrugation::field::third_octave::bands;
@@ -108,7 +108,7 @@ pub fn to_json(a: &FieldAnalysis) -> Value {
         "annual_rate_fft": a.fft.annual_rate,
         "passes_to_limit_fft": a.fft.passes_to_limit,
         "years_to_limit_fft": a.fft.years_to_limit,
-        "limit_amplitude_um": a.options.limit_amplitude_m * 1e6,
+        "limit_amplitude_um": corrugation::format::user_value(a.options.limit_amplitude_m * 1e6),
         "wheelset_passes_per_year": a.options.passes_per_year,
         "band_pass_mm": [a.options.profile.short_wavelength_m * 1e3, a.options.profile.long_wavelength_m * 1e3],
         "fft": method_json(&a.fft),
@@ -146,7 +146,7 @@ fn print_summary(a: &FieldAnalysis, name: &str) {
             "at λ (mm)",
             &format!(
                 "{} mm band (dB re 1 µm)",
-                a.dominant_band.nominal_wavelength_m * 1e3
+                sci(a.dominant_band.nominal_wavelength_m * 1e3)
             ),
         ],
         &rows,
@@ -182,8 +182,11 @@ fn print_summary(a: &FieldAnalysis, name: &str) {
                     "passes since grinding to {} µm",
                     sci(a.options.limit_amplitude_m * 1e6)
                 ),
-                opt(a.fft.passes_to_limit),
-                opt(a.third_octave.passes_to_limit),
+                a.fft.passes_to_limit.map(count).unwrap_or_else(|| "-".into()),
+                a.third_octave
+                    .passes_to_limit
+                    .map(count)
+                    .unwrap_or_else(|| "-".into()),
             ],
             vec![
                 "years since grinding to the limit".into(),

@@ -121,9 +121,15 @@ pub fn write_figures(
     let mag = |v: &[(f64, num_complex_like::C)]| {
         v.iter().map(|(f, (re, im))| (*f, re.hypot(*im))).collect()
     };
-    let phase = |v: &[(f64, num_complex_like::C)]| {
+    // Unwrapped: noise about ±180° must not draw full-height jumps.
+    let phase = |v: &[(f64, num_complex_like::C)]| -> Vec<(f64, f64)> {
+        let wrapped: Vec<f64> = v
+            .iter()
+            .map(|(_, (re, im))| im.atan2(*re).to_degrees())
+            .collect();
         v.iter()
-            .map(|(f, (re, im))| (*f, im.atan2(*re).to_degrees()))
+            .map(|(f, _)| *f)
+            .zip(corrugation::plot::unwrap_degrees(&wrapped))
             .collect()
     };
     let label = format!("{}-mode fit", fit.modes.len());

@@ -9,7 +9,7 @@
 //! when the run completes). `--resume` continues from it with the same arguments and
 //! finishes with exactly the bits of an uninterrupted run.
 
-use crate::common::{print_json, print_table, progress, sci, write_text, OutputArg, SiteArg};
+use crate::common::{print_json, print_table, progress, count, sci, write_text, OutputArg, SiteArg};
 use anyhow::{bail, Context, Result};
 use corrugation::control::spread_scaled;
 use corrugation::growth::{GrowthModel, WavelengthRange};
@@ -332,7 +332,7 @@ fn finish(args: &Args, inp: &Inputs, sim: &Simulation) -> Result<()> {
         "analysis_start_m": sim.analysis_start_m(),
         "contact": format!("{:?}", args.contact).to_lowercase(),
         "path": format!("{:?}", args.path).to_lowercase(),
-        "speeds": inp.speeds.describe(),
+        "speeds": inp.speeds.summary(),
         "profile_final": args.out.join("profile_final.csv"),
     });
     write_text(
@@ -345,7 +345,7 @@ fn finish(args: &Args, inp: &Inputs, sim: &Simulation) -> Result<()> {
     print_table(
         &["quantity", "value"],
         &[
-            vec!["wheelset passes".into(), sci(out.wheelset_passes)],
+            vec!["wheelset passes".into(), count(out.wheelset_passes)],
             vec!["simulated passes".into(), out.simulated_passes.to_string()],
             vec![
                 "peak growth rate (fit, per pass)".into(),

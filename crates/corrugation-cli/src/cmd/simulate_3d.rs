@@ -2,7 +2,7 @@
 //! With no arguments: the paper's case (6 sets × 48 bogie passes at A = 1150 from a
 //! 24 m section of the profile).
 
-use crate::common::{print_json, print_table, progress, sci, write_text, OutputArg, SiteArg};
+use crate::common::{print_json, print_table, progress, count, sci, write_text, OutputArg, SiteArg};
 use anyhow::{bail, Context, Result};
 use corrugation::control::spread_scaled;
 use corrugation::growth::WavelengthRange;
@@ -842,7 +842,7 @@ pub fn run(a: Args) -> Result<()> {
                 "lateral share of frictional power".into(),
                 sci(agg.lateral_frictional_power_fraction),
             ],
-            vec!["wheelset passes represented".into(), sci(wheelset_passes)],
+            vec!["wheelset passes represented".into(), count(wheelset_passes)],
             vec![
                 "analytic Gr, same distribution".into(),
                 analytic.map(sci).unwrap_or("-".into()),
@@ -898,7 +898,10 @@ pub fn growth_chart(
 ) -> Chart {
     let mut series = Vec::new();
     let mut n_max: f64 = 0.0;
-    for (label, sets, agg, analytic) in curves {
+    // One colour per curve (mean, CI edges) and one per analytic line; two legend
+    // entries per curve: the mean with its band, and the analytic rate.
+    for (c_index, (label, sets, agg, analytic)) in curves.iter().enumerate() {
+        let (mean_color, analytic_color) = (2 * c_index, 2 * c_index + 1);
         let per = agg.wheelset_passes_per_bogie_pass;
         let c = growth_curve(sets, agg.dominant_bin);
         let pts = |f: f64| -> Vec<(f64, f64)> {
@@ -908,13 +911,22 @@ pub fn growth_chart(
                 .collect()
         };
         n_max = n_max.max((c.len() - 1) as f64 * per);
-        series.push(Series::line(
-            format!("3D {label}, mean of {} sets", sets.len()),
-            pts(0.0),
-        ));
+        let band = if sets.len() > 1 {
+            ", dashed: 95 % CI"
+        } else {
+            ""
+        };
+        series.push(
+            Series::line(
+                format!("3D {label}, mean of {} sets{band}", sets.len()),
+                pts(0.0),
+            )
+            .with_color(mean_color),
+        );
         if sets.len() > 1 {
-            series.push(Series::dashed(format!("3D {label}, 95 % CI"), pts(1.0)));
-            series.push(Series::dashed(format!("3D {label}, 95 % CI "), pts(-1.0)));
+            for side in [1.0, -1.0] {
+                series.push(Series::dashed("", pts(side)).with_color(mean_color));
+            }
         }
         if let Some(g) = analytic {
             let pts: Vec<(f64, f64)> = (0..=50)
@@ -923,10 +935,13 @@ pub fn growth_chart(
                     (n, (1.0 + g).powf(n))
                 })
                 .collect();
-            series.push(Series::dashed(
-                format!("analytic (Eq. 23) {label}, Gr = {g:.2e}"),
-                pts,
-            ));
+            series.push(
+                Series::line(
+                    format!("analytic (Eq. 23) {label}, Gr = {}", sci(*g)),
+                    pts,
+                )
+                .with_color(analytic_color),
+            );
         }
     }
     if let Some(g) = field {
@@ -936,7 +951,10 @@ pub fn growth_chart(
                 (n, (1.0 + g).powf(n))
             })
             .collect();
-        series.push(Series::points(format!("field fit, Gr = {g:.2e}"), pts));
+        series.push(
+            Series::points(format!("field fit, Gr = {}", sci(g)), pts)
+                .with_color(2 * curves.len()),
+        );
     }
     Chart {
         title: title.into(),

@@ -1,6 +1,6 @@
 //! `speeds F`: speed-log statistics, KDE and normal fit (Section 3, Fig. 6).
 
-use crate::common::{print_json, print_table, sci, OutputArg};
+use crate::common::{print_json, print_table, sci, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::field::speed_stats::{histogram, SpeedLogStats};
 use corrugation::io::read_speed_log;
@@ -19,6 +19,10 @@ pub struct Args {
     /// Histogram bin width of the figure (km/h).
     #[arg(long, default_value_t = 1.0)]
     pub bin_kmh: f64,
+    /// With `--site`: the site's speed distribution beside the log (does the site
+    /// file describe this traffic?).
+    #[command(flatten)]
+    pub site: SiteArg,
     #[command(flatten)]
     pub output: OutputArg,
 }
@@ -33,9 +37,25 @@ pub fn run(args: Args) -> Result<()> {
             .write(stem)
             .with_context(|| format!("cannot write figure {}", stem.display()))?;
     }
+    let site = match &args.site.site {
+        Some(_) => Some(args.site.load()?),
+        None => None,
+    };
+    let site_speed = match &site {
+        Some(s) => Some((s.name.clone(), s.speed()?.clone())),
+        None => None,
+    };
     if args.output.json {
         let mut v = to_json(&stats);
         v["file"] = json!(args.file.display().to_string());
+        if let Some((name, d)) = &site_speed {
+            v["site"] = json!({
+                "name": name,
+                "speed_distribution": d.describe_kmh(),
+                "mean_kmh": corrugation::units::ms_to_kmh(d.mean()),
+                "sd_kmh": corrugation::units::ms_to_kmh(d.sd()),
+            });
+        }
         return print_json(&v);
     }
     let mut rows = vec![
@@ -62,7 +82,15 @@ pub fn run(args: Args) -> Result<()> {
             sci(stats.normal_sd_kmh)
         ),
     ]);
+    if let Some((name, d)) = &site_speed {
+        let kmh = |v: f64| sci(corrugation::units::ms_to_kmh(v));
+        rows.push(vec![format!("site \"{name}\": mean (km/h)"), kmh(d.mean())]);
+        rows.push(vec!["site: sd (km/h)".into(), kmh(d.sd())]);
+    }
     print_table(&["quantity", "value"], &rows);
+    if let Some((_, d)) = &site_speed {
+        println!("site speed distribution: {}", d.describe_kmh());
+    }
     Ok(())
 }
 

@@ -13,7 +13,7 @@ use corrugation::growth::WavelengthRange;
 use corrugation::io::Campaign;
 use corrugation::site::{RawMode, RawModel, Site};
 use serde_json::json;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -34,9 +34,13 @@ pub struct Args {
     /// Relative standard deviation of the damping prior.
     #[arg(long, default_value_t = 0.1)]
     pub damping_ratio_rel_sd: f64,
-    /// Write the tuned site file.
+    /// Write the tuned site file (relative data paths are rewritten for its folder).
     #[arg(long, value_name = "FILE")]
     pub write_site: Option<PathBuf>,
+    /// Accept a poor fit (a normalised residual beyond 1, or an optimiser that did
+    /// not stop regularly): exit 0 and write the site anyway.
+    #[arg(long)]
+    pub accept_poor_fit: bool,
     #[command(flatten)]
     pub output: OutputArg,
 }
@@ -79,30 +83,40 @@ pub fn analyse(campaign: &Option<PathBuf>, site: &Site) -> Result<FieldAnalysis>
     Ok(analyse_campaign(&measurements, options)?)
 }
 
-/// The site with its [model] replaced by the tuned one.
-pub fn tuned_site(site: &Site, t: &Tuning) -> Result<Site> {
+/// Significant digits of the tuned parameters in a written site: far below their
+/// uncertainty (≥ 1e-3 relative), so the rounding does not change the model.
+const TUNED_DIGITS: usize = 5;
+
+/// The site with its [model] replaced by the tuned one (to [`TUNED_DIGITS`]);
+/// `base` is the folder that resolves the site's relative paths.
+pub fn tuned_site(site: &Site, t: &Tuning, base: &Path) -> Result<Site> {
+    let r = |v: f64| corrugation::format::round_sig(v, TUNED_DIGITS);
     let mut raw = site.raw.clone();
     raw.model = Some(RawModel {
-        kb: t.model.kb,
+        kb: r(t.model.kb),
         modes: t
             .model
             .modes
             .iter()
             .map(|m| RawMode {
-                kc: m.kc,
-                natural_frequency_rad_s: m.omega,
-                damping_ratio: m.zeta,
+                kc: r(m.kc),
+                natural_frequency_rad_s: r(m.omega),
+                damping_ratio: r(m.zeta),
             })
             .collect(),
     });
     if !raw.name.contains("tuned") {
         raw.name = format!("{} (tuned)", raw.name);
     }
-    Ok(Site::from_raw(
-        raw,
-        &site.source,
-        std::path::Path::new("."),
-    )?)
+    Ok(Site::from_raw(raw, &site.source, base)?)
+}
+
+/// Folder of a file path (`.` for a bare name).
+fn folder(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -135,13 +149,44 @@ pub fn run(args: Args) -> Result<()> {
         data.damping_prior[0] = Some((z, args.damping_ratio_rel_sd));
     }
     let t = corrugation::fit::tune(start, dist, &data, WavelengthRange::default())?;
-    let tuned = tuned_site(&site, &t)?;
-    if let Some(path) = &args.write_site {
-        write_text(path, &tuned.to_toml()?)?;
+    let site_dir = args.site.site.as_deref().map(folder).unwrap_or(Path::new("."));
+    let tuned = tuned_site(&site, &t, site_dir)?;
+    let accepted = t.quality.acceptable || args.accept_poor_fit;
+    if let Some(path) = args.write_site.as_ref().filter(|_| accepted) {
+        let relocated = Site {
+            raw: tuned.raw.relocated(site_dir, folder(path)),
+            ..tuned.clone()
+        };
+        write_text(path, &relocated.to_toml()?)?;
     }
     if args.output.json {
-        return print_json(&tune_json(&t, &data));
+        print_json(&tune_json(&t, &data))?;
+    } else {
+        print_tuning(&t, &data);
     }
+    if !accepted {
+        anyhow::bail!(
+            "poor fit: the tuned model misses the field data by up to {} standard \
+             deviations ({}){}; --accept-poor-fit to accept it",
+            sci(t.quality.max_abs_normalised_residual),
+            t.termination,
+            if args.write_site.is_some() {
+                "; the site was not written"
+            } else {
+                ""
+            }
+        );
+    }
+    if !t.quality.acceptable {
+        eprintln!(
+            "warning: poor fit accepted (largest normalised residual {})",
+            sci(t.quality.max_abs_normalised_residual)
+        );
+    }
+    Ok(())
+}
+
+fn print_tuning(t: &Tuning, data: &FieldData) {
     let row = |name: &str, e: &Estimate| {
         vec![
             name.to_string(),
@@ -165,15 +210,28 @@ pub fn run(args: Args) -> Result<()> {
     }
     print_table(&["parameter", "value", "sd", "identified"], &rows);
     println!(
-        "field Gr {} ± {}, λ {} mm; tuned Gr {}, λ {} mm ({})",
+        "field Gr {} ± {}, λ {} mm; tuned Gr {}, λ {} mm",
         sci(data.growth_rate),
         sci(data.growth_rate_sd),
         sci(data.dominant_wavelength_m * 1e3),
         sci(t.growth_rate),
         sci(t.dominant_wavelength_m * 1e3),
+    );
+    let residuals: Vec<String> = t
+        .residuals
+        .iter()
+        .map(|(name, r)| format!("{name} {}", sci(*r)))
+        .collect();
+    println!(
+        "fit quality: {} (normalised residuals, model − field in standard deviations: {}); optimiser {}",
+        if t.quality.acceptable {
+            "good, every observation met within its standard deviation"
+        } else {
+            "POOR"
+        },
+        residuals.join(", "),
         t.termination
     );
-    Ok(())
 }
 
 pub fn tune_json(t: &Tuning, data: &FieldData) -> serde_json::Value {
@@ -204,6 +262,7 @@ pub fn tune_json(t: &Tuning, data: &FieldData) -> serde_json::Value {
             "dominant_wavelength_sd_m": data.dominant_wavelength_sd_m,
         },
         "termination": t.termination,
+        "fit_quality": t.quality,
     })
 }
 

@@ -83,7 +83,7 @@ pub struct ReceptanceFit {
     pub rms_relative_residual: f64,
     /// Number of frequency points fitted.
     pub points: usize,
-    /// LM termination of the final fit (e.g. `Converged { ftol: true, xtol: false }`).
+    /// Why the optimiser stopped, in words (`stopped: residual change below tolerance`).
     pub termination: String,
     pub converged: bool,
     /// Residual evaluations of the final LM fit.
@@ -123,7 +123,7 @@ pub fn fit_receptance(data: &MeasuredReceptance, n_modes: usize) -> Result<Recep
     }
     params_now = backfit(&coarse, params_now)?;
     let (p, report) = full.minimize(params_now);
-    let termination = format!("{:?}", report.termination);
+    let termination = super::describe_termination(&report.termination);
     let converged = report.termination.was_successful();
     let evaluations = report.number_of_evaluations;
     let problem = full.with_params(p);

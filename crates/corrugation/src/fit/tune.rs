@@ -73,7 +73,43 @@ pub struct Tuning {
     /// Gr and λ* of the tuned model.
     pub growth_rate: f64,
     pub dominant_wavelength_m: f64,
+    /// Why the optimiser stopped, in words (not a verdict: see `quality`).
     pub termination: String,
+    /// How well the tuned model meets the data.
+    pub quality: FitQuality,
+}
+
+/// How well a tuning meets its data, from the normalised residuals
+/// (model − observation)/σ.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct FitQuality {
+    /// Largest |normalised residual|.
+    pub max_abs_normalised_residual: f64,
+    /// Root mean square of the normalised residuals.
+    pub rms_normalised_residual: f64,
+    /// The optimiser stopped regularly (not on an iteration limit or a failure).
+    pub optimiser_stopped_regularly: bool,
+    /// Every observation met within its standard deviation (|r| ≤ 1) and the
+    /// optimiser stopped regularly. The tune command's observations (Gr, λ* and
+    /// optional damping priors) are fewer than the parameters, so a model that can
+    /// reach the data meets them exactly; a residual beyond its σ means it cannot,
+    /// or the search got stuck.
+    pub acceptable: bool,
+}
+
+impl FitQuality {
+    /// The quality of `residuals` (normalised) after a stop that was `regular`.
+    pub fn of(residuals: &[f64], regular: bool) -> Self {
+        let n = residuals.len().max(1) as f64;
+        let max_abs = residuals.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+        let rms = (residuals.iter().map(|r| r * r).sum::<f64>() / n).sqrt();
+        FitQuality {
+            max_abs_normalised_residual: max_abs,
+            rms_normalised_residual: rms,
+            optimiser_stopped_regularly: regular,
+            acceptable: regular && max_abs <= 1.0,
+        }
+    }
 }
 
 /// Tunes `start` (its Kb and modes are the start values) to `data` under `dist`.
@@ -132,22 +168,20 @@ pub fn tune(
         })
         .collect();
     let rate = model.growth_rate(dist, range)?;
-    let residuals = done
-        .residual_names()
-        .into_iter()
-        .zip(
-            done.residuals()
-                .map(|r| r.as_slice().to_vec())
-                .unwrap_or_default(),
-        )
-        .collect();
+    let normalised = done
+        .residuals()
+        .map(|r| r.as_slice().to_vec())
+        .unwrap_or_default();
+    let quality = FitQuality::of(&normalised, report.termination.was_successful());
+    let residuals = done.residual_names().into_iter().zip(normalised).collect();
     Ok(Tuning {
         kb: est(0, model.kb),
         modes,
         residuals,
         growth_rate: rate.growth_rate,
         dominant_wavelength_m: rate.dominant_wavelength_m,
-        termination: format!("{:?}", report.termination),
+        termination: super::describe_termination(&report.termination),
+        quality,
         model,
     })
 }

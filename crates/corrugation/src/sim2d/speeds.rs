@@ -53,7 +53,18 @@ impl SpeedSource {
         s
     }
 
-    /// A short description for fingerprints and reports.
+    /// For people (reports, JSON): the distribution in km/h and its seed, or the log.
+    pub fn summary(&self) -> String {
+        match self {
+            SpeedSource::Random { distribution, seed } => format!(
+                "random draws from {}, seed {seed}",
+                distribution.describe_kmh()
+            ),
+            SpeedSource::Log(v) => format!("speed log of {} passes, replayed in order", v.len()),
+        }
+    }
+
+    /// A short description for fingerprints (exact: internal representation, m/s).
     pub fn describe(&self) -> String {
         match self {
             SpeedSource::Random { distribution, seed } => {

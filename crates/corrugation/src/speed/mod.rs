@@ -256,6 +256,38 @@ impl SpeedDistribution {
     }
 }
 
+impl SpeedDistribution {
+    /// The distribution in the site file's words and units (km/h):
+    /// `normal (mean 54.7 km/h, sd 4.6 km/h)`,
+    /// `mixture of 0.6 × normal (…) + 0.4 × uniform (40 to 60 km/h)`.
+    pub fn describe_kmh(&self) -> String {
+        let kmh = |v: f64| crate::format::sig(crate::units::ms_to_kmh(v), 5);
+        match self {
+            SpeedDistribution::Normal { mean, sd } => {
+                format!("normal (mean {} km/h, sd {} km/h)", kmh(*mean), kmh(*sd))
+            }
+            SpeedDistribution::Uniform { min, max } => {
+                format!("uniform ({} to {} km/h)", kmh(*min), kmh(*max))
+            }
+            SpeedDistribution::Constant { speed } => format!("constant ({} km/h)", kmh(*speed)),
+            SpeedDistribution::Mixture(parts) => {
+                let total: f64 = parts.iter().map(|(w, _)| w).sum();
+                let terms: Vec<String> = parts
+                    .iter()
+                    .map(|(w, d)| format!("{} × {}", crate::format::sig(w / total, 4), d.describe_kmh()))
+                    .collect();
+                format!("mixture of {}", terms.join(" + "))
+            }
+            SpeedDistribution::Empirical(e) => format!(
+                "empirical (speed-log KDE, mean {} km/h, sd {} km/h, bandwidth {} km/h)",
+                kmh(self.mean()),
+                kmh(self.sd()),
+                kmh(e.bandwidth())
+            ),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -310,6 +342,19 @@ mod tests {
         assert!(
             SpeedDistribution::mixture(vec![(0.0, SpeedDistribution::constant(1.0).unwrap())])
                 .is_err()
+        );
+    }
+
+    /// The user's words and units, not the internal representation (m/s, `Normal {`).
+    #[test]
+    fn described_in_kmh() {
+        use crate::units::kmh_to_ms;
+        let n = SpeedDistribution::normal(kmh_to_ms(38.0), kmh_to_ms(3.3)).unwrap();
+        let u = SpeedDistribution::uniform(kmh_to_ms(40.0), kmh_to_ms(60.0)).unwrap();
+        let mix = SpeedDistribution::mixture(vec![(0.6, n), (0.4, u)]).unwrap();
+        assert_eq!(
+            mix.describe_kmh(),
+            "mixture of 0.6 × normal (mean 38 km/h, sd 3.3 km/h) + 0.4 × uniform (40 to 60 km/h)"
         );
     }
 }

@@ -8,7 +8,7 @@ use corrugation::control::spread_scaled;
 use corrugation::field::{examples, filter::detrend};
 use corrugation::growth::{GrowthModel, WavelengthRange};
 use corrugation::io::Profile;
-use corrugation::plot::{Chart, Series};
+use corrugation::plot::{truncate_above, Chart, Series};
 use corrugation::reference::paper_value;
 use corrugation::sim2d::accel::accel_error;
 use corrugation::sim2d::peak::BandSpectrum;
@@ -328,14 +328,26 @@ fn fig13(a: &Scenario, b: &Scenario) -> Chart {
     }
 }
 
+/// The limiting amplitude of Fig. 14 (bottom): `control`'s default, µm.
+const FIG14_LIMIT_UM: f64 = 100.0;
+
+/// Fig. 14 (bottom): growth up to a little beyond the limit (the curves stop at
+/// twice it, not at 40,000 µm), with the limit drawn.
 fn fig14(la: &[(f64, f64)], lb: &[(f64, f64)]) -> Chart {
+    let cap = 2.0 * FIG14_LIMIT_UM;
+    let years = la.iter().chain(lb).map(|p| p.0).fold(0.0, f64::max);
     Chart {
         title: "2D model: long-term corrugation growth (Fig. 14, bottom)".into(),
         x_label: "time after grinding (years)".into(),
         y_label: "FFT peak amplitude (µm)".into(),
         series: vec![
-            Series::line("measured sd 4.6 km/h", la.to_vec()),
-            Series::dashed("2 x sd 9.2 km/h", lb.to_vec()),
+            Series::line("measured sd 4.6 km/h", truncate_above(la, cap, true)),
+            Series::dashed("2 x sd 9.2 km/h", truncate_above(lb, cap, true)),
+            Series::dashed(
+                format!("limit {FIG14_LIMIT_UM} µm"),
+                vec![(0.0, FIG14_LIMIT_UM), (years, FIG14_LIMIT_UM)],
+            )
+            .with_color(7),
         ],
         x_log: false,
         y_log: true,

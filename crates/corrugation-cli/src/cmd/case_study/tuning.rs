@@ -184,7 +184,7 @@ fn tuning_rows(ctx: &Context) -> Result<Vec<Row>> {
     let analysis = tune::analyse(&None, &ctx.site)?;
     let data = tune::field_data(&analysis, start.modes.len())?;
     let t = corrugation::fit::tune(start, dist, &data, WavelengthRange::default())?;
-    let tuned = tune::tuned_site(&ctx.site, &t)?;
+    let tuned = tune::tuned_site(&ctx.site, &t, Path::new("."))?;
     let regrowth = tuned
         .model()?
         .growth_rate(tuned.speed()?, WavelengthRange::default())?;
