@@ -135,22 +135,39 @@ pub fn tune(
     for m in &start.modes {
         params.extend([m.kc.ln(), m.omega.ln(), m.zeta.ln()]);
     }
+    let start_params = DVector::from_vec(params);
     let problem = TuneProblem {
         dist: dist.clone(),
         data: data.clone(),
         range,
-        params: DVector::from_vec(params),
+        params: start_params.clone(),
+        last_valid: start_params,
     };
-    let (done, report) = LevenbergMarquardt::new()
+    let (mut done, report) = LevenbergMarquardt::new()
         .with_patience(50)
         .minimize(problem);
+    let mut termination = super::describe_termination(&report.termination);
+    let mut regular = report.termination.was_successful();
+    if done.model().is_none() || done.residuals().is_none() {
+        // The search stepped out of the model's valid range (a datum it cannot
+        // meet pulls a parameter to a bound): report the last valid point, as a
+        // failed fit, rather than nothing.
+        done.params = done.last_valid.clone();
+        termination = "failed: the search left the model's valid range (kb ≤ 1, kc ≤ 1000, \
+                       1e-6 ≤ damping_ratio ≤ 10); the last valid parameters are shown"
+            .into();
+        regular = false;
+    }
     let model = done
         .model()
         .ok_or_else(|| Error::Numerical("tuning left the valid parameter range".into()))?;
-    let j = done
-        .jacobian()
-        .ok_or_else(|| Error::Numerical("tuning: Jacobian not finite".into()))?;
-    let (sd, identified) = linearised_errors(&j);
+    let n = done.params.len();
+    // At the edge of the valid range the central differences may step outside:
+    // then no uncertainty is known and nothing counts as identified.
+    let (sd, identified) = match done.jacobian() {
+        Some(j) => linearised_errors(&j),
+        None => (vec![f64::NAN; n], vec![false; n]),
+    };
     let est = |i: usize, value: f64| Estimate {
         value,
         // sd of ln p → absolute sd ≈ p · sd(ln p).
@@ -172,7 +189,7 @@ pub fn tune(
         .residuals()
         .map(|r| r.as_slice().to_vec())
         .unwrap_or_default();
-    let quality = FitQuality::of(&normalised, report.termination.was_successful());
+    let quality = FitQuality::of(&normalised, regular);
     let residuals = done.residual_names().into_iter().zip(normalised).collect();
     Ok(Tuning {
         kb: est(0, model.kb),
@@ -180,7 +197,7 @@ pub fn tune(
         residuals,
         growth_rate: rate.growth_rate,
         dominant_wavelength_m: rate.dominant_wavelength_m,
-        termination: super::describe_termination(&report.termination),
+        termination,
         quality,
         model,
     })
@@ -220,6 +237,8 @@ struct TuneProblem {
     data: FieldData,
     range: WavelengthRange,
     params: DVector<f64>,
+    /// The last parameters LM set that make a valid model.
+    last_valid: DVector<f64>,
 }
 
 impl TuneProblem {
@@ -291,6 +310,9 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for TuneProblem {
 
     fn set_params(&mut self, x: &DVector<f64>) {
         self.params = x.clone();
+        if self.model_at(x).is_some() {
+            self.last_valid = x.clone();
+        }
     }
 
     fn params(&self) -> DVector<f64> {
@@ -373,6 +395,7 @@ mod tests {
                 e.value
             );
         };
+        assert!(t.quality.acceptable, "{:?}", t.quality);
         check(t.kb, 2.4e-6, "kb");
         check(t.modes[0].kc, 0.785, "kc");
         check(t.modes[0].natural_frequency_rad_s, 850.0, "omega");
@@ -411,5 +434,25 @@ mod tests {
             "{}",
             t.dominant_wavelength_m
         );
+    }
+
+    /// A field growth rate the model cannot produce (negative: corrugation that
+    /// shrinks) is a failed fit: reported, not acceptable (before: "Converged" or an
+    /// error with no result).
+    #[test]
+    fn unreachable_data_is_a_poor_fit() {
+        let d = dist();
+        let data = FieldData {
+            growth_rate: -8.77e-6,
+            growth_rate_sd: 0.05e-6,
+            dominant_wavelength_m: 0.101,
+            dominant_wavelength_sd_m: 0.0004,
+            spectrum: vec![],
+            damping_prior: vec![None],
+        };
+        let t = tune(&table1(), &d, &data, WavelengthRange::default()).unwrap();
+        assert!(!t.quality.acceptable, "{:?}", t.quality);
+        assert!(t.quality.max_abs_normalised_residual > 1.0, "{:?}", t.quality);
+        assert!(!t.termination.contains('{'), "{}", t.termination);
     }
 }
