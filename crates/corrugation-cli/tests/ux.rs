@@ -313,3 +313,24 @@ fn site_and_json_options_as_documented() {
         assert!(readme.contains(cmd), "{cmd} not documented");
     }
 }
+
+/// Figures of `simulate-3d --out` (a short run): Fig. 11 names its 95 % CI once
+/// (before: twice, once per band edge) and its y axis says "initial"; Fig. 12 shows
+/// every sample of its excerpt (before: every tenth, over the whole length).
+#[test]
+fn simulate_3d_figure_labels() {
+    let dir = temp_dir("sim3d-figs");
+    let out = dir.join("out");
+    ok(
+        run(&[
+            "simulate-3d", "--sets", "2", "--passes", "2", "--accel", "200", "--out",
+            p(&out), "--quiet",
+        ]),
+        "simulate-3d",
+    );
+    let svg = |name: &str| std::fs::read_to_string(out.join(name)).unwrap();
+    let fig11 = svg("fig11_growth_3d.svg");
+    assert_eq!(fig11.matches("95 % CI").count(), 1, "{fig11}");
+    assert!(fig11.contains("/ initial") && !fig11.contains("inital"));
+    assert!(svg("fig12_frictional_power.svg").contains("last 4 m"));
+}

@@ -63,6 +63,17 @@ impl Series {
     }
 }
 
+/// Stroke width of a line of `n` points: 2 px, or 1 px when there are more points
+/// than pixels across (a 2-px stroke of a dense trace is drawn as separate quads
+/// with white gaps between the steep segments: the gaps of Fig. 12).
+pub fn line_width(n: usize) -> u32 {
+    if n as f64 > PLOT_AREA_PX.0 {
+        1
+    } else {
+        2
+    }
+}
+
 /// `points` up to where they first exceed `y_max`, ending on `y_max` (interpolated
 /// linearly, or in ln y for a log axis): a curve that leaves the plotted range stops
 /// at its edge instead of stretching the axis.
@@ -98,11 +109,14 @@ pub fn unwrap_degrees(phase: &[f64]) -> Vec<f64> {
     out
 }
 
-/// Major ticks of a log axis over [lo, hi]: 1, 2, 5 × 10ᵏ when the axis spans up to
-/// 3.5 decades (20, 50, 100, 200, 500 mm), decades up to 8, every other decade beyond.
+/// Major ticks of a log axis over [lo, hi]: 1, 2, 3, 5 × 10ᵏ up to 1.5 decades,
+/// 1, 2, 5 × 10ᵏ up to 3.5 decades (20, 50, 100, 200, 500 mm), decades up to 8,
+/// every other decade beyond.
 pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
     let decades = (hi / lo).log10();
-    let (mantissas, step): (&[f64], i32) = if decades <= 3.5 {
+    let (mantissas, step): (&[f64], i32) = if decades <= 1.5 {
+        (&[1.0, 2.0, 3.0, 5.0], 1)
+    } else if decades <= 3.5 {
         (&[1.0, 2.0, 5.0], 1)
     } else if decades <= 8.0 {
         (&[1.0], 1)
@@ -442,8 +456,9 @@ impl Chart {
                 .iter()
                 .copied()
                 .filter(|(a, b)| a.is_finite() && b.is_finite());
+            let width = line_width(s.points.len());
             let anno = match s.style {
-                Style::Line => chart.draw_series(LineSeries::new(pts, color.stroke_width(2))),
+                Style::Line => chart.draw_series(LineSeries::new(pts, color.stroke_width(width))),
                 Style::Dashed => {
                     chart.draw_series(DashedLineSeries::new(pts, 8, 6, color.stroke_width(2)))
                 }
@@ -539,6 +554,10 @@ mod tests {
             assert!(ticks.contains(&t), "{t} not in {ticks:?}");
         }
         assert_eq!(log_ticks(10.0, 2000.0), [10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 2000.0]);
+        // About one decade (Fig. 10, 27–330 mm): 30 and 300 as well.
+        assert_eq!(log_ticks(27.0, 330.0), [30.0, 50.0, 100.0, 200.0, 300.0]);
+        // Dense traces are drawn 1 px wide (no gaps), sparse ones 2 px.
+        assert_eq!((line_width(24_000), line_width(300)), (1, 2));
         // Wide axes fall back to decades.
         assert_eq!(log_ticks(1e-12, 1e-5).len(), 8);
     }

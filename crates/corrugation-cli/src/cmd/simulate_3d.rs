@@ -1033,18 +1033,24 @@ pub fn spectrum_chart(initial: &RailProfiles, sets: &[SetResult]) -> Chart {
 }
 
 /// Fig. 12: lateral and longitudinal frictional power of the leading low wheel.
+/// Track length shown in Fig. 12: the last 4 m (about six sleeper bays), every
+/// sample, so the sleeper period and the corrugation are both resolved.
+const POWER_EXCERPT_M: f64 = 4.0;
+
 pub fn power_chart(sets: &[SetResult], dx: f64) -> Chart {
     let s = &sets[0];
-    let dec = 10;
     let pts = |p: &[f64]| -> Vec<(f64, f64)> {
+        let from = p.len().saturating_sub((POWER_EXCERPT_M / dx).round() as usize);
         p.iter()
             .enumerate()
-            .step_by(dec)
+            .skip(from)
             .map(|(i, v)| (i as f64 * dx, v / 1e3))
             .collect()
     };
     Chart {
-        title: "Frictional power along the track, leading low wheel (Fig. 12)".into(),
+        title: format!(
+            "Frictional power along the track, leading low wheel, last {POWER_EXCERPT_M} m (Fig. 12)"
+        ),
         x_label: "track position (m)".into(),
         y_label: "frictional power (kW)".into(),
         series: vec![
