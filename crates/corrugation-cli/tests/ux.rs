@@ -108,7 +108,11 @@ fn readme_examples_run_and_print_their_tables() {
             .output()
             .expect("binary runs");
         assert!(o.status.success(), "{line}: {}", stderr(&o));
-        assert!(stdout(&o).lines().count() >= 2, "{line}: no table\n{}", stdout(&o));
+        assert!(
+            stdout(&o).lines().count() >= 2,
+            "{line}: no table\n{}",
+            stdout(&o)
+        );
     }
 }
 
@@ -182,7 +186,10 @@ fn tune_poor_fit_fails_unless_accepted() {
     let v = json(&["tune", "--campaign", p(&c), "--accept-poor-fit", "--json"]);
     let q = &v["fit_quality"];
     assert_eq!(q["acceptable"], Value::Bool(false), "{v}");
-    assert!(q["max_abs_normalised_residual"].as_f64().unwrap() > 1.0, "{v}");
+    assert!(
+        q["max_abs_normalised_residual"].as_f64().unwrap() > 1.0,
+        "{v}"
+    );
 }
 
 /// The default tuning meets its data: quality good, the optimiser's stop in words.
@@ -190,7 +197,12 @@ fn tune_poor_fit_fails_unless_accepted() {
 fn tune_reports_fit_quality_in_words() {
     let v = json(&["tune", "--json"]);
     assert_eq!(v["fit_quality"]["acceptable"], Value::Bool(true), "{v}");
-    assert!(v["fit_quality"]["max_abs_normalised_residual"].as_f64().unwrap() <= 1.0);
+    assert!(
+        v["fit_quality"]["max_abs_normalised_residual"]
+            .as_f64()
+            .unwrap()
+            <= 1.0
+    );
     let o = ok(run(&["tune"]), "tune");
     let out = stdout(&o);
     assert!(out.contains("fit quality: good"), "{out}");
@@ -245,20 +257,34 @@ fn numbers_for_people() {
             .lines()
             .find(|l| l.starts_with(row))
             .unwrap_or_else(|| panic!("no row {row} in\n{out}"));
-        line[row.len()..].split_whitespace().map(String::from).collect()
+        line[row.len()..]
+            .split_whitespace()
+            .map(String::from)
+            .collect()
     };
     let o = ok(run(&["control", "--sd-scale", "2"]), "control");
     for cell in table_cell(&stdout(&o), "passes to limit") {
-        assert!(cell.chars().all(|c| c.is_ascii_digit()), "{cell}: {}", stdout(&o));
+        assert!(
+            cell.chars().all(|c| c.is_ascii_digit()),
+            "{cell}: {}",
+            stdout(&o)
+        );
     }
     let campaign = examples().join("campaign.toml");
     let o = ok(run(&["field", "--campaign", p(&campaign)]), "field");
     for cell in table_cell(&stdout(&o), "passes since grinding to 100 µm") {
-        assert!(cell.chars().all(|c| c.is_ascii_digit()), "{cell}: {}", stdout(&o));
+        assert!(
+            cell.chars().all(|c| c.is_ascii_digit()),
+            "{cell}: {}",
+            stdout(&o)
+        );
     }
     let v = json(&["field", "--campaign", p(&campaign), "--json"]);
     assert_eq!(v["limit_amplitude_um"].as_f64(), Some(100.0), "{v}");
-    let o = ok(run(&["creep", "--law", "fastsim", "--bound", "elliptic"]), "creep");
+    let o = ok(
+        run(&["creep", "--law", "fastsim", "--bound", "elliptic"]),
+        "creep",
+    );
     for line in stdout(&o).lines() {
         assert!(!line.trim_end().ends_with(" -0"), "{line}");
     }
@@ -323,8 +349,16 @@ fn simulate_3d_figure_labels() {
     let out = dir.join("out");
     ok(
         run(&[
-            "simulate-3d", "--sets", "2", "--passes", "2", "--accel", "200", "--out",
-            p(&out), "--quiet",
+            "simulate-3d",
+            "--sets",
+            "2",
+            "--passes",
+            "2",
+            "--accel",
+            "200",
+            "--out",
+            p(&out),
+            "--quiet",
         ]),
         "simulate-3d",
     );
@@ -333,4 +367,44 @@ fn simulate_3d_figure_labels() {
     assert_eq!(fig11.matches("95 % CI").count(), 1, "{fig11}");
     assert!(fig11.contains("/ initial") && !fig11.contains("inital"));
     assert!(svg("fig12_frictional_power.svg").contains("last 4 m"));
+}
+
+/// Log wavelength axes are labelled at 20, 50, 100 and 200 mm (Fig. 4a; before:
+/// only 100 mm and up), and the phase of Fig. 8 is unwrapped (before: noise at
+/// −180° wrapped to +180°, stretching the axis to 150° and drawing lines outside
+/// the frame).
+#[test]
+fn log_axis_ticks_and_unwrapped_phase() {
+    let dir = temp_dir("figs");
+    ok(
+        run(&[
+            "field",
+            "--campaign",
+            p(&examples().join("campaign.toml")),
+            "--plot",
+            p(&dir),
+        ]),
+        "field",
+    );
+    let fig4a = std::fs::read_to_string(dir.join("fig4a_fft_spectra.svg")).unwrap();
+    for tick in ["20", "50", "100", "200"] {
+        assert!(fig4a.contains(&format!(">{tick}<")), "no tick {tick}");
+    }
+    let rec = examples().join("receptance/lateral_sleeper.csv");
+    let stem = dir.join("fig8_lateral_sleeper");
+    ok(
+        run(&[
+            "fit-receptance",
+            p(&rec),
+            "--modes",
+            "5",
+            "--plot",
+            p(&stem),
+        ]),
+        "fit-receptance",
+    );
+    let phase = std::fs::read_to_string(dir.join("fig8_lateral_sleeper_phase.svg")).unwrap();
+    // 150 is no tick of the log frequency axis (10, 20, 50, … Hz): only a phase
+    // axis stretched to +180° carries it.
+    assert!(!phase.contains(">150<"), "phase axis reaches +150°");
 }

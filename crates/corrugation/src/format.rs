@@ -15,9 +15,7 @@ pub fn round_sig(v: f64, digits: usize) -> f64 {
     }
     // The decimal text rounds correctly (no pow10 round-off); parsing it back gives
     // the nearest float to the rounded decimal.
-    format!("{:.*e}", digits.max(1) - 1, v)
-        .parse()
-        .unwrap_or(v)
+    format!("{:.*e}", digits.max(1) - 1, v).parse().unwrap_or(v)
 }
 
 /// `v` with `digits` significant digits, trailing zeros dropped: `8.6348e-6`,

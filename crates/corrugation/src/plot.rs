@@ -553,7 +553,10 @@ mod tests {
         for t in [20.0, 50.0, 100.0, 200.0, 500.0] {
             assert!(ticks.contains(&t), "{t} not in {ticks:?}");
         }
-        assert_eq!(log_ticks(10.0, 2000.0), [10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 2000.0]);
+        assert_eq!(
+            log_ticks(10.0, 2000.0),
+            [10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 2000.0]
+        );
         // About one decade (Fig. 10, 27–330 mm): 30 and 300 as well.
         assert_eq!(log_ticks(27.0, 330.0), [30.0, 50.0, 100.0, 200.0, 300.0]);
         // Dense traces are drawn 1 px wide (no gaps), sparse ones 2 px.
@@ -588,7 +591,10 @@ mod tests {
             .iter()
             .flat_map(|s| &s.points)
             .filter(|&&(x, y)| {
-                corner.covers(size, (fraction(x, l.x_range, false), fraction(y, l.y_range, false)))
+                corner.covers(
+                    size,
+                    (fraction(x, l.x_range, false), fraction(y, l.y_range, false)),
+                )
             })
             .count();
         assert_eq!(covered, 0, "{l:?}");
@@ -604,7 +610,11 @@ mod tests {
     fn phase_unwrapped_and_curves_truncated() {
         let u = unwrap_degrees(&[-170.0, -179.0, 179.0, 175.0, -178.0]);
         assert_eq!(u, vec![-170.0, -179.0, -181.0, -185.0, -178.0]);
-        let t = truncate_above(&[(0.0, 10.0), (1.0, 50.0), (2.0, 150.0), (3.0, 400.0)], 100.0, false);
+        let t = truncate_above(
+            &[(0.0, 10.0), (1.0, 50.0), (2.0, 150.0), (3.0, 400.0)],
+            100.0,
+            false,
+        );
         assert_eq!(t, vec![(0.0, 10.0), (1.0, 50.0), (1.5, 100.0)]);
         let t = truncate_above(&[(0.0, 10.0), (1.0, 1000.0)], 100.0, true);
         assert!((t[1].0 - 0.5).abs() < 1e-12 && t.len() == 2, "{t:?}");

@@ -2,7 +2,7 @@
 //! cost saving, time to the limiting amplitude.
 
 use super::growth::RangeArg;
-use crate::common::{print_json, print_table, count, sci, OutputArg, SiteArg};
+use crate::common::{count, print_json, print_table, sci, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::control::{
     compliance_mixture, control_study, spread_scaled, ControlStudy, GrindAmplitudes,

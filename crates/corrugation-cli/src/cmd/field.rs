@@ -1,7 +1,7 @@
 //! `field --campaign F`: measured spectra, dominant wavelength and field growth rate
 //! (Section 3, Eq. 1, Figs. 2–5).
 
-use crate::common::{print_json, print_table, count, sci, OutputArg, SiteArg};
+use crate::common::{count, print_json, print_table, sci, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::field::analysis::{FieldAnalysis, MethodResult};
 use corrugation::field::third_octave::bands;
@@ -182,7 +182,10 @@ fn print_summary(a: &FieldAnalysis, name: &str) {
                     "passes since grinding to {} µm",
                     sci(a.options.limit_amplitude_m * 1e6)
                 ),
-                a.fft.passes_to_limit.map(count).unwrap_or_else(|| "-".into()),
+                a.fft
+                    .passes_to_limit
+                    .map(count)
+                    .unwrap_or_else(|| "-".into()),
                 a.third_octave
                     .passes_to_limit
                     .map(count)

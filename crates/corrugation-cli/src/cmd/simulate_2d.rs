@@ -9,7 +9,9 @@
 //! when the run completes). `--resume` continues from it with the same arguments and
 //! finishes with exactly the bits of an uninterrupted run.
 
-use crate::common::{print_json, print_table, progress, count, sci, write_text, OutputArg, SiteArg};
+use crate::common::{
+    count, print_json, print_table, progress, sci, write_text, OutputArg, SiteArg,
+};
 use anyhow::{bail, Context, Result};
 use corrugation::control::spread_scaled;
 use corrugation::growth::{GrowthModel, WavelengthRange};

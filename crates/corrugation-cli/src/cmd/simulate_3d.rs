@@ -2,7 +2,9 @@
 //! With no arguments: the paper's case (6 sets × 48 bogie passes at A = 1150 from a
 //! 24 m section of the profile).
 
-use crate::common::{print_json, print_table, progress, count, sci, write_text, OutputArg, SiteArg};
+use crate::common::{
+    count, print_json, print_table, progress, sci, write_text, OutputArg, SiteArg,
+};
 use anyhow::{bail, Context, Result};
 use corrugation::control::spread_scaled;
 use corrugation::growth::WavelengthRange;
@@ -936,11 +938,8 @@ pub fn growth_chart(
                 })
                 .collect();
             series.push(
-                Series::line(
-                    format!("analytic (Eq. 23) {label}, Gr = {}", sci(*g)),
-                    pts,
-                )
-                .with_color(analytic_color),
+                Series::line(format!("analytic (Eq. 23) {label}, Gr = {}", sci(*g)), pts)
+                    .with_color(analytic_color),
             );
         }
     }
@@ -952,8 +951,7 @@ pub fn growth_chart(
             })
             .collect();
         series.push(
-            Series::points(format!("field fit, Gr = {}", sci(g)), pts)
-                .with_color(2 * curves.len()),
+            Series::points(format!("field fit, Gr = {}", sci(g)), pts).with_color(2 * curves.len()),
         );
     }
     Chart {
@@ -1040,7 +1038,9 @@ const POWER_EXCERPT_M: f64 = 4.0;
 pub fn power_chart(sets: &[SetResult], dx: f64) -> Chart {
     let s = &sets[0];
     let pts = |p: &[f64]| -> Vec<(f64, f64)> {
-        let from = p.len().saturating_sub((POWER_EXCERPT_M / dx).round() as usize);
+        let from = p
+            .len()
+            .saturating_sub((POWER_EXCERPT_M / dx).round() as usize);
         p.iter()
             .enumerate()
             .skip(from)

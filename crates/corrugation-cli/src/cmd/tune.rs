@@ -149,7 +149,12 @@ pub fn run(args: Args) -> Result<()> {
         data.damping_prior[0] = Some((z, args.damping_ratio_rel_sd));
     }
     let t = corrugation::fit::tune(start, dist, &data, WavelengthRange::default())?;
-    let site_dir = args.site.site.as_deref().map(folder).unwrap_or(Path::new("."));
+    let site_dir = args
+        .site
+        .site
+        .as_deref()
+        .map(folder)
+        .unwrap_or(Path::new("."));
     let tuned = tuned_site(&site, &t, site_dir)?;
     let accepted = t.quality.acceptable || args.accept_poor_fit;
     if let Some(path) = args.write_site.as_ref().filter(|_| accepted) {

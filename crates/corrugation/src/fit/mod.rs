@@ -15,14 +15,19 @@ pub fn describe_termination(t: &levenberg_marquardt::TerminationReason) -> Strin
     match t {
         T::ResidualsZero => "stopped: residuals are zero".into(),
         T::Orthogonal => "stopped: gradient vanished (a minimum)".into(),
-        T::Converged { ftol: true, xtol: true } => {
-            "stopped: residual and parameter changes below tolerance".into()
-        }
+        T::Converged {
+            ftol: true,
+            xtol: true,
+        } => "stopped: residual and parameter changes below tolerance".into(),
         T::Converged { ftol: true, .. } => "stopped: residual change below tolerance".into(),
         T::Converged { .. } => "stopped: parameter step below tolerance".into(),
-        T::NoImprovementPossible(what) => format!("stopped: no further improvement possible ({what})"),
+        T::NoImprovementPossible(what) => {
+            format!("stopped: no further improvement possible ({what})")
+        }
         T::LostPatience => "stopped: iteration limit reached".into(),
-        T::User(what) | T::Numerical(what) => format!("failed: the model could not be evaluated ({what})"),
+        T::User(what) | T::Numerical(what) => {
+            format!("failed: the model could not be evaluated ({what})")
+        }
         T::NoParameters => "failed: no parameters".into(),
         T::NoResiduals => "failed: no observations".into(),
         T::WrongDimensions(what) => format!("failed: wrong dimensions ({what})"),

@@ -452,7 +452,11 @@ mod tests {
         };
         let t = tune(&table1(), &d, &data, WavelengthRange::default()).unwrap();
         assert!(!t.quality.acceptable, "{:?}", t.quality);
-        assert!(t.quality.max_abs_normalised_residual > 1.0, "{:?}", t.quality);
+        assert!(
+            t.quality.max_abs_normalised_residual > 1.0,
+            "{:?}",
+            t.quality
+        );
         assert!(!t.termination.contains('{'), "{}", t.termination);
     }
 }

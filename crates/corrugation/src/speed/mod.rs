@@ -274,7 +274,13 @@ impl SpeedDistribution {
                 let total: f64 = parts.iter().map(|(w, _)| w).sum();
                 let terms: Vec<String> = parts
                     .iter()
-                    .map(|(w, d)| format!("{} × {}", crate::format::sig(w / total, 4), d.describe_kmh()))
+                    .map(|(w, d)| {
+                        format!(
+                            "{} × {}",
+                            crate::format::sig(w / total, 4),
+                            d.describe_kmh()
+                        )
+                    })
                     .collect();
                 format!("mixture of {}", terms.join(" + "))
             }

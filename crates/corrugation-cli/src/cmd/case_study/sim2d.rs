@@ -353,3 +353,26 @@ fn fig14(la: &[(f64, f64)], lb: &[(f64, f64)]) -> Chart {
         y_log: true,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    /// Fig. 14 (bottom) stops at twice the limit and draws the limit (before: the
+    /// curve ran to 40,000 µm with no line at the limit).
+    #[test]
+    fn fig14_stops_near_the_limit_and_draws_it() {
+        let grow = |rate: f64| -> Vec<(f64, f64)> {
+            (0..=30)
+                .map(|i| (i as f64 * 0.1, 5.0 * (rate * i as f64).exp()))
+                .collect()
+        };
+        let chart = super::fig14(&grow(0.3), &grow(0.1));
+        let y_max = chart
+            .series
+            .iter()
+            .flat_map(|s| &s.points)
+            .map(|p| p.1)
+            .fold(0.0, f64::max);
+        assert!(y_max <= 2.0 * super::FIG14_LIMIT_UM, "{y_max}");
+        assert!(chart.legend_entries().contains(&"limit 100 µm"));
+    }
+}
