@@ -6,6 +6,7 @@ use anyhow::{Context, Result};
 use corrugation::field::analysis::{FieldAnalysis, MethodResult};
 use corrugation::field::third_octave::bands;
 use corrugation::field::{analyse_campaign, load_campaign, FieldOptions, ProfileOptions};
+use corrugation::format::user_value;
 use corrugation::io::Campaign;
 use corrugation::plot::{Chart, Series};
 use serde_json::{json, Value};
