@@ -59,6 +59,16 @@ fn toml_value<'a>(text: &'a str, key: &str) -> &'a str {
         .unwrap_or_else(|| panic!("no {key} in\n{text}"))
 }
 
+/// The text elements of an SVG written by plotters (`<text …>\nlabel\n</text>`).
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| t.split_once('>'))
+        .filter_map(|(_, rest)| rest.split_once("</text>"))
+        .map(|(label, _)| label.trim().to_string())
+        .collect()
+}
+
 fn significant_digits(literal: &str) -> usize {
     let mantissa = literal.split(['e', 'E']).next().unwrap_or("");
     mantissa
@@ -364,13 +374,18 @@ fn simulate_3d_figure_labels() {
     );
     let svg = |name: &str| std::fs::read_to_string(out.join(name)).unwrap();
     let fig11 = svg("fig11_growth_3d.svg");
-    assert_eq!(fig11.matches("95 % CI").count(), 1, "{fig11}");
+    let labels = svg_texts(&fig11);
+    assert_eq!(
+        labels.iter().filter(|t| t.contains("95 % CI")).count(),
+        1,
+        "{labels:?}"
+    );
     assert!(fig11.contains("/ initial") && !fig11.contains("inital"));
     assert!(svg("fig12_frictional_power.svg").contains("last 4 m"));
 }
 
-/// Log wavelength axes are labelled at 20, 50, 100 and 200 mm (Fig. 4a; before:
-/// only 100 mm and up), and the phase of Fig. 8 is unwrapped (before: noise at
+/// Log wavelength axes are labelled below 100 mm too: Fig. 4a (26–380 mm) at 30,
+/// 50, 100, 200 mm (before: only at 100 mm and up), and the phase of Fig. 8 is unwrapped (before: noise at
 /// −180° wrapped to +180°, stretching the axis to 150° and drawing lines outside
 /// the frame).
 #[test]
@@ -386,9 +401,9 @@ fn log_axis_ticks_and_unwrapped_phase() {
         ]),
         "field",
     );
-    let fig4a = std::fs::read_to_string(dir.join("fig4a_fft_spectra.svg")).unwrap();
-    for tick in ["20", "50", "100", "200"] {
-        assert!(fig4a.contains(&format!(">{tick}<")), "no tick {tick}");
+    let fig4a = svg_texts(&std::fs::read_to_string(dir.join("fig4a_fft_spectra.svg")).unwrap());
+    for tick in ["30", "50", "100", "200"] {
+        assert!(fig4a.iter().any(|t| t == tick), "no tick {tick}: {fig4a:?}");
     }
     let rec = examples().join("receptance/lateral_sleeper.csv");
     let stem = dir.join("fig8_lateral_sleeper");
@@ -403,8 +418,13 @@ fn log_axis_ticks_and_unwrapped_phase() {
         ]),
         "fit-receptance",
     );
-    let phase = std::fs::read_to_string(dir.join("fig8_lateral_sleeper_phase.svg")).unwrap();
+    let phase =
+        svg_texts(&std::fs::read_to_string(dir.join("fig8_lateral_sleeper_phase.svg")).unwrap());
+    assert!(phase.iter().any(|t| t == "phase (degrees)"), "{phase:?}");
     // 150 is no tick of the log frequency axis (10, 20, 50, … Hz): only a phase
     // axis stretched to +180° carries it.
-    assert!(!phase.contains(">150<"), "phase axis reaches +150°");
+    assert!(
+        !phase.iter().any(|t| t == "150"),
+        "phase axis reaches +150°"
+    );
 }
