@@ -389,8 +389,9 @@ impl Chart {
             .map(|c| (c, highest_under(c)))
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .unwrap_or((Corner::UpperRight, 1.0));
-        // The data's top at fraction `top` must move to 1 − size.1 − margin.
-        let scale = top / (1.0 - size.1 - LEGEND_MARGIN).max(0.2);
+        // The data's top at fraction `top` must move below the box and its margin
+        // (`covers` counts the margin in): to 1 − size.1 − 2 margins.
+        let scale = top / (1.0 - size.1 - 2.0 * LEGEND_MARGIN).max(0.2);
         y_range = if self.y_log {
             let (lo, hi) = (y_range.0.ln(), y_range.1.ln());
             (y_range.0, (lo + (hi - lo) * scale).exp())
