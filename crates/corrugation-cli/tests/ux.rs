@@ -341,11 +341,11 @@ fn site_and_json_options_as_documented() {
         let h = help(cmd);
         assert!(h.contains("--site") && h.contains("--json"), "{cmd}:\n{h}");
     }
-    for cmd in ["case-study", "creep", "fit-receptance"] {
+    for cmd in ["case-study", "creep", "fit-receptance", "screen"] {
         assert!(help(cmd).contains("--json"), "{cmd}");
     }
     let readme = std::fs::read_to_string(repo().join("README.md")).unwrap();
-    for cmd in ["`case-study`", "`creep`", "`fit-receptance`"] {
+    for cmd in ["`case-study`", "`creep`", "`fit-receptance`", "`screen`"] {
         assert!(readme.contains(cmd), "{cmd} not documented");
     }
 }
