@@ -7,8 +7,10 @@
 // `!(x > 0.0)` is the idiom that also rejects NaN; `x <= 0.0` would let NaN through.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod case_study;
 pub mod contact;
 pub mod control;
+pub mod design;
 pub mod dynamics;
 pub mod error;
 pub mod field;
@@ -16,8 +18,11 @@ pub mod fit;
 pub mod format;
 pub mod growth;
 pub mod io;
+pub mod output;
+pub mod plan;
 pub mod plot;
 pub mod reference;
+pub mod report;
 pub mod roots;
 pub mod screen;
 pub mod sim2d;

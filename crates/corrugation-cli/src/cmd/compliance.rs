@@ -1,12 +1,12 @@
 //! `compliance`: growth rate against driver compliance (Section 6.2, Fig. 15).
 
 use super::control::TargetArg;
-use super::growth::RangeArg;
+use super::growth::{warn_if_on_range_edge, RangeArg};
 use crate::common::{print_json, print_table, sci, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::control::compliance_curve;
 use corrugation::growth::GrowthRate;
-use corrugation::plot::{Chart, Series};
+use corrugation::plot::Chart;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -17,7 +17,7 @@ pub struct Args {
     #[command(flatten)]
     pub target: TargetArg,
     /// Number of compliance values from 0 to 1.
-    #[arg(long, default_value_t = 11)]
+    #[arg(long, default_value_t = 11, value_parser = crate::common::count_usize::<2, 10_000>)]
     pub steps: usize,
     /// Write the figure (FILE.svg, FILE.png).
     #[arg(long, value_name = "FILE")]
@@ -38,13 +38,11 @@ pub fn run(args: Args) -> Result<()> {
     let model = site.model()?;
     let baseline = site.speed()?;
     let controlled = args.target.controlled(baseline)?;
-    let points = compliance_curve(
-        model,
-        baseline,
-        &controlled,
-        args.steps,
-        args.range.range()?,
-    )?;
+    let range = args.range.range()?;
+    let points = compliance_curve(model, baseline, &controlled, args.steps, range)?;
+    for (c, g) in &points {
+        warn_if_on_range_edge(&format!("compliance {:.0} %: ", 100.0 * c), g, range);
+    }
     if let Some(stem) = &args.plot {
         chart(&points)
             .write(stem)
@@ -53,9 +51,12 @@ pub fn run(args: Args) -> Result<()> {
     if args.output.json {
         let pts: Vec<_> = points
             .iter()
-            .map(|(c, g)| json!({"compliance": c, "growth_rate": g.growth_rate, "dominant_wavelength_m": g.dominant_wavelength_m}))
+            .map(|(c, g)| json!({"compliance": c, "growth_rate": g.growth_rate, "dominant_wavelength_m": g.dominant_wavelength_m, "peak_at_range_edge": g.peak_at_range_edge}))
             .collect();
-        return print_json(&json!({"site": site.name, "points": pts}));
+        let on_edge = points.iter().any(|(_, g)| g.peak_at_range_edge);
+        return print_json(
+            &json!({"site": site.name, "points": pts, "peak_at_range_edge": on_edge}),
+        );
     }
     let rows: Vec<Vec<String>> = points
         .iter()
@@ -73,18 +74,5 @@ pub fn run(args: Args) -> Result<()> {
 
 /// Fig. 15: growth rate against compliance.
 pub fn chart(points: &[(f64, GrowthRate)]) -> Chart {
-    Chart {
-        title: "Growth rate against driver compliance (Fig. 15)".into(),
-        x_label: "driver compliance (%)".into(),
-        y_label: "growth rate Gr (×10⁻⁶ per pass)".into(),
-        series: vec![Series::line(
-            "Eq. (23) with compliance mixture",
-            points
-                .iter()
-                .map(|(c, g)| (100.0 * c, 1e6 * g.growth_rate))
-                .collect(),
-        )],
-        x_log: false,
-        y_log: false,
-    }
+    corrugation::report::compliance_chart(points)
 }

@@ -3,8 +3,8 @@
 use crate::common::{print_json, print_table, sci, write_text, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::control::spread_scaled;
-use corrugation::growth::{GrowthModel, WavelengthRange};
-use corrugation::plot::{Chart, Series};
+use corrugation::growth::{GrowthModel, GrowthRate, WavelengthRange};
+use corrugation::plot::Chart;
 use corrugation::speed::SpeedDistribution;
 use corrugation::units::ms_to_kmh;
 use serde_json::json;
@@ -42,7 +42,7 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     pub spectrum_csv: Option<PathBuf>,
     /// Points of the written spectrum (log-spaced).
-    #[arg(long, default_value_t = 400)]
+    #[arg(long, default_value_t = 400, value_parser = crate::common::count_usize::<2, 100_000>)]
     pub points: usize,
     /// Write the figure of G(λ) for the existing and the controlled distribution
     /// (FILE.svg and FILE.png).
@@ -59,6 +59,7 @@ pub fn run(args: Args) -> Result<()> {
     let dist = site.speed()?;
     let range = args.range.range()?;
     let gr = model.growth_rate(dist, range)?;
+    warn_if_on_range_edge("", &gr, range);
     if let Some(path) = &args.spectrum_csv {
         let mut text = String::from("wavelength_m,growth_per_pass\n");
         for (l, g) in spectrum(model, dist, range, args.points) {
@@ -78,6 +79,7 @@ pub fn run(args: Args) -> Result<()> {
             "growth_rate": gr.growth_rate,
             "dominant_wavelength_m": gr.dominant_wavelength_m,
             "dominant_frequency_hz": gr.dominant_frequency_hz,
+            "peak_at_range_edge": gr.peak_at_range_edge,
             "mean_speed_kmh": ms_to_kmh(dist.mean()),
             "sd_speed_kmh": ms_to_kmh(dist.sd()),
             "annual_rate": site.wheelset_passes_per_year.map(|n| gr.growth_rate * n),
@@ -103,17 +105,26 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-/// (λ, G(λ)) on a log grid.
-pub fn spectrum(
-    model: &GrowthModel,
-    dist: &SpeedDistribution,
-    range: WavelengthRange,
-    n: usize,
-) -> Vec<(f64, f64)> {
-    let grid = range.log_grid(n);
-    let g = model.growth_spectrum(dist, &grid);
-    grid.into_iter().zip(g).collect()
+/// A warning on stderr when the maximum of G(λ) lies on an end of the searched range
+/// (the true maximum is then outside it); `what` names the distribution if several.
+pub fn warn_if_on_range_edge(what: &str, gr: &GrowthRate, range: WavelengthRange) {
+    if !gr.peak_at_range_edge {
+        return;
+    }
+    let (end, option) = if gr.dominant_wavelength_m <= range.min_m {
+        ("lower", "--min-wavelength-mm")
+    } else {
+        ("upper", "--max-wavelength-mm")
+    };
+    eprintln!(
+        "warning: {what}the maximum of G(λ) lies on the {end} end of the wavelength range \
+         ({} mm): the true maximum is outside the range and Gr is only the largest value \
+         inside it; widen {option}",
+        sci(1e3 * gr.dominant_wavelength_m)
+    );
 }
+
+pub use corrugation::report::spectrum;
 
 /// The G(λ) figure for the existing and a controlled distribution.
 pub fn spectrum_chart(
@@ -123,30 +134,7 @@ pub fn spectrum_chart(
     sd_scale: f64,
     range: WavelengthRange,
 ) -> Result<Chart> {
-    let to_plot = |d: &SpeedDistribution| -> Vec<(f64, f64)> {
-        spectrum(model, d, range, 600)
-            .into_iter()
-            .map(|(l, g)| (l * 1e3, g * 1e6))
-            .collect()
-    };
-    Ok(Chart {
-        title: "Expected growth spectrum G(λ) (Eq. 23)".into(),
-        x_label: "wavelength λ (mm)".into(),
-        y_label: "growth per pass G (×10⁻⁶)".into(),
-        series: vec![
-            Series::line(
-                format!("existing, sd {:.1} km/h", ms_to_kmh(existing.sd())),
-                to_plot(existing),
-            ),
-            Series::dashed(
-                format!(
-                    "controlled (sd ×{sd_scale}), sd {:.1} km/h",
-                    ms_to_kmh(controlled.sd())
-                ),
-                to_plot(controlled),
-            ),
-        ],
-        x_log: true,
-        y_log: false,
-    })
+    Ok(corrugation::report::growth_spectrum_chart(
+        model, existing, controlled, sd_scale, range,
+    ))
 }

@@ -13,6 +13,7 @@
 pub mod coupling;
 pub mod examples;
 pub mod synthetic;
+pub mod wavelength;
 
 use crate::error::{Error, Result};
 use num_complex::Complex64;
@@ -155,7 +156,8 @@ impl MeasuredReceptance {
         for (i, (&f, r)) in frequency_hz.iter().zip(&receptance_m_per_n).enumerate() {
             if !(f.is_finite() && f > 0.0) {
                 return Err(bad(format!(
-                    "point {i}: frequency must be finite and > 0 Hz, got {f}"
+                    "point {i}: frequency must be finite and > 0 Hz, got {}",
+                    crate::error::short(f)
                 )));
             }
             if !(r.re.is_finite() && r.im.is_finite()) {
