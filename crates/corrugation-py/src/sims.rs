@@ -85,7 +85,10 @@ pub fn tune(
         Ok((t, data))
     })?;
     let mut v = corrugation::output::tune_json(&t, &data);
-    v["tuned_site_toml"] = json!(tuned_site(site, &t).py()?.to_toml().py()?);
+    v["tuned_site_toml"] = json!(tuned_site(site, &t, std::path::Path::new("."))
+        .py()?
+        .to_toml()
+        .py()?);
     json_text(&v)
 }
 

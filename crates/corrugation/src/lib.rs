@@ -15,6 +15,7 @@ pub mod dynamics;
 pub mod error;
 pub mod field;
 pub mod fit;
+pub mod format;
 pub mod growth;
 pub mod io;
 pub mod output;

@@ -51,9 +51,9 @@ pub fn field_json(a: &FieldAnalysis) -> Value {
         "annual_rate_fft": a.fft.annual_rate,
         "passes_to_limit_fft": a.fft.passes_to_limit,
         "years_to_limit_fft": a.fft.years_to_limit,
-        "limit_amplitude_um": a.options.limit_amplitude_m * 1e6,
+        "limit_amplitude_um": crate::format::user_value(a.options.limit_amplitude_m * 1e6),
         "wheelset_passes_per_year": a.options.passes_per_year,
-        "band_pass_mm": [a.options.profile.short_wavelength_m * 1e3, a.options.profile.long_wavelength_m * 1e3],
+        "band_pass_mm": [crate::format::user_value(a.options.profile.short_wavelength_m * 1e3), crate::format::user_value(a.options.profile.long_wavelength_m * 1e3)],
         "fft": method_json(&a.fft),
         "third_octave": method_json(&a.third_octave),
         "measurements": measurements,
@@ -116,6 +116,7 @@ pub fn tune_json(t: &Tuning, data: &FieldData) -> serde_json::Value {
             "dominant_wavelength_sd_m": data.dominant_wavelength_sd_m,
         },
         "termination": t.termination,
+        "fit_quality": t.quality,
     })
 }
 

@@ -1,7 +1,7 @@
 //! `field --campaign F`: measured spectra, dominant wavelength and field growth rate
 //! (Section 3, Eq. 1, Figs. 2–5).
 
-use crate::common::{print_json, print_table, sci, OutputArg, SiteArg};
+use crate::common::{count, print_json, print_table, sci, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::field::analysis::{FieldAnalysis, MethodResult};
 use corrugation::field::{analyse_campaign, load_campaign, FieldOptions, ProfileOptions};
@@ -97,7 +97,7 @@ fn print_summary(a: &FieldAnalysis, name: &str) {
             "at λ (mm)",
             &format!(
                 "{} mm band (dB re 1 µm)",
-                a.dominant_band.nominal_wavelength_m * 1e3
+                sci(a.dominant_band.nominal_wavelength_m * 1e3)
             ),
         ],
         &rows,
@@ -133,8 +133,14 @@ fn print_summary(a: &FieldAnalysis, name: &str) {
                     "passes since grinding to {} µm",
                     sci(a.options.limit_amplitude_m * 1e6)
                 ),
-                opt(a.fft.passes_to_limit),
-                opt(a.third_octave.passes_to_limit),
+                a.fft
+                    .passes_to_limit
+                    .map(count)
+                    .unwrap_or_else(|| "-".into()),
+                a.third_octave
+                    .passes_to_limit
+                    .map(count)
+                    .unwrap_or_else(|| "-".into()),
             ],
             vec![
                 "years since grinding to the limit".into(),

@@ -16,8 +16,8 @@
 //! the folder is touched.
 
 use crate::common::{
-    is_figure_of, print_json, print_table, progress, sci, write_text, CheckpointClock, OutputArg,
-    OwnedOutputs, SiteArg,
+    count, is_figure_of, print_json, print_table, progress, sci, write_text, CheckpointClock,
+    OutputArg, OwnedOutputs, SiteArg,
 };
 use anyhow::{bail, Context, Result};
 use corrugation::control::spread_scaled;
@@ -399,7 +399,7 @@ fn finish(
         "analysis_start_m": sim.analysis_start_m(),
         "contact": format!("{:?}", args.contact).to_lowercase(),
         "path": format!("{:?}", args.path).to_lowercase(),
-        "speeds": inp.speeds.describe(),
+        "speeds": inp.speeds.summary(),
         "profile_final": args.out.join("profile_final.csv"),
     });
     write_text(
@@ -412,7 +412,7 @@ fn finish(
     print_table(
         &["quantity", "value"],
         &[
-            vec!["wheelset passes".into(), sci(out.wheelset_passes)],
+            vec!["wheelset passes".into(), count(out.wheelset_passes)],
             vec!["simulated passes".into(), out.simulated_passes.to_string()],
             vec![
                 "peak growth rate (fit, per pass)".into(),

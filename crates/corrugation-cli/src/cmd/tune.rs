@@ -10,7 +10,7 @@ use corrugation::field::analysis::FieldAnalysis;
 use corrugation::fit::tune::{Estimate, FieldData, Tuning};
 use corrugation::growth::WavelengthRange;
 use corrugation::site::Site;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -31,9 +31,13 @@ pub struct Args {
     /// Relative standard deviation of the damping prior.
     #[arg(long, default_value_t = 0.1)]
     pub damping_ratio_rel_sd: f64,
-    /// Write the tuned site file.
+    /// Write the tuned site file (relative data paths are rewritten for its folder).
     #[arg(long, value_name = "FILE")]
     pub write_site: Option<PathBuf>,
+    /// Accept a poor fit (a normalised residual beyond 1, or an optimiser that did
+    /// not stop regularly): exit 0 and write the site anyway.
+    #[arg(long)]
+    pub accept_poor_fit: bool,
     #[command(flatten)]
     pub output: OutputArg,
 }
@@ -52,9 +56,18 @@ pub fn analyse(campaign: &Option<PathBuf>, site: &Site) -> Result<FieldAnalysis>
         })
 }
 
-/// The site with its [model] replaced by the tuned one.
-pub fn tuned_site(site: &Site, t: &Tuning) -> Result<Site> {
-    Ok(corrugation::fit::workflow::tuned_site(site, t)?)
+/// The site with its [model] replaced by the tuned one
+/// (`corrugation::fit::workflow::tuned_site`); `base` resolves its relative paths.
+pub fn tuned_site(site: &Site, t: &Tuning, base: &Path) -> Result<Site> {
+    Ok(corrugation::fit::workflow::tuned_site(site, t, base)?)
+}
+
+/// Folder of a file path (`.` for a bare name).
+fn folder(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -88,13 +101,49 @@ pub fn run(args: Args) -> Result<()> {
         data.damping_prior[0] = Some((z, args.damping_ratio_rel_sd));
     }
     let t = corrugation::fit::tune(start, dist, &data, WavelengthRange::default())?;
-    let tuned = tuned_site(&site, &t)?;
-    if let Some(path) = &args.write_site {
-        write_text(path, &tuned.to_toml()?)?;
+    let site_dir = args
+        .site
+        .site
+        .as_deref()
+        .map(folder)
+        .unwrap_or(Path::new("."));
+    let tuned = tuned_site(&site, &t, site_dir)?;
+    let accepted = t.quality.acceptable || args.accept_poor_fit;
+    if let Some(path) = args.write_site.as_ref().filter(|_| accepted) {
+        let relocated = Site {
+            raw: tuned.raw.relocated(site_dir, folder(path)),
+            ..tuned.clone()
+        };
+        write_text(path, &relocated.to_toml()?)?;
     }
     if args.output.json {
-        return print_json(&tune_json(&t, &data));
+        print_json(&tune_json(&t, &data))?;
+    } else {
+        print_tuning(&t, &data);
     }
+    if !accepted {
+        anyhow::bail!(
+            "poor fit: the tuned model misses the field data by up to {} standard \
+             deviations ({}){}; --accept-poor-fit to accept it",
+            sci(t.quality.max_abs_normalised_residual),
+            t.termination,
+            if args.write_site.is_some() {
+                "; the site was not written"
+            } else {
+                ""
+            }
+        );
+    }
+    if !t.quality.acceptable {
+        eprintln!(
+            "warning: poor fit accepted (largest normalised residual {})",
+            sci(t.quality.max_abs_normalised_residual)
+        );
+    }
+    Ok(())
+}
+
+fn print_tuning(t: &Tuning, data: &FieldData) {
     let row = |name: &str, e: &Estimate| {
         vec![
             name.to_string(),
@@ -118,15 +167,28 @@ pub fn run(args: Args) -> Result<()> {
     }
     print_table(&["parameter", "value", "sd", "identified"], &rows);
     println!(
-        "field Gr {} ± {}, λ {} mm; tuned Gr {}, λ {} mm ({})",
+        "field Gr {} ± {}, λ {} mm; tuned Gr {}, λ {} mm",
         sci(data.growth_rate),
         sci(data.growth_rate_sd),
         sci(data.dominant_wavelength_m * 1e3),
         sci(t.growth_rate),
         sci(t.dominant_wavelength_m * 1e3),
+    );
+    let residuals: Vec<String> = t
+        .residuals
+        .iter()
+        .map(|(name, r)| format!("{name} {}", sci(*r)))
+        .collect();
+    println!(
+        "fit quality: {} (normalised residuals, model − field in standard deviations: {}); optimiser {}",
+        if t.quality.acceptable {
+            "good, every observation met within its standard deviation"
+        } else {
+            "POOR"
+        },
+        residuals.join(", "),
         t.termination
     );
-    Ok(())
 }
 
 pub use corrugation::output::tune_json;

@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::field::{examples, filter::detrend};
 use crate::growth::{GrowthModel, WavelengthRange};
 use crate::io::Profile;
-use crate::plot::{Chart, Series};
+use crate::plot::{truncate_above, Chart, Series};
 use crate::reference::paper_value;
 use crate::sim2d::accel::accel_error;
 use crate::sim2d::peak::BandSpectrum;
@@ -389,16 +389,51 @@ fn fig13(a: &Scenario, b: &Scenario) -> Chart {
     }
 }
 
+/// The limiting amplitude of Fig. 14 (bottom): `control`'s default, µm.
+const FIG14_LIMIT_UM: f64 = 100.0;
+
+/// Fig. 14 (bottom): growth up to a little beyond the limit (the curves stop at
+/// twice it, not at 40,000 µm), with the limit drawn.
 fn fig14(la: &[(f64, f64)], lb: &[(f64, f64)]) -> Chart {
+    let cap = 2.0 * FIG14_LIMIT_UM;
+    let years = la.iter().chain(lb).map(|p| p.0).fold(0.0, f64::max);
     Chart {
         title: "2D model: long-term corrugation growth (Fig. 14, bottom)".into(),
         x_label: "time after grinding (years)".into(),
         y_label: "FFT peak amplitude (µm)".into(),
         series: vec![
-            Series::line("measured sd 4.6 km/h", la.to_vec()),
-            Series::dashed("2 x sd 9.2 km/h", lb.to_vec()),
+            Series::line("measured sd 4.6 km/h", truncate_above(la, cap, true)),
+            Series::dashed("2 x sd 9.2 km/h", truncate_above(lb, cap, true)),
+            Series::dashed(
+                format!("limit {FIG14_LIMIT_UM} µm"),
+                vec![(0.0, FIG14_LIMIT_UM), (years, FIG14_LIMIT_UM)],
+            )
+            .with_color(7),
         ],
         x_log: false,
         y_log: true,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// Fig. 14 (bottom) stops at twice the limit and draws the limit (before: the
+    /// curve ran to 40,000 µm with no line at the limit).
+    #[test]
+    fn fig14_stops_near_the_limit_and_draws_it() {
+        let grow = |rate: f64| -> Vec<(f64, f64)> {
+            (0..=30)
+                .map(|i| (i as f64 * 0.1, 5.0 * (rate * i as f64).exp()))
+                .collect()
+        };
+        let chart = super::fig14(&grow(0.3), &grow(0.1));
+        let y_max = chart
+            .series
+            .iter()
+            .flat_map(|s| &s.points)
+            .map(|p| p.1)
+            .fold(0.0, f64::max);
+        assert!(y_max <= 2.0 * super::FIG14_LIMIT_UM, "{y_max}");
+        assert!(chart.legend_entries().contains(&"limit 100 µm"));
     }
 }

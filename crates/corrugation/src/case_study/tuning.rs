@@ -191,7 +191,7 @@ fn tuning_rows(ctx: &Context) -> Result<Vec<Row>> {
     let analysis = analyse(None, &ctx.site)?;
     let data = field_data(&analysis, start.modes.len())?;
     let t = crate::fit::tune(start, dist, &data, WavelengthRange::default())?;
-    let tuned = tuned_site(&ctx.site, &t)?;
+    let tuned = tuned_site(&ctx.site, &t, Path::new("."))?;
     let regrowth = tuned
         .model()?
         .growth_rate(tuned.speed()?, WavelengthRange::default())?;

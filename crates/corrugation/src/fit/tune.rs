@@ -73,7 +73,43 @@ pub struct Tuning {
     /// Gr and λ* of the tuned model.
     pub growth_rate: f64,
     pub dominant_wavelength_m: f64,
+    /// Why the optimiser stopped, in words (not a verdict: see `quality`).
     pub termination: String,
+    /// How well the tuned model meets the data.
+    pub quality: FitQuality,
+}
+
+/// How well a tuning meets its data, from the normalised residuals
+/// (model − observation)/σ.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct FitQuality {
+    /// Largest |normalised residual|.
+    pub max_abs_normalised_residual: f64,
+    /// Root mean square of the normalised residuals.
+    pub rms_normalised_residual: f64,
+    /// The optimiser stopped regularly (not on an iteration limit or a failure).
+    pub optimiser_stopped_regularly: bool,
+    /// Every observation met within its standard deviation (|r| ≤ 1) and the
+    /// optimiser stopped regularly. The tune command's observations (Gr, λ* and
+    /// optional damping priors) are fewer than the parameters, so a model that can
+    /// reach the data meets them exactly; a residual beyond its σ means it cannot,
+    /// or the search got stuck.
+    pub acceptable: bool,
+}
+
+impl FitQuality {
+    /// The quality of `residuals` (normalised) after a stop that was `regular`.
+    pub fn of(residuals: &[f64], regular: bool) -> Self {
+        let n = residuals.len().max(1) as f64;
+        let max_abs = residuals.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+        let rms = (residuals.iter().map(|r| r * r).sum::<f64>() / n).sqrt();
+        FitQuality {
+            max_abs_normalised_residual: max_abs,
+            rms_normalised_residual: rms,
+            optimiser_stopped_regularly: regular,
+            acceptable: regular && max_abs <= 1.0,
+        }
+    }
 }
 
 /// Tunes `start` (its Kb and modes are the start values) to `data` under `dist`.
@@ -99,22 +135,39 @@ pub fn tune(
     for m in &start.modes {
         params.extend([m.kc.ln(), m.omega.ln(), m.zeta.ln()]);
     }
+    let start_params = DVector::from_vec(params);
     let problem = TuneProblem {
         dist: dist.clone(),
         data: data.clone(),
         range,
-        params: DVector::from_vec(params),
+        params: start_params.clone(),
+        last_valid: start_params,
     };
-    let (done, report) = LevenbergMarquardt::new()
+    let (mut done, report) = LevenbergMarquardt::new()
         .with_patience(50)
         .minimize(problem);
+    let mut termination = super::describe_termination(&report.termination);
+    let mut regular = report.termination.was_successful();
+    if done.model().is_none() || done.residuals().is_none() {
+        // The search stepped out of the model's valid range (a datum it cannot
+        // meet pulls a parameter to a bound): report the last valid point, as a
+        // failed fit, rather than nothing.
+        done.params = done.last_valid.clone();
+        termination = "failed: the search left the model's valid range (kb ≤ 1, kc ≤ 1000, \
+                       1e-6 ≤ damping_ratio ≤ 10); the last valid parameters are shown"
+            .into();
+        regular = false;
+    }
     let model = done
         .model()
         .ok_or_else(|| Error::Numerical("tuning left the valid parameter range".into()))?;
-    let j = done
-        .jacobian()
-        .ok_or_else(|| Error::Numerical("tuning: Jacobian not finite".into()))?;
-    let (sd, identified) = linearised_errors(&j);
+    let n = done.params.len();
+    // At the edge of the valid range the central differences may step outside:
+    // then no uncertainty is known and nothing counts as identified.
+    let (sd, identified) = match done.jacobian() {
+        Some(j) => linearised_errors(&j),
+        None => (vec![f64::NAN; n], vec![false; n]),
+    };
     let est = |i: usize, value: f64| Estimate {
         value,
         // sd of ln p → absolute sd ≈ p · sd(ln p).
@@ -132,22 +185,20 @@ pub fn tune(
         })
         .collect();
     let rate = model.growth_rate(dist, range)?;
-    let residuals = done
-        .residual_names()
-        .into_iter()
-        .zip(
-            done.residuals()
-                .map(|r| r.as_slice().to_vec())
-                .unwrap_or_default(),
-        )
-        .collect();
+    let normalised = done
+        .residuals()
+        .map(|r| r.as_slice().to_vec())
+        .unwrap_or_default();
+    let quality = FitQuality::of(&normalised, regular);
+    let residuals = done.residual_names().into_iter().zip(normalised).collect();
     Ok(Tuning {
         kb: est(0, model.kb),
         modes,
         residuals,
         growth_rate: rate.growth_rate,
         dominant_wavelength_m: rate.dominant_wavelength_m,
-        termination: format!("{:?}", report.termination),
+        termination,
+        quality,
         model,
     })
 }
@@ -186,6 +237,8 @@ struct TuneProblem {
     data: FieldData,
     range: WavelengthRange,
     params: DVector<f64>,
+    /// The last parameters LM set that make a valid model.
+    last_valid: DVector<f64>,
 }
 
 impl TuneProblem {
@@ -257,6 +310,9 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for TuneProblem {
 
     fn set_params(&mut self, x: &DVector<f64>) {
         self.params = x.clone();
+        if self.model_at(x).is_some() {
+            self.last_valid = x.clone();
+        }
     }
 
     fn params(&self) -> DVector<f64> {
@@ -339,6 +395,7 @@ mod tests {
                 e.value
             );
         };
+        assert!(t.quality.acceptable, "{:?}", t.quality);
         check(t.kb, 2.4e-6, "kb");
         check(t.modes[0].kc, 0.785, "kc");
         check(t.modes[0].natural_frequency_rad_s, 850.0, "omega");
@@ -377,5 +434,29 @@ mod tests {
             "{}",
             t.dominant_wavelength_m
         );
+    }
+
+    /// A field growth rate the model cannot produce (negative: corrugation that
+    /// shrinks) is a failed fit: reported, not acceptable (before: "Converged" or an
+    /// error with no result).
+    #[test]
+    fn unreachable_data_is_a_poor_fit() {
+        let d = dist();
+        let data = FieldData {
+            growth_rate: -8.77e-6,
+            growth_rate_sd: 0.05e-6,
+            dominant_wavelength_m: 0.101,
+            dominant_wavelength_sd_m: 0.0004,
+            spectrum: vec![],
+            damping_prior: vec![None],
+        };
+        let t = tune(&table1(), &d, &data, WavelengthRange::default()).unwrap();
+        assert!(!t.quality.acceptable, "{:?}", t.quality);
+        assert!(
+            t.quality.max_abs_normalised_residual > 1.0,
+            "{:?}",
+            t.quality
+        );
+        assert!(!t.termination.contains('{'), "{}", t.termination);
     }
 }

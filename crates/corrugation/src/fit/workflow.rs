@@ -58,24 +58,30 @@ pub fn analyse_in(
     analyse_campaign(&measurements, options)
 }
 
-/// The site with its `[model]` replaced by the tuned one.
-pub fn tuned_site(site: &Site, t: &Tuning) -> Result<Site> {
+/// Significant digits of the tuned parameters in a written site: far below their
+/// uncertainty (≥ 1e-3 relative), so the rounding does not change the model.
+pub const TUNED_DIGITS: usize = 5;
+
+/// The site with its `[model]` replaced by the tuned one (to [`TUNED_DIGITS`]);
+/// `base` is the folder that resolves the site's relative paths.
+pub fn tuned_site(site: &Site, t: &Tuning, base: &Path) -> Result<Site> {
+    let r = |v: f64| crate::format::round_sig(v, TUNED_DIGITS);
     let mut raw = site.raw.clone();
     raw.model = Some(RawModel {
-        kb: t.model.kb,
+        kb: r(t.model.kb),
         modes: t
             .model
             .modes
             .iter()
             .map(|m| RawMode {
-                kc: m.kc,
-                natural_frequency_rad_s: m.omega,
-                damping_ratio: m.zeta,
+                kc: r(m.kc),
+                natural_frequency_rad_s: r(m.omega),
+                damping_ratio: r(m.zeta),
             })
             .collect(),
     });
     if !raw.name.contains("tuned") {
         raw.name = format!("{} (tuned)", raw.name);
     }
-    Site::from_raw(raw, &site.source, Path::new("."))
+    Site::from_raw(raw, &site.source, base)
 }

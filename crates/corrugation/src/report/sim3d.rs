@@ -159,7 +159,10 @@ pub fn growth_chart(
 ) -> Chart {
     let mut series = Vec::new();
     let mut n_max: f64 = 0.0;
-    for (label, sets, agg, analytic) in curves {
+    // One colour per curve (mean, CI edges) and one per analytic line; two legend
+    // entries per curve: the mean with its band, and the analytic rate.
+    for (c_index, (label, sets, agg, analytic)) in curves.iter().enumerate() {
+        let (mean_color, analytic_color) = (2 * c_index, 2 * c_index + 1);
         let per = agg.wheelset_passes_per_bogie_pass;
         let c = growth_curve(sets, agg.dominant_bin);
         let pts = |f: f64| -> Vec<(f64, f64)> {
@@ -169,13 +172,22 @@ pub fn growth_chart(
                 .collect()
         };
         n_max = n_max.max((c.len() - 1) as f64 * per);
-        series.push(Series::line(
-            format!("3D {label}, mean of {} sets", sets.len()),
-            pts(0.0),
-        ));
+        let band = if sets.len() > 1 {
+            ", dashed: 95 % CI"
+        } else {
+            ""
+        };
+        series.push(
+            Series::line(
+                format!("3D {label}, mean of {} sets{band}", sets.len()),
+                pts(0.0),
+            )
+            .with_color(mean_color),
+        );
         if sets.len() > 1 {
-            series.push(Series::dashed(format!("3D {label}, 95 % CI"), pts(1.0)));
-            series.push(Series::dashed(format!("3D {label}, 95 % CI "), pts(-1.0)));
+            for side in [1.0, -1.0] {
+                series.push(Series::dashed("", pts(side)).with_color(mean_color));
+            }
         }
         if let Some(g) = analytic {
             let pts: Vec<(f64, f64)> = (0..=50)
@@ -184,10 +196,16 @@ pub fn growth_chart(
                     (n, (1.0 + g).powf(n))
                 })
                 .collect();
-            series.push(Series::dashed(
-                format!("analytic (Eq. 23) {label}, Gr = {g:.2e}"),
-                pts,
-            ));
+            series.push(
+                Series::line(
+                    format!(
+                        "analytic (Eq. 23) {label}, Gr = {}",
+                        crate::format::sig(*g, 5)
+                    ),
+                    pts,
+                )
+                .with_color(analytic_color),
+            );
         }
     }
     if let Some(g) = field {
@@ -197,7 +215,10 @@ pub fn growth_chart(
                 (n, (1.0 + g).powf(n))
             })
             .collect();
-        series.push(Series::points(format!("field fit, Gr = {g:.2e}"), pts));
+        series.push(
+            Series::points(format!("field fit, Gr = {}", crate::format::sig(g, 5)), pts)
+                .with_color(2 * curves.len()),
+        );
     }
     Chart {
         title: title.into(),
@@ -239,19 +260,27 @@ pub fn spectrum_chart(initial: &RailProfiles, sets: &[SetResult]) -> Chart {
     }
 }
 
+/// Track length shown in Fig. 12: the last 4 m (about six sleeper bays), every
+/// sample, so the sleeper period and the corrugation are both resolved.
+const POWER_EXCERPT_M: f64 = 4.0;
+
 /// Fig. 12: lateral and longitudinal frictional power of the leading low wheel.
 pub fn power_chart(sets: &[SetResult], dx: f64) -> Chart {
     let s = &sets[0];
-    let dec = 10;
     let pts = |p: &[f64]| -> Vec<(f64, f64)> {
+        let from = p
+            .len()
+            .saturating_sub((POWER_EXCERPT_M / dx).round() as usize);
         p.iter()
             .enumerate()
-            .step_by(dec)
+            .skip(from)
             .map(|(i, v)| (i as f64 * dx, v / 1e3))
             .collect()
     };
     Chart {
-        title: "Frictional power along the track, leading low wheel (Fig. 12)".into(),
+        title: format!(
+            "Frictional power along the track, leading low wheel, last {POWER_EXCERPT_M} m (Fig. 12)"
+        ),
         x_label: "track position (m)".into(),
         y_label: "frictional power (kW)".into(),
         series: vec![
