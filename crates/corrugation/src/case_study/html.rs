@@ -29,7 +29,7 @@ const STYLE: &str = "\
 *{box-sizing:border-box}\
 body{font-family:system-ui,-apple-system,'Segoe UI',Roboto,sans-serif;line-height:1.45;margin:0 auto;padding:0 1rem 3rem;max-width:68rem;color:#1a1a1a;background:#fff}\
 h1{font-size:1.6rem;margin:1.2rem 0 .4rem}h2{font-size:1.25rem;margin:2rem 0 .6rem;border-bottom:2px solid #ccd}\
-nav a{margin-right:1rem;white-space:nowrap}\
+nav{display:flex;flex-wrap:wrap;gap:.2rem 1rem}nav a{white-space:nowrap}\
 .scroll{overflow-x:auto;-webkit-overflow-scrolling:touch}\
 table{border-collapse:collapse;font-size:.9rem;min-width:40rem}\
 td,th{padding:.25rem .5rem;border-bottom:1px solid #ddd;vertical-align:top;text-align:left}\
