@@ -32,7 +32,7 @@ pub fn load_site(path: &Path) -> Result<Site> {
 /// `--site FILE` (default: the embedded case-study site).
 #[derive(clap::Args, Debug, Clone)]
 pub struct SiteArg {
-    /// Site file (TOML, see DESIGN.md); the embedded case-study site if absent.
+    /// Site file (TOML, see docs/site-file.md); the embedded case-study site if absent.
     #[arg(long, value_name = "FILE")]
     pub site: Option<PathBuf>,
 }

@@ -63,7 +63,7 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-/// The JSON object of DESIGN.md (`field`), with the details of both methods.
+/// The JSON object of docs/json.md (`field`), with the details of both methods.
 pub fn to_json(a: &FieldAnalysis) -> Value {
     corrugation::output::field_json(a)
 }

@@ -107,7 +107,7 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-/// The JSON object of DESIGN.md (`speeds`).
+/// The JSON object of docs/json.md (`speeds`).
 pub fn to_json(s: &SpeedLogStats) -> Value {
     corrugation::output::speeds_json(s)
 }

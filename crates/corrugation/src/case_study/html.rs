@@ -6,16 +6,10 @@
 
 use super::{CaseStudy, Row, Section};
 
-/// 4 significant digits, fixed for moderate magnitudes, scientific otherwise.
+/// 5 significant digits, trailing zeros dropped (`25874`, `8.6348e-6`): the shared
+/// formatter of the tables.
 fn number(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    if (1e-2..1e5).contains(&v.abs()) {
-        format!("{v:.4}")
-    } else {
-        format!("{v:.4e}")
-    }
+    crate::format::sig(v, 5)
 }
 
 fn escape(t: &str) -> String {
