@@ -258,8 +258,11 @@ def test_tune_equals_cli_json():
     for k in ["kb", "growth_rate", "dominant_wavelength_m"]:
         assert py[k] == pytest.approx(ref[k], **SAME), k
     tuned = c.Tuning(**py).tuned_site()
-    # The tuned site reproduces the tuned Gr (the same model).
-    assert c.growth_rate(tuned).growth_rate == pytest.approx(py["growth_rate"], rel=1e-9)
+    # The tuned site reproduces the tuned Gr: its parameters are written to 5
+    # significant digits (relative rounding <= 5e-6 each); Gr near a resonance of
+    # width zeta ~ 0.014 amplifies an error in omega by ~1/zeta, so 5e-4 (the CLI's
+    # tune test uses the same bound).
+    assert c.growth_rate(tuned).growth_rate == pytest.approx(py["growth_rate"], rel=5e-4)
 
 
 # ------------------------------------------------------------- simulations ----

@@ -96,7 +96,7 @@ class GrowthRate(_Result):
 class ScenarioGrowth(_Result):
     """Growth under one distribution: Gr (per pass), dominant wavelength (m) and
     frequency (Hz), wheelset passes and years from the initial to the limit amplitude,
-    annual rate Gr x n_year."""
+    annual rate Gr x n_year, and whether the maximum is on an end of the range."""
 
     growth_rate: float
     dominant_wavelength_m: float
@@ -104,6 +104,9 @@ class ScenarioGrowth(_Result):
     passes_to_limit: float
     years_to_limit: Optional[float]
     annual_rate: Optional[float]
+    #: True when the maximum sits on an end of the wavelength range (Gr is then a
+    #: lower bound of the true maximum).
+    peak_at_range_edge: bool = False
 
 
 @dataclass(frozen=True)
