@@ -28,9 +28,14 @@ fn dir() -> PathBuf {
     d
 }
 
+/// Writes through a per-thread temporary and a rename: tests on parallel threads
+/// write the same site file, and a plain rewrite (truncate, then write) could be
+/// read half-written by the other test.
 fn write(name: &str, text: &str) -> PathBuf {
     let p = dir().join(name);
-    std::fs::write(&p, text).unwrap();
+    let staged = dir().join(format!("{name}.{:?}.part", std::thread::current().id()));
+    std::fs::write(&staged, text).unwrap();
+    std::fs::rename(&staged, &p).unwrap();
     p
 }
 

@@ -120,13 +120,20 @@ fn mutate(seed: &str, edits: &[Edit]) -> Vec<u8> {
 }
 
 /// A folder with the files the seed site and campaign name.
+/// The data folder the seed sites refer to, written once per test process: the
+/// tests run on parallel threads, and rewriting the files while another test reads
+/// them (truncate, then write) made `seeds_are_valid` fail at random.
 fn data_dir() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("corr-fuzz-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    std::fs::write(d.join("speeds.csv"), SPEEDS).unwrap();
-    std::fs::write(d.join("a.csv"), PROFILE).unwrap();
-    std::fs::write(d.join("b.csv"), PROFILE).unwrap();
-    d
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| {
+        let d = std::env::temp_dir().join(format!("corr-fuzz-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        std::fs::write(d.join("speeds.csv"), SPEEDS).unwrap();
+        std::fs::write(d.join("a.csv"), PROFILE).unwrap();
+        std::fs::write(d.join("b.csv"), PROFILE).unwrap();
+        d
+    })
+    .clone()
 }
 
 const SPEEDS: &str = "# log\ntime_s,speed_kmh\n0,50.5\n1,60\n2,48.25\n3,55\n4,1e1\n";
