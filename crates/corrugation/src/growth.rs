@@ -16,7 +16,10 @@ use crate::speed::{Feature, SpeedDistribution};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
+mod refine;
 mod scan;
+
+use refine::{vertex, Peak};
 
 /// One mode of the combined wheel/rail system (Table 1, Eq. 24).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -142,6 +145,54 @@ impl GrowthModel {
         )
     }
 
+    /// E[ln|H|] for ranking the scan nodes: the coarse rule, and where |w| is small
+    /// the first-order integrand ln|1 + w| ≈ Re w = Kb (1 − Σ Kcᵢ Re 1/Dᵢ), which
+    /// needs no logarithm and no complex division. Its error, below ½|w|² per point,
+    /// is ≤ ½ max|w| of the spectrum's variation (which is itself of order |w|).
+    fn coarse_log_growth(
+        &self,
+        dist: &SpeedDistribution,
+        wavelength: f64,
+        first_order: bool,
+    ) -> f64 {
+        if !first_order {
+            return self.expected_log_growth_with(dist, wavelength, Accuracy::Coarse);
+        }
+        let k = 2.0 * PI / wavelength;
+        let re_w = |v: f64| {
+            let sum: f64 = self
+                .modes
+                .iter()
+                .map(|m| {
+                    let s = k * v / m.omega;
+                    let (re, im) = (1.0 - s * s, 2.0 * m.zeta * s);
+                    m.kc * re / (re * re + im * im)
+                })
+                .sum();
+            self.kb * (1.0 - sum)
+        };
+        quadrature::expect_with(dist, &re_w, &self.features(wavelength), Accuracy::Coarse)
+    }
+
+    /// An upper bound on |w| = |H − 1| over all excitations:
+    /// Kb (1 + Σ Kcᵢ max|1/Dᵢ|), max|1/D| = 1/(2ζ√(1 − ζ²)) for ζ < 1/√2, else 1.
+    fn max_deviation(&self) -> f64 {
+        let peaks: f64 = self
+            .modes
+            .iter()
+            .map(|m| {
+                let z = m.zeta;
+                let max_inv = if z < std::f64::consts::FRAC_1_SQRT_2 {
+                    1.0 / (2.0 * z * (1.0 - z * z).sqrt())
+                } else {
+                    1.0
+                };
+                m.kc * max_inv
+            })
+            .sum();
+        self.kb * (1.0 + peaks)
+    }
+
     /// G(λ) = exp(E_V[ln|H(2πV/λ)|]) − 1 (Eq. 2, 23); for one speed |H| − 1 (Eq. 25).
     pub fn growth_at(&self, dist: &SpeedDistribution, wavelength: f64) -> f64 {
         self.expected_log_growth(dist, wavelength).exp_m1()
@@ -178,9 +229,10 @@ impl GrowthModel {
         range: WavelengthRange,
     ) -> Result<GrowthRate> {
         let nodes = scan::grid(self, dist, range.min_m.ln(), range.max_m.ln());
+        let first_order = self.max_deviation() <= FIRST_ORDER_DEVIATION;
         let coarse: Vec<f64> = nodes
             .iter()
-            .map(|&u| self.expected_log_growth_with(dist, u.exp(), Accuracy::Coarse))
+            .map(|&u| self.coarse_log_growth(dist, u.exp(), first_order))
             .collect();
         let top = coarse.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let bottom = coarse.iter().copied().fold(f64::INFINITY, f64::min);
@@ -223,115 +275,16 @@ impl GrowthModel {
             peak_at_range_edge: peak.at_range_edge,
         })
     }
-
-    /// The local maximum of E[ln|H|] next to scan node `i` (a local maximum of the
-    /// coarse samples), at full accuracy.
-    ///
-    /// Fast path: the slope dE/d ln λ is positive at the left and negative at the right
-    /// end of a bracket, and its root (Brent, 1e-9 in ln λ) is the peak; the grid puts
-    /// at most one extremum between the neighbours of node `i`. The bracket is first
-    /// a narrow one around `guess` (the vertex of the parabola through the samples,
-    /// which saves Brent iterations), then the neighbours. Otherwise (the coarse samples
-    /// misplaced the maximum, or it is on an end of the range) E itself is maximised
-    /// on the bracket by Brent's method; if the maximum is at an end of the bracket
-    /// where E still rises outwards, the bracket moves one node that way and the
-    /// search repeats, until the peak is inside or the range ends.
-    fn climb(&self, dist: &SpeedDistribution, nodes: &[f64], i: usize, guess: Option<f64>) -> Peak {
-        let e = |u: f64| self.expected_log_growth(dist, u.exp());
-        let slope = |u: f64| self.log_growth_slope(dist, u.exp());
-        let last = nodes.len() - 1;
-        let (mut lo, mut hi) = (i.saturating_sub(1), (i + 1).min(last));
-        if let Some(g) = guess {
-            let half = NARROW_BRACKET * (nodes[hi] - nodes[lo]);
-            let (a, c) = ((g - half).max(nodes[lo]), (g + half).min(nodes[hi]));
-            if slope(a) > 0.0 && slope(c) < 0.0 {
-                if let Some(u) = crate::roots::brent(slope, a, c, 1e-9) {
-                    return Peak::inside(u, e(u));
-                }
-            }
-        }
-        // −1 once the search moved left, +1 right: it never turns back.
-        let mut moved = 0i8;
-        loop {
-            let (a, c) = (nodes[lo], nodes[hi]);
-            let (slope_a, slope_c) = (slope(a), slope(c));
-            if slope_a > 0.0 && slope_c < 0.0 {
-                if let Some(u) = crate::roots::brent(slope, a, c, 1e-9) {
-                    return Peak::inside(u, e(u));
-                }
-            }
-            let (u, neg) = crate::roots::minimize(|u| -e(u), a, c, 1e-10);
-            let (inner, ea, ec) = (-neg, e(a), e(c));
-            if ea >= inner && slope_a <= 0.0 && moved <= 0 {
-                if lo == 0 {
-                    return Peak::on_edge(a, ea);
-                }
-                moved = -1;
-                (lo, hi) = (lo - 1, lo + 1);
-            } else if ec >= inner && slope_c >= 0.0 && moved >= 0 {
-                if hi == last {
-                    return Peak::on_edge(c, ec);
-                }
-                moved = 1;
-                (lo, hi) = (hi - 1, hi + 1);
-            } else {
-                return Peak::inside(u, inner);
-            }
-        }
-    }
 }
 
-/// Half-width of the narrow first bracket of [`GrowthModel::climb`] as a fraction of
-/// the two-step bracket: the parabola's vertex is off the peak by a few per cent of a
-/// step (the peak is asymmetric, the coarse samples carry 1e-4 relative error).
-const NARROW_BRACKET: f64 = 0.1;
-
-/// The vertex of the parabola through the samples at `i − 1`, `i`, `i + 1`, if `i`
-/// is an interior local maximum of the samples (then the vertex lies between).
-fn vertex(nodes: &[f64], values: &[f64], i: usize) -> Option<f64> {
-    if i == 0 || i + 1 >= nodes.len() {
-        return None;
-    }
-    let (x0, x1, x2) = (nodes[i - 1], nodes[i], nodes[i + 1]);
-    let (y0, y1, y2) = (values[i - 1], values[i], values[i + 1]);
-    let (d0, d2) = ((x1 - x0) * (y1 - y2), (x1 - x2) * (y1 - y0));
-    let denominator = d0 - d2;
-    if !(denominator.abs() > 0.0) {
-        return None;
-    }
-    let v = x1 - 0.5 * ((x1 - x0) * d0 - (x1 - x2) * d2) / denominator;
-    (v > x0 && v < x2).then_some(v)
-}
+/// Largest |w| for which the scan ranks nodes with the first-order integrand: the
+/// ranking error is then ≤ 5e-4 of the spectrum's variation, far inside the
+/// candidate margin below (the refinement itself is exact).
+const FIRST_ORDER_DEVIATION: f64 = 1e-3;
 
 /// Sampled maxima below `top − CANDIDATE_FRACTION·(top − bottom)` are not refined
 /// (see [`GrowthModel::growth_rate`]).
 const CANDIDATE_FRACTION: f64 = 0.25;
-
-/// A refined local maximum of E[ln|H|].
-#[derive(Debug, Clone, Copy)]
-struct Peak {
-    ln_wavelength: f64,
-    log_growth: f64,
-    at_range_edge: bool,
-}
-
-impl Peak {
-    fn inside(ln_wavelength: f64, log_growth: f64) -> Self {
-        Peak {
-            ln_wavelength,
-            log_growth,
-            at_range_edge: false,
-        }
-    }
-
-    fn on_edge(ln_wavelength: f64, log_growth: f64) -> Self {
-        Peak {
-            ln_wavelength,
-            log_growth,
-            at_range_edge: true,
-        }
-    }
-}
 
 /// Wavelength range of the search (m).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -37,6 +37,19 @@ const POINTS_PER_PANEL: usize = 8;
 /// relative).
 const COARSE_POINTS_PER_PANEL: usize = 4;
 
+/// A value an expectation can be taken of: a number, or several computed together
+/// from one evaluation (such as a function with its derivatives), so that they share
+/// the quadrature nodes and the density.
+pub trait Additive:
+    Copy + std::ops::Add<Output = Self> + std::ops::Mul<f64, Output = Self>
+{
+    const ZERO: Self;
+}
+
+impl Additive for f64 {
+    const ZERO: f64 = 0.0;
+}
+
 /// Accuracy of an expectation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Accuracy {
@@ -58,33 +71,40 @@ fn rule(accuracy: Accuracy) -> &'static [(f64, f64)] {
 }
 
 /// E[f(V)] over `dist`, see the module documentation.
-pub fn expect(dist: &SpeedDistribution, f: &dyn Fn(f64) -> f64, features: &[Feature]) -> f64 {
+pub fn expect<F: Fn(f64) -> f64 + ?Sized>(
+    dist: &SpeedDistribution,
+    f: &F,
+    features: &[Feature],
+) -> f64 {
     expect_with(dist, f, features, Accuracy::Full)
 }
 
 /// E[f(V)] at a chosen accuracy.
-pub fn expect_with(
+///
+/// Generic over `f` so that the integrand inlines into the quadrature loop (one
+/// indirect call per point was a fifth of the growth-rate time).
+pub fn expect_with<T: Additive, F: Fn(f64) -> T + ?Sized>(
     dist: &SpeedDistribution,
-    f: &dyn Fn(f64) -> f64,
+    f: &F,
     features: &[Feature],
     accuracy: Accuracy,
-) -> f64 {
-    let mut total = 0.0;
+) -> T {
+    let mut total = T::ZERO;
     let mut breaks = Vec::with_capacity(48);
     for (weight, leaf) in dist.leaves() {
-        total += weight * expect_leaf(leaf, f, features, &mut breaks, rule(accuracy));
+        total = total + expect_leaf(leaf, f, features, &mut breaks, rule(accuracy)) * weight;
     }
     total
 }
 
 /// E[f(V)] over one leaf (not a mixture); `breaks` is scratch space.
-fn expect_leaf(
+fn expect_leaf<T: Additive, F: Fn(f64) -> T + ?Sized>(
     leaf: &SpeedDistribution,
-    f: &dyn Fn(f64) -> f64,
+    f: &F,
     features: &[Feature],
     breaks: &mut Vec<f64>,
     nodes: &[(f64, f64)],
-) -> f64 {
+) -> T {
     breaks.clear();
     let scale = match leaf {
         SpeedDistribution::Constant { speed } => return f(*speed),
@@ -122,12 +142,12 @@ fn expect_leaf(
             let inv_sd = 1.0 / sd;
             let norm =
                 inv_sd / ((2.0 * std::f64::consts::PI).sqrt() * super::normal_cdf(mean * inv_sd));
-            integrate_panels(breaks, nodes, &|v| {
+            integrate_panels(breaks, nodes, |v| {
                 let z = (v - mean) * inv_sd;
                 f(v) * norm * (-0.5 * z * z).exp()
             })
         }
-        _ => integrate_panels(breaks, nodes, &|v| f(v) * leaf.pdf(v)),
+        _ => integrate_panels(breaks, nodes, |v| f(v) * leaf.pdf(v)),
     }
 }
 
@@ -164,17 +184,14 @@ fn add_feature_breaks(features: &[Feature], lo: f64, hi: f64, scale: f64, out: &
 }
 
 /// Σ over panels of Gauss–Legendre.
-fn integrate_panels(breaks: &[f64], nodes: &[(f64, f64)], g: &dyn Fn(f64) -> f64) -> f64 {
-    breaks
-        .windows(2)
-        .map(|w| {
-            let (half, mid) = (0.5 * (w[1] - w[0]), 0.5 * (w[1] + w[0]));
-            half * nodes
-                .iter()
-                .map(|(x, wt)| wt * g(mid + half * x))
-                .sum::<f64>()
-        })
-        .sum()
+fn integrate_panels<T: Additive>(breaks: &[f64], nodes: &[(f64, f64)], g: impl Fn(f64) -> T) -> T {
+    breaks.windows(2).fold(T::ZERO, |total, w| {
+        let (half, mid) = (0.5 * (w[1] - w[0]), 0.5 * (w[1] + w[0]));
+        let panel = nodes
+            .iter()
+            .fold(T::ZERO, |acc, (x, wt)| acc + g(mid + half * x) * *wt);
+        total + panel * half
+    })
 }
 
 const XGK: [f64; 8] = [
