@@ -12,6 +12,7 @@
 
 mod convert;
 mod models;
+mod screen;
 mod sims;
 mod study;
 
@@ -37,6 +38,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sims::simulate_3d, m)?)?;
     m.add_function(wrap_pyfunction!(sims::simulate_3d_small_amplitude, m)?)?;
     m.add_function(wrap_pyfunction!(study::case_study, m)?)?;
+    m.add_function(wrap_pyfunction!(screen::screen_network_local, m)?)?;
+    m.add_function(wrap_pyfunction!(screen::screen_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(screen::screen_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(screen::screen_assemble, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

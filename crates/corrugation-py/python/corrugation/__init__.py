@@ -23,6 +23,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _core
+from ._screen import ScreenResult, screen
 
 __version__ = _core.__version__
 
@@ -36,6 +37,7 @@ __all__ = [
     "Figure", "growth_rate", "growth_spectrum", "control", "compliance", "traction",
     "creep", "speed_stats", "read_speed_log", "fit_receptance", "analyse_campaign", "tune",
     "simulate_2d", "simulate_3d", "simulate_3d_small_amplitude", "case_study",
+    "screen", "ScreenResult",
 ]
 
 

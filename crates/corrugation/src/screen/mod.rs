@@ -632,3 +632,142 @@ fn physical_key(row: &NetworkSite, catalog: &Catalog, settings: &ScreenSettings)
         SiteModel::Analytic(_) => None,
     }
 }
+
+/// The sites of `network` named by `ids`, in the order of `ids` (a distributed run's
+/// batch, sent as site ids). An id the network does not have is an error.
+pub fn sites_by_id(network: &Network, ids: &[String]) -> Result<Vec<NetworkSite>> {
+    let index: HashMap<&str, &NetworkSite> = network
+        .sites
+        .iter()
+        .map(|s| (s.site_id.as_str(), s))
+        .collect();
+    ids.iter()
+        .map(|id| {
+            index.get(id.as_str()).map(|s| (*s).clone()).ok_or_else(|| {
+                Error::param(
+                    "site_id",
+                    format!("{id:?} is not a site of {}", network.source.display()),
+                )
+            })
+        })
+        .collect()
+}
+
+/// The reports of batches of `network` (from [`batches`], screened with
+/// [`screen_sites`]) merged into the report [`screen_network`] gives for the whole
+/// network: results in network order, the network's bad rows with the batches'
+/// failures ordered by line, the counts summed.
+pub fn merge_reports(network: &Network, parts: Vec<ScreenReport>) -> ScreenReport {
+    let order: HashMap<&str, usize> = network
+        .sites
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (s.site_id.as_str(), i))
+        .collect();
+    let mut merged = ScreenReport {
+        results: Vec::new(),
+        failures: network
+            .bad_rows
+            .iter()
+            .map(|b| SiteFailure {
+                site_id: b.site_id.clone(),
+                line: b.line,
+                message: b.message.clone(),
+            })
+            .collect(),
+        computed: 0,
+        reused: 0,
+        nodes_computed: 0,
+    };
+    for p in parts {
+        merged.results.extend(p.results);
+        merged.failures.extend(p.failures);
+        merged.computed += p.computed;
+        merged.reused += p.reused;
+        merged.nodes_computed += p.nodes_computed;
+    }
+    merged
+        .results
+        .sort_by_key(|r| order.get(r.site_id.as_str()).copied().unwrap_or(usize::MAX));
+    merged.failures.sort_by_key(|f| f.line);
+    merged
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Batches screened separately and merged give the whole network's report: the
+    /// same results bit for bit (a distributed run's correctness rests on it).
+    #[test]
+    fn merged_batches_equal_the_whole_network() {
+        let dir = std::env::temp_dir().join(format!("corr-screen-merge-{}", std::process::id()));
+        let g = generate::generate(generate::GeneratorSettings {
+            sites: 30,
+            seed: 3,
+            physical_fraction: 0.1,
+        })
+        .unwrap();
+        std::fs::create_dir_all(dir.join("sites")).unwrap();
+        let mut csv = String::new();
+        for (name, text) in &g.files {
+            if name == "network.csv" {
+                csv = text.clone();
+            }
+            std::fs::write(dir.join(name), text).unwrap();
+        }
+        // A bad row (unknown track type) and its failure's place by line.
+        csv.push_str("BAD,300,50,100,1e5,50,4,no_such_track,appendix_b,\n");
+        let network = Network::from_csv_str(&csv, &dir.join("network.csv")).unwrap();
+        assert!(g.physical_sites > 0, "the test needs physical sites");
+        let strategies = strategy::parse_strategies(
+            "[[strategy]]\nname = \"x2\"\nsd_scale = 2.0\n",
+            &dir.join("s.toml"),
+        )
+        .unwrap();
+        let catalog = Catalog::shipped();
+        // Coarse nodes keep the physical part to a few seconds; the identity holds
+        // for any node step.
+        let settings = ScreenSettings {
+            node_step_kmh: 20.0,
+            ..ScreenSettings::default()
+        };
+        let inputs = ScreenInputs {
+            strategies: &strategies,
+            strategies_text: "",
+            catalog: &catalog,
+            settings: &settings,
+        };
+        let cache = NodeCache::in_memory();
+        let whole = screen_network(&network, &inputs, &store::NoStore, &cache, &|_| {});
+        let batches = batches(&network, &catalog, &settings, 5);
+        assert!(batches.len() > 3);
+        let parts = batches
+            .iter()
+            .rev()
+            .map(|b| {
+                let ids: Vec<String> = b
+                    .iter()
+                    .map(|&i| network.sites[i].site_id.clone())
+                    .collect();
+                let sites = sites_by_id(&network, &ids).unwrap();
+                // A fresh cache per batch, as on a separate worker.
+                screen_sites(
+                    &sites,
+                    &inputs,
+                    &store::NoStore,
+                    &NodeCache::in_memory(),
+                    &|_| {},
+                )
+            })
+            .collect();
+        let merged = merge_reports(&network, parts);
+        assert_eq!(merged.results, whole.results);
+        assert_eq!(merged.failures, whole.failures);
+        assert_eq!(merged.failures.len(), 1);
+        assert_eq!(merged.computed, whole.computed);
+        assert_eq!(merged.nodes_computed, whole.nodes_computed);
+        assert!(sites_by_id(&network, &["nope".to_string()]).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
