@@ -11,6 +11,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod convert;
+mod design;
 mod models;
 mod screen;
 mod sims;
@@ -38,6 +39,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sims::simulate_3d, m)?)?;
     m.add_function(wrap_pyfunction!(sims::simulate_3d_small_amplitude, m)?)?;
     m.add_function(wrap_pyfunction!(study::case_study, m)?)?;
+    m.add_function(wrap_pyfunction!(design::design, m)?)?;
+    m.add_function(wrap_pyfunction!(design::plan, m)?)?;
     m.add_function(wrap_pyfunction!(screen::screen_network_local, m)?)?;
     m.add_function(wrap_pyfunction!(screen::screen_plan, m)?)?;
     m.add_function(wrap_pyfunction!(screen::screen_batch, m)?)?;

@@ -37,7 +37,8 @@ __all__ = [
     "Figure", "growth_rate", "growth_spectrum", "control", "compliance", "traction",
     "creep", "speed_stats", "read_speed_log", "fit_receptance", "analyse_campaign", "tune",
     "simulate_2d", "simulate_3d", "simulate_3d_small_amplitude", "case_study",
-    "screen", "ScreenResult",
+    "screen", "ScreenResult", "design", "Design", "DesignEvaluation", "plan",
+    "GrindingPlan", "StrategyPlan",
 ]
 
 
@@ -408,6 +409,114 @@ class CaseStudy(_Result):
         for f in self.figures:
             if f.name == name:
                 return f
+        raise KeyError(name)
+
+
+@dataclass(frozen=True)
+class DesignEvaluation(_Result):
+    """A speed strategy evaluated under the limits (``design --json``'s ``best``):
+    Gr per wheelset pass, dominant wavelength (m) and frequency (Hz), mean
+    journey-time penalty E[L/V] - E[L/V]_measured (s per train over the site), the
+    relative increase of the mean |acceleration| of Eq. 4-5 (0.01 = 1 %), the
+    grind-interval factor ln(1+Gr_base)/ln(1+Gr), the cost saving 1 - 1/factor, the
+    share of trains that follow, whether every limit holds, the strategy's
+    parameters (speeds in km/h) and its ``[speed]`` table (km/h)."""
+
+    growth_rate: float
+    dominant_wavelength_m: float
+    dominant_frequency_hz: float
+    journey_time_penalty_s: float
+    traction_relative_increase: float
+    grind_interval_factor: float
+    grinding_cost_saving_fraction: float
+    compliance: float
+    within_limits: bool
+    strategy: Dict[str, Any]
+    speed: Dict[str, Any]
+
+
+@dataclass(frozen=True)
+class Design(_Result):
+    """The speed strategy that slows corrugation most within the limits (the
+    ``design`` command; keys of ``design --json``): limits (km/h, m, s), the
+    measured traffic's ``baseline`` (growth_rate per pass, dominant_wavelength_m,
+    journey_time_s, mean_abs_accel_m_s2), the ``best`` strategy, the Pareto front
+    of Gr against the journey-time penalty (s), one row per journey-time budget
+    with the paper's scenarios, the number of model evaluations, and the site with
+    the best ``[speed]`` section as TOML (what ``--write-site`` writes)."""
+
+    site: str
+    family: str
+    limits: Dict[str, Any]
+    baseline: Dict[str, float]
+    best: DesignEvaluation
+    pareto: List[Dict[str, float]]
+    budgets: List[Dict[str, Any]]
+    evaluations: int
+    best_site_toml: str
+
+    def best_site(self) -> "Site":
+        """The site with its ``[speed]`` replaced by the best strategy's."""
+        return Site.from_toml_str(self.best_site_toml)
+
+    @property
+    def pareto_journey_time_penalty_s(self) -> np.ndarray:
+        """Journey-time penalty of each Pareto point (s per train)."""
+        return _array([p["journey_time_penalty_s"] for p in self.pareto])
+
+    @property
+    def pareto_growth_rate(self) -> np.ndarray:
+        """Minimum Gr (per wheelset pass) of each Pareto point."""
+        return _array([p["growth_rate"] for p in self.pareto])
+
+
+@dataclass(frozen=True)
+class StrategyPlan(_Result):
+    """The grinding plan of one strategy: grind interval and the dates of the 1st,
+    2nd, ... grind within the horizon (years; quantiles p05, p25, p50, p75, p95,
+    None where unbounded), expected annual cost E[cost/T] with its quantiles, the
+    expected annual saving against the measured traffic and its fraction, the
+    expected grinds in the horizon, ln r of the growth-rate ratio with its sd, and
+    the amplitude band (``amplitude``: ``years`` and the quantiles ``p05`` ...
+    ``p95`` in m, arrays; the figure's data, not in ``plan --json``)."""
+
+    name: str
+    grind_interval_years: Dict[str, Optional[float]]
+    grind_dates_years: List[Dict[str, Optional[float]]]
+    annual_cost: float
+    annual_cost_quantiles: Dict[str, Optional[float]]
+    annual_saving: float
+    saving_fraction: float
+    grinds_in_horizon: float
+    growth_log_ratio: float
+    growth_log_ratio_sd: float
+    amplitude: Dict[str, np.ndarray] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class GrindingPlan(_Result):
+    """Grinding plan with uncertainty (the ``plan`` command; keys of ``plan
+    --json``): per strategy (``measured`` first) the grind dates with their bands
+    and the annual cost and saving; the measured rate's source and its law
+    (``field``: log_slope = ln(1+Gr) per pass, its standard error, Student-t
+    degrees of freedom), amplitudes (um), traffic (wheelset passes a year), the
+    tuning uncertainty and the assumptions."""
+
+    site: str
+    growth_rate_source: str
+    field: Dict[str, Any]
+    initial_amplitude_um: float
+    limit_amplitude_um: float
+    passes_per_year: float
+    tuning_rel_sd: float
+    strategies: List[StrategyPlan]
+    assumptions: List[str]
+
+    def strategy(self, name: str) -> StrategyPlan:
+        """The plan of the strategy ``name`` (KeyError if none)."""
+        for s in self.strategies:
+            if s.name == name:
+                return s
         raise KeyError(name)
 
 
@@ -844,3 +953,93 @@ def case_study(out_dir: Optional[PathLike] = None,
         for f in d["figures"]
     ]
     return CaseStudy(site=d["site"], rows=rows, figures=figures, warnings=d["warnings"])
+
+
+def design(
+    site: Optional[Site] = None,
+    family: str = "classes",
+    classes: int = 2,
+    line_speed_kmh: Optional[float] = None,
+    min_speed_kmh: Optional[float] = None,
+    site_length_m: float = 500.0,
+    journey_time_budget_s: Optional[float] = None,
+    max_traction_increase: Optional[float] = None,
+    compliance: float = 1.0,
+    driver_sd_kmh: Optional[float] = None,
+    seed: int = 1,
+    starts: int = 4,
+    pareto_points: int = 6,
+    budgets_s: Sequence[float] = (),
+    approach_distance_m: float = 70.0,
+    stopping_fraction: float = 0.5,
+    express_speed_kmh: float = 60.0,
+    min_wavelength_m: float = 0.01,
+    max_wavelength_m: float = 1.0,
+) -> Design:
+    """The speed strategy that minimises Gr (the longest grind interval) within the
+    line's limits, as ``corrugation design`` (same arguments, same seed, same
+    numbers). ``family``: spread | classes (``classes`` advisory speed classes) |
+    band; targets within [``min_speed_kmh``, ``line_speed_kmh``] (default the
+    measured mean -/+ 3 sd); the journey-time penalty over ``site_length_m`` (m) at
+    most ``journey_time_budget_s`` (s per train); the traction increase of Eq. 4-5
+    at most ``max_traction_increase`` (0.01 = 1 %; station ``approach_distance_m``
+    upstream, ``stopping_fraction`` stopping, express trains at
+    ``express_speed_kmh``); a share ``compliance`` follows; drivers scatter
+    ``driver_sd_kmh`` about a target (default the measured sd). Global search:
+    ``starts`` seeded particle swarms with local refinement. ``budgets_s``: also the
+    best strategy for each budget (s), beside the paper's sd x2 scenarios. None:
+    the case-study site. The GIL is released; Ctrl-C stops at the next check."""
+    site = site or Site.case_study()
+    d = json.loads(_core.design(
+        site._inner, family, classes, line_speed_kmh, min_speed_kmh, site_length_m,
+        journey_time_budget_s, max_traction_increase, compliance, driver_sd_kmh, seed,
+        starts, pareto_points, [float(b) for b in budgets_s], approach_distance_m,
+        stopping_fraction, express_speed_kmh, min_wavelength_m, max_wavelength_m))
+    d["best"] = _build(DesignEvaluation, d["best"])
+    return _build(Design, d)
+
+
+def plan(
+    site: Optional[Site] = None,
+    campaign: Optional[PathLike] = None,
+    growth_rate: Optional[float] = None,
+    growth_rate_ci95: Optional[Tuple[float, float]] = None,
+    strategy: Union[None, Site, Design] = None,
+    initial_amplitude_um: Optional[float] = None,
+    limit_amplitude_um: float = 100.0,
+    passes_per_year: Optional[float] = None,
+    cost_per_grind: float = 1.0,
+    horizon_years: float = 10.0,
+    tuning_rel_sd: float = 0.1,
+    samples: int = 20_000,
+    seed: int = 1,
+    min_wavelength_m: float = 0.01,
+    max_wavelength_m: float = 1.0,
+) -> GrindingPlan:
+    """Grinding plan with uncertainty, as ``corrugation plan`` (same arguments,
+    same seed, same numbers): the measured rate from a field ``campaign`` (TOML),
+    or ``growth_rate`` (per pass) with its 95 % interval ``growth_rate_ci95``, or the
+    site model's Gr with the tuning uncertainty ``tuning_rel_sd`` (relative sd of
+    Kb, Kc, omega, zeta); ``strategy``: a site whose ``[speed]`` is the strategy, or
+    a :class:`Design` (its best strategy); amplitudes after grinding (default the
+    campaign's fitted start, else 5) and at regrinding (um); traffic (wheelset
+    passes a year, default the site's); cost of one grind; horizon (years);
+    ``samples`` seeded Monte Carlo draws. None: the case-study site."""
+    site = site or Site.case_study()
+    if isinstance(strategy, Design):
+        strategy = strategy.best_site()
+    ci = None if growth_rate_ci95 is None else tuple(float(x) for x in growth_rate_ci95)
+    if ci is not None and len(ci) != 2:
+        raise ValueError(f"invalid `growth_rate_ci95`: need (low, high), got {growth_rate_ci95!r}")
+    d = json.loads(_core.plan(
+        site._inner, None if campaign is None else str(campaign), growth_rate, ci,
+        _inner(strategy), initial_amplitude_um, limit_amplitude_um, passes_per_year,
+        cost_per_grind, horizon_years, tuning_rel_sd, samples, seed, min_wavelength_m,
+        max_wavelength_m))
+    strategies = []
+    for sp in d["strategies"]:
+        band = sp.pop("amplitude", [])
+        sp["amplitude"] = {k: _array([b[k] for b in band]) for k in ("years", "p05", "p25", "p50", "p75", "p95")}
+        strategies.append(_build(StrategyPlan, sp))
+    d["strategies"] = strategies
+    return _build(GrindingPlan, d)

@@ -71,3 +71,28 @@ def simulate_3d(site: Optional[Site] = None, sets: Optional[int] = None, passes:
 def simulate_3d_small_amplitude(site: Optional[Site] = None, wear_calibration: Optional[float] = None) -> str: ...
 def case_study(out_dir: Optional[str] = None,
                progress: Optional[Callable[[dict[str, Any]], None]] = None) -> str: ...
+def design(site: Site, family: str = "classes", classes: int = 2, line_speed_kmh: Optional[float] = None,
+           min_speed_kmh: Optional[float] = None, site_length_m: float = 500.0,
+           journey_time_budget_s: Optional[float] = None, max_traction_increase: Optional[float] = None,
+           compliance: float = 1.0, driver_sd_kmh: Optional[float] = None, seed: int = 1, starts: int = 4,
+           pareto_points: int = 6, budgets_s: list[float] = ..., approach_distance_m: float = 70.0,
+           stopping_fraction: float = 0.5, express_speed_kmh: float = 60.0,
+           min_wavelength_m: float = 0.01, max_wavelength_m: float = 1.0) -> str: ...
+def plan(site: Site, campaign: Optional[str] = None, growth_rate: Optional[float] = None,
+         growth_rate_ci95: Optional[Tuple[float, float]] = None, strategy_site: Optional[Site] = None,
+         initial_amplitude_um: Optional[float] = None, limit_amplitude_um: float = 100.0,
+         passes_per_year: Optional[float] = None, cost_per_grind: float = 1.0, horizon_years: float = 10.0,
+         tuning_rel_sd: float = 0.1, samples: int = 20000, seed: int = 1,
+         min_wavelength_m: float = 0.01, max_wavelength_m: float = 1.0) -> str: ...
+def screen_network_local(network_csv: str, strategies_toml: Optional[str] = None, types: Optional[str] = None,
+                         initial_amplitude_um: float = 5.0, limit_amplitude_um: float = 100.0,
+                         grind_cost_per_m: Optional[float] = None, node_step_kmh: float = 2.5,
+                         out_dir: Optional[str] = None, threads: Optional[int] = None) -> str: ...
+def screen_plan(network_csv: str, types: Optional[str] = None, node_step_kmh: float = 2.5,
+                analytic_chunk: int = 256) -> list[list[str]]: ...
+def screen_batch(network_csv: str, strategies_toml: Optional[str], site_ids: list[str],
+                 types: Optional[str] = None, initial_amplitude_um: float = 5.0,
+                 limit_amplitude_um: float = 100.0, grind_cost_per_m: Optional[float] = None,
+                 node_step_kmh: float = 2.5, threads: Optional[int] = 1,
+                 cache_dir: Optional[str] = None) -> str: ...
+def screen_assemble(network_csv: str, parts: list[str], out_dir: Optional[str] = None) -> str: ...

@@ -1,0 +1,120 @@
+"""Measurements of issue 16 §4 (not a test: prints figures for the report).
+
+1. A 1,000-site synthetic network (``generate-network --sites 1000 --seed 7``,
+   default 2 % physical sites) screened by the CLI and through Dask (LocalCluster,
+   2 worker processes): are the results identical (results.csv text, and the rows)?
+2. Physically based sites, Dask LocalCluster with 2 worker processes against 1
+   (one thread each, so one core per worker): wall time and speed-up. The sites are
+   on distinct curves (each its own configuration, hence its own batch), baseline
+   only.
+3. Analytic throughput of the CLI's ``screen`` on a large analytic network
+   (site-strategies per second, wall time of the whole command incl. reading the
+   site files and writing the outputs).
+
+Usage: python bench_screen.py [WORKDIR]  (CORRUGATION_BIN: the release binary).
+The machine's load average is printed beside every timing.
+"""
+
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import corrugation as c
+
+ROOT = Path(__file__).resolve().parents[3]
+BIN = os.environ.get("CORRUGATION_BIN", str(ROOT / "target" / "release" / "corrugation"))
+
+
+def load():
+    return "load average %.2f %.2f %.2f" % os.getloadavg()
+
+
+def run(*args):
+    t = time.perf_counter()
+    subprocess.run([BIN, *map(str, args)], check=True, capture_output=True)
+    return time.perf_counter() - t
+
+
+def physical_network(path, n):
+    """n physical sites on distinct curves (radius 240 + 20 k m, cant 50 mm)."""
+    lines = ["site_id,radius_m,cant_mm,length_m,wheelset_passes_per_year,mean_kmh,sd_kmh,"
+             "track_type,vehicle_type,site_file"]
+    for k in range(n):
+        lines.append(f"P{k:02d},{240 + 20 * k},50,200,300000,55,4,appendix_b,appendix_b,")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def main():
+    from dask.distributed import Client, LocalCluster
+
+    work = Path(sys.argv[1] if len(sys.argv) > 1 else "/tmp/corrugation-bench-screen")
+    work.mkdir(parents=True, exist_ok=True)
+    what = set(sys.argv[2].split(",")) if len(sys.argv) > 2 else {"1", "2", "3"}
+
+    if "1" in what:
+        print("== 1. 1,000-site network: CLI against Dask (2 workers)")
+        run("generate-network", "--sites", 1000, "--seed", 7, "--out", work / "net1000")
+        net, strat = work / "net1000" / "network.csv", work / "net1000" / "strategies.toml"
+        cli_out = work / "cli1000"
+        if cli_out.exists():
+            subprocess.run(["rm", "-rf", str(cli_out)], check=True)
+        print(f"   {load()}")
+        t = run("screen", net, "--strategies", strat, "--out", cli_out, "--quiet")
+        print(f"   CLI: {t:.1f} s   ({load()})")
+        with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                          dashboard_address=":0") as cl, Client(cl) as client:
+            t = time.perf_counter()
+            r = c.screen(net, strat, client=client)
+            t = time.perf_counter() - t
+        cli_text = (cli_out / "results.csv").read_text()
+        print(f"   Dask 2 workers: {t:.1f} s, {r.batches} batches   ({load()})")
+        print(f"   rows {len(r.rows)}, errors {len(r.errors)}, physical rows "
+              f"{sum(x['model'] == 'physical' for x in r.rows)}; results.csv identical: "
+              f"{r.results_csv == cli_text}; errors.csv identical: "
+              f"{r.errors_csv == (cli_out / 'errors.csv').read_text()}")
+
+    if "2" in what:
+        n = int(os.environ.get("PHYSICAL_SITES", "6"))
+        print(f"== 2. {n} physical sites (distinct curves), Dask 1 worker against 2")
+        net = work / "physical.csv"
+        physical_network(net, n)
+        times = {}
+        results = {}
+        for workers in (1, 2):
+            with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                              dashboard_address=":0") as cl, Client(cl) as client:
+                print(f"   {workers} worker(s): start   ({load()})")
+                t = time.perf_counter()
+                r = c.screen(net, client=client)
+                times[workers] = time.perf_counter() - t
+                results[workers] = r.results_csv
+                print(f"   {workers} worker(s): {times[workers]:.1f} s, "
+                      f"{r.physical_nodes_computed} nodes, "
+                      f"{times[workers] / n:.2f} s per site   ({load()})")
+        print(f"   speed-up 2 vs 1: {times[1] / times[2]:.2f}; identical results: "
+              f"{results[1] == results[2]}")
+
+    if "3" in what:
+        sites = int(os.environ.get("ANALYTIC_SITES", "20000"))
+        print(f"== 3. CLI screen of {sites} analytic sites x 4 strategies")
+        run("generate-network", "--sites", sites, "--seed", 1, "--physical-fraction", 0,
+            "--out", work / "analytic")
+        out = work / "analytic-out"
+        subprocess.run(["rm", "-rf", str(out)], check=True)
+        print(f"   {load()}")
+        net = work / "analytic" / "network.csv"
+        strat = work / "analytic" / "strategies.toml"
+        t = run("screen", net, "--strategies", strat, "--out", out, "--quiet")
+        print(f"   CLI (fresh, writes {sites} site files): {t:.2f} s, "
+              f"{sites * 4 / t:.0f} site-strategies/s   ({load()})")
+        t = time.perf_counter()
+        c.screen(net, strat)
+        t = time.perf_counter() - t
+        print(f"   Python in process, no store: {t:.2f} s, {sites * 4 / t:.0f} "
+              f"site-strategies/s   ({load()})")
+
+
+if __name__ == "__main__":
+    main()

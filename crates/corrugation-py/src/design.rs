@@ -1,0 +1,361 @@
+//! Speed-control design (`corrugation::design`) and the grinding plan with
+//! uncertainty (`corrugation::plan`): the `design` and `plan` commands' problems built
+//! from the same arguments, their results as the commands' `--json` text.
+
+use crate::convert::{interruptible, json_text, value_error, OrPy};
+use crate::models::Site;
+use corrugation::control::StationSpeeds;
+use corrugation::design::strategy::absolute_files;
+use corrugation::design::{
+    design as run_design, design_for_budgets, Baseline, DesignOptions, DesignProblem, Evaluation,
+    Family, Limits, SearchOptions, Strategy, TractionSetup,
+};
+use corrugation::field::{analyse_campaign, load_campaign, FieldOptions};
+use corrugation::growth::WavelengthRange;
+use corrugation::io::Campaign;
+use corrugation::plan::{
+    model_rate, plan as run_plan, strategy_effect, FieldRate, ModelUncertainty, PlanInputs,
+    StrategyEffect,
+};
+use corrugation::units::{kmh_to_ms, ms_to_kmh};
+use pyo3::prelude::*;
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+
+fn to_value<T: serde::Serialize>(v: &T) -> PyResult<Value> {
+    serde_json::to_value(v).map_err(|e| value_error(e.to_string()))
+}
+
+/// The folder that relative file names of a site resolve against: its file's.
+fn base_dir(site: &corrugation::site::Site) -> PathBuf {
+    let p = Path::new(&site.source);
+    match p.parent() {
+        Some(d) if p.is_file() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+fn family_name(f: Family) -> String {
+    match f {
+        Family::Spread => "spread".into(),
+        Family::Classes(k) => format!("{k} classes"),
+        Family::Band => "band".into(),
+    }
+}
+
+/// An evaluated strategy with the keys of `design --json`'s `best`.
+fn evaluation_json(e: &Evaluation) -> PyResult<Value> {
+    Ok(json!({
+        "growth_rate": e.growth.growth_rate,
+        "dominant_wavelength_m": e.growth.dominant_wavelength_m,
+        "dominant_frequency_hz": e.growth.dominant_frequency_hz,
+        "journey_time_penalty_s": e.journey_time_penalty_s,
+        "traction_relative_increase": e.traction_relative_increase,
+        "grind_interval_factor": e.grind_interval_factor,
+        "grinding_cost_saving_fraction": e.grinding_cost_saving_fraction,
+        "compliance": e.compliance,
+        "within_limits": e.feasible,
+        "strategy": e.strategy.to_json(),
+        "speed": to_value(&e.speed)?,
+    }))
+}
+
+/// The rows of `design --budgets-s`: the best strategy per budget, then the paper's
+/// sd x2 scenarios at full and at 50 % compliance.
+fn budgets_json(
+    problem: &DesignProblem<'_>,
+    budgets: &[f64],
+    search: SearchOptions,
+) -> corrugation::Result<Vec<(String, Option<f64>, Result<Evaluation, String>)>> {
+    if budgets.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut rows: Vec<_> = design_for_budgets(problem, budgets, search)?
+        .into_iter()
+        .map(|(b, e)| {
+            (
+                format!("budget {b} s"),
+                Some(b),
+                e.map_err(|e| e.to_string()),
+            )
+        })
+        .collect();
+    for (label, c) in [
+        ("paper: sd ×2 (Section 5)", 1.0),
+        ("paper: sd ×2, 50 % compliance (Section 6.2)", 0.5),
+    ] {
+        rows.push((
+            label.to_string(),
+            None,
+            problem
+                .evaluate_at_compliance(&Strategy::Spread { sd_scale: 2.0 }, c)
+                .map_err(|e| e.to_string()),
+        ));
+    }
+    Ok(rows)
+}
+
+/// The speed strategy that slows corrugation most within the limits (the `design`
+/// command): JSON with the keys of `design --json`, plus `best_site_toml` (the site
+/// with the best `[speed]`, as `--write-site` writes it).
+#[pyfunction]
+#[pyo3(signature = (site, family = "classes", classes = 2, line_speed_kmh = None,
+    min_speed_kmh = None, site_length_m = 500.0, journey_time_budget_s = None,
+    max_traction_increase = None, compliance = 1.0, driver_sd_kmh = None, seed = 1,
+    starts = 4, pareto_points = 6, budgets_s = Vec::new(), approach_distance_m = 70.0,
+    stopping_fraction = 0.5, express_speed_kmh = 60.0, min_wavelength_m = 0.01,
+    max_wavelength_m = 1.0))]
+#[allow(clippy::too_many_arguments)]
+pub fn design(
+    py: Python<'_>,
+    site: &Site,
+    family: &str,
+    classes: usize,
+    line_speed_kmh: Option<f64>,
+    min_speed_kmh: Option<f64>,
+    site_length_m: f64,
+    journey_time_budget_s: Option<f64>,
+    max_traction_increase: Option<f64>,
+    compliance: f64,
+    driver_sd_kmh: Option<f64>,
+    seed: u64,
+    starts: usize,
+    pareto_points: usize,
+    budgets_s: Vec<f64>,
+    approach_distance_m: f64,
+    stopping_fraction: f64,
+    express_speed_kmh: f64,
+    min_wavelength_m: f64,
+    max_wavelength_m: f64,
+) -> PyResult<String> {
+    let s = &site.inner;
+    let (model, dist) = (s.model().py()?, s.speed().py()?);
+    let raw_speed = s
+        .raw
+        .speed
+        .as_ref()
+        .ok_or_else(|| value_error("the site has no [speed] section"))?;
+    let raw = absolute_files(raw_speed, &base_dir(s));
+    let family = match family {
+        "spread" => Family::Spread,
+        "classes" => {
+            if !(1..=8).contains(&classes) {
+                return Err(value_error(format!(
+                    "invalid `classes`: must be in 1..=8, got {classes}"
+                )));
+            }
+            Family::Classes(classes)
+        }
+        "band" => Family::Band,
+        other => {
+            return Err(value_error(format!(
+                "invalid `family`: \"{other}\" (spread | classes | band)"
+            )))
+        }
+    };
+    let defaults = Limits::around(dist);
+    let limits = Limits {
+        line_speed: line_speed_kmh.map(kmh_to_ms).unwrap_or(defaults.line_speed),
+        min_speed: min_speed_kmh.map(kmh_to_ms).unwrap_or(defaults.min_speed),
+        site_length: site_length_m,
+        journey_time_budget: journey_time_budget_s,
+        max_traction_increase,
+        compliance,
+    };
+    let problem = DesignProblem {
+        model,
+        baseline: Baseline { dist, raw: &raw },
+        range: WavelengthRange::new(min_wavelength_m, max_wavelength_m).py()?,
+        family,
+        driver_sd: driver_sd_kmh.map(kmh_to_ms).unwrap_or_else(|| dist.sd()),
+        limits,
+        traction: TractionSetup {
+            station: StationSpeeds {
+                stopping_fraction,
+                stopping_speed: 0.0,
+                express_speed: kmh_to_ms(express_speed_kmh),
+                sd: dist.sd(),
+            },
+            approach_distance: approach_distance_m,
+        },
+    };
+    let search = SearchOptions {
+        starts: starts.clamp(1, 64),
+        seed,
+        ..SearchOptions::default()
+    };
+    let (result, budgets) = interruptible(py, |_| {
+        let r = run_design(
+            &problem,
+            DesignOptions {
+                search,
+                pareto_points: pareto_points.min(50),
+            },
+        )?;
+        Ok((r, budgets_json(&problem, &budgets_s, search)?))
+    })?;
+    let mut best_site = s.clone();
+    best_site.raw.speed = Some(result.best.speed.clone());
+    let budgets = budgets
+        .iter()
+        .map(|(label, b, e)| {
+            Ok(json!({
+                "label": label,
+                "journey_time_budget_s": b,
+                "result": match e { Ok(e) => evaluation_json(e)?, Err(m) => json!({"error": m}) },
+            }))
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    json_text(&json!({
+        "site": s.name,
+        "family": family_name(family),
+        "limits": {
+            "line_speed_kmh": ms_to_kmh(limits.line_speed),
+            "min_speed_kmh": ms_to_kmh(limits.min_speed),
+            "site_length_m": limits.site_length,
+            "journey_time_budget_s": limits.journey_time_budget,
+            "max_traction_increase": limits.max_traction_increase,
+            "compliance": limits.compliance,
+        },
+        "baseline": {
+            "growth_rate": result.baseline.growth_rate,
+            "dominant_wavelength_m": result.baseline.dominant_wavelength_m,
+            "journey_time_s": result.baseline_journey_time_s,
+            "mean_abs_accel_m_s2": result.baseline_mean_abs_accel_m_s2,
+        },
+        "best": evaluation_json(&result.best)?,
+        "pareto": to_value(&result.pareto)?,
+        "budgets": budgets,
+        "evaluations": result.evaluations,
+        "best_site_toml": best_site.to_toml().py()?,
+    }))
+}
+
+/// The measured rate of `plan`: a campaign's fit, a given Gr with its 95 % interval,
+/// or the site model's Gr with the tuning uncertainty; the campaign's fitted start.
+fn field_rate(
+    site: &corrugation::site::Site,
+    campaign: Option<&Path>,
+    growth_rate: Option<f64>,
+    growth_rate_ci95: Option<(f64, f64)>,
+    limit_amplitude_um: f64,
+    range: WavelengthRange,
+    unc: &ModelUncertainty,
+    tuning_rel_sd: f64,
+) -> PyResult<(FieldRate, String, Option<f64>)> {
+    if let Some(path) = campaign {
+        let c = Campaign::from_file(path).py()?;
+        let measurements = load_campaign(&c).py()?;
+        let options = FieldOptions {
+            limit_amplitude_m: limit_amplitude_um * 1e-6,
+            ..FieldOptions::default()
+        };
+        let a = analyse_campaign(&measurements, options).py()?;
+        let f = FieldRate::from_fit(&a.fft.fit).py()?;
+        return Ok((
+            f,
+            format!("campaign {} (FFT fit)", path.display()),
+            Some(a.fft.fit.initial_amplitude),
+        ));
+    }
+    if let Some(g) = growth_rate {
+        let (lo, hi) = growth_rate_ci95
+            .ok_or_else(|| value_error("`growth_rate` needs `growth_rate_ci95` (low, high)"))?;
+        let f = FieldRate::from_ci95(g, lo, hi).py()?;
+        return Ok((f, "given growth rate and 95 % interval".into(), None));
+    }
+    let f = model_rate(site.model().py()?, site.speed().py()?, range, unc).py()?;
+    Ok((
+        f,
+        format!("site model, tuning sd {tuning_rel_sd} per parameter"),
+        None,
+    ))
+}
+
+/// The grinding plan with uncertainty (the `plan` command): JSON with the keys of
+/// `plan --json`; each strategy also keeps its `amplitude` band (the figure's data).
+#[pyfunction]
+#[pyo3(signature = (site, campaign = None, growth_rate = None, growth_rate_ci95 = None,
+    strategy_site = None, initial_amplitude_um = None, limit_amplitude_um = 100.0,
+    passes_per_year = None, cost_per_grind = 1.0, horizon_years = 10.0,
+    tuning_rel_sd = 0.1, samples = 20_000, seed = 1, min_wavelength_m = 0.01,
+    max_wavelength_m = 1.0))]
+#[allow(clippy::too_many_arguments)]
+pub fn plan(
+    py: Python<'_>,
+    site: &Site,
+    campaign: Option<PathBuf>,
+    growth_rate: Option<f64>,
+    growth_rate_ci95: Option<(f64, f64)>,
+    strategy_site: Option<&Site>,
+    initial_amplitude_um: Option<f64>,
+    limit_amplitude_um: f64,
+    passes_per_year: Option<f64>,
+    cost_per_grind: f64,
+    horizon_years: f64,
+    tuning_rel_sd: f64,
+    samples: usize,
+    seed: u64,
+    min_wavelength_m: f64,
+    max_wavelength_m: f64,
+) -> PyResult<String> {
+    let s = &site.inner;
+    let range = WavelengthRange::new(min_wavelength_m, max_wavelength_m).py()?;
+    if !(0.0..=1.0).contains(&tuning_rel_sd) {
+        return Err(value_error(format!(
+            "invalid `tuning_rel_sd`: must be in [0, 1], got {tuning_rel_sd}"
+        )));
+    }
+    let unc = ModelUncertainty::uniform(tuning_rel_sd);
+    let passes_per_year = match passes_per_year {
+        Some(n) => n,
+        None => s.passes_per_year().py()?,
+    };
+    let (field, source, fitted_a0) = field_rate(
+        s,
+        campaign.as_deref(),
+        growth_rate,
+        growth_rate_ci95,
+        limit_amplitude_um,
+        range,
+        &unc,
+        tuning_rel_sd,
+    )?;
+    let mut strategies = vec![StrategyEffect::measured()];
+    if let Some(t) = strategy_site {
+        let (model, measured) = (s.model().py()?, s.speed().py()?);
+        let d = t.inner.speed().py()?;
+        strategies.push(strategy_effect("strategy", model, measured, d, range, &unc).py()?);
+    }
+    let inputs = PlanInputs {
+        field,
+        strategies,
+        initial_amplitude: initial_amplitude_um
+            .map(|a| a * 1e-6)
+            .or(fitted_a0)
+            .unwrap_or(5e-6),
+        limit_amplitude: limit_amplitude_um * 1e-6,
+        passes_per_year,
+        cost_per_grind,
+        horizon_years,
+        samples,
+        seed,
+        band_points: 400,
+    };
+    let result = interruptible(py, |_| run_plan(&inputs))?;
+    let mut v = to_value(&result)?;
+    if let Some(arr) = v["strategies"].as_array_mut() {
+        for (sv, e) in arr.iter_mut().zip(&inputs.strategies) {
+            sv["growth_log_ratio"] = json!(e.log_ratio);
+            sv["growth_log_ratio_sd"] = json!(e.log_ratio_sd);
+        }
+    }
+    v["site"] = json!(s.name);
+    v["growth_rate_source"] = json!(source);
+    v["field"] = to_value(&inputs.field)?;
+    v["initial_amplitude_um"] = json!(inputs.initial_amplitude * 1e6);
+    v["limit_amplitude_um"] = json!(limit_amplitude_um);
+    v["passes_per_year"] = json!(passes_per_year);
+    v["tuning_rel_sd"] = json!(tuning_rel_sd);
+    json_text(&v)
+}
