@@ -60,13 +60,16 @@ fn evaluation_json(e: &Evaluation) -> PyResult<Value> {
     }))
 }
 
+/// A row of the budget table: label, budget (s) and the best strategy or why none.
+type BudgetRow = (String, Option<f64>, Result<Evaluation, String>);
+
 /// The rows of `design --budgets-s`: the best strategy per budget, then the paper's
 /// sd x2 scenarios at full and at 50 % compliance.
 fn budgets_json(
     problem: &DesignProblem<'_>,
     budgets: &[f64],
     search: SearchOptions,
-) -> corrugation::Result<Vec<(String, Option<f64>, Result<Evaluation, String>)>> {
+) -> corrugation::Result<Vec<BudgetRow>> {
     if budgets.is_empty() {
         return Ok(Vec::new());
     }
@@ -231,23 +234,28 @@ pub fn design(
     }))
 }
 
+/// Where `plan`'s measured rate comes from (its arguments).
+struct RateSource<'a> {
+    campaign: Option<&'a Path>,
+    growth_rate: Option<f64>,
+    growth_rate_ci95: Option<(f64, f64)>,
+    limit_amplitude_um: f64,
+    tuning_rel_sd: f64,
+}
+
 /// The measured rate of `plan`: a campaign's fit, a given Gr with its 95 % interval,
 /// or the site model's Gr with the tuning uncertainty; the campaign's fitted start.
 fn field_rate(
     site: &corrugation::site::Site,
-    campaign: Option<&Path>,
-    growth_rate: Option<f64>,
-    growth_rate_ci95: Option<(f64, f64)>,
-    limit_amplitude_um: f64,
+    src: &RateSource<'_>,
     range: WavelengthRange,
     unc: &ModelUncertainty,
-    tuning_rel_sd: f64,
 ) -> PyResult<(FieldRate, String, Option<f64>)> {
-    if let Some(path) = campaign {
+    if let Some(path) = src.campaign {
         let c = Campaign::from_file(path).py()?;
         let measurements = load_campaign(&c).py()?;
         let options = FieldOptions {
-            limit_amplitude_m: limit_amplitude_um * 1e-6,
+            limit_amplitude_m: src.limit_amplitude_um * 1e-6,
             ..FieldOptions::default()
         };
         let a = analyse_campaign(&measurements, options).py()?;
@@ -258,8 +266,9 @@ fn field_rate(
             Some(a.fft.fit.initial_amplitude),
         ));
     }
-    if let Some(g) = growth_rate {
-        let (lo, hi) = growth_rate_ci95
+    if let Some(g) = src.growth_rate {
+        let (lo, hi) = src
+            .growth_rate_ci95
             .ok_or_else(|| value_error("`growth_rate` needs `growth_rate_ci95` (low, high)"))?;
         let f = FieldRate::from_ci95(g, lo, hi).py()?;
         return Ok((f, "given growth rate and 95 % interval".into(), None));
@@ -267,7 +276,7 @@ fn field_rate(
     let f = model_rate(site.model().py()?, site.speed().py()?, range, unc).py()?;
     Ok((
         f,
-        format!("site model, tuning sd {tuning_rel_sd} per parameter"),
+        format!("site model, tuning sd {} per parameter", src.tuning_rel_sd),
         None,
     ))
 }
@@ -311,16 +320,14 @@ pub fn plan(
         Some(n) => n,
         None => s.passes_per_year().py()?,
     };
-    let (field, source, fitted_a0) = field_rate(
-        s,
-        campaign.as_deref(),
+    let src = RateSource {
+        campaign: campaign.as_deref(),
         growth_rate,
         growth_rate_ci95,
         limit_amplitude_um,
-        range,
-        &unc,
         tuning_rel_sd,
-    )?;
+    };
+    let (field, source, fitted_a0) = field_rate(s, &src, range, &unc)?;
     let mut strategies = vec![StrategyEffect::measured()];
     if let Some(t) = strategy_site {
         let (model, measured) = (s.model().py()?, s.speed().py()?);
