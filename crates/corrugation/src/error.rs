@@ -32,6 +32,11 @@ pub enum Error {
     /// A long computation was stopped by its caller (Ctrl-C, a progress hook).
     #[error("cancelled")]
     Cancelled,
+    /// A request that cannot be carried out as given (an option combination, the
+    /// state of an output folder, a result that is not a finite number); the message
+    /// says what to change.
+    #[error("{0}")]
+    Request(String),
 }
 
 impl Error {

@@ -154,6 +154,36 @@ fn non_finite(v: f64) -> String {
     }
 }
 
+/// Parses a whole number within `[min, max]` given on a command line: integer text
+/// exactly, or any float syntax (`2.65e5`, `1e3`) that denotes a whole number (below
+/// 2^53, where an f64 still holds every integer). The message names the value.
+pub fn parse_count(text: &str, min: u64, max: u64) -> Result<u64, String> {
+    use crate::error::excerpt;
+    let t = text.trim();
+    let value = match t.parse::<u64>() {
+        Ok(v) => v,
+        Err(_) => {
+            let v: f64 = t
+                .parse()
+                .map_err(|_| format!("\"{}\" is not a number", excerpt(t)))?;
+            if !(v.is_finite() && v >= 0.0 && v.fract() == 0.0) {
+                return Err(format!(
+                    "must be a whole number in [{min}, {max}], got {}",
+                    excerpt(t)
+                ));
+            }
+            if v >= 9_007_199_254_740_992.0 {
+                return Err(format!("must be at most {max}, got {}", excerpt(t)));
+            }
+            v as u64
+        }
+    };
+    if !(min..=max).contains(&value) {
+        return Err(format!("must be in [{min}, {max}], got {value}"));
+    }
+    Ok(value)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -209,5 +239,18 @@ mod tests {
         let a: toml::Value = toml::from_str(text).unwrap();
         let b: toml::Value = toml::from_str(&tidy).unwrap();
         assert_eq!(a, b);
+    }
+
+    #[test]
+    fn counts_accept_float_syntax_within_bounds() {
+        assert_eq!(parse_count("2.65e5", 1, 1_000_000), Ok(265_000));
+        assert_eq!(
+            parse_count("18446744073709551615", 0, u64::MAX),
+            Ok(u64::MAX)
+        );
+        assert_eq!(parse_count(" 40 ", 2, 100), Ok(40));
+        for bad in ["0", "1e9", "-5", "2.5", "nan", "inf", "x", "1e300"] {
+            assert!(parse_count(bad, 1, 1_000_000).is_err(), "{bad}");
+        }
     }
 }

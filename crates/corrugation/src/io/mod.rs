@@ -3,6 +3,7 @@
 
 mod campaign;
 mod data_root;
+pub mod outputs;
 mod profile;
 mod receptance;
 mod speed_log;
@@ -10,6 +11,7 @@ mod transverse;
 
 pub use campaign::{Campaign, Measurement};
 pub use data_root::DataRoot;
+pub use outputs::{is_figure_of, CheckpointClock, OwnedOutputs, OwnsName};
 
 pub use profile::{read_profile, read_profile_from, Profile, SPACING_TOLERANCE};
 pub use receptance::{

@@ -2,6 +2,7 @@
 //! typed results (no file is read here; [`Chart::write`] writes SVG and PNG).
 
 pub mod sim3d;
+pub mod text;
 
 use crate::dynamics::MeasuredReceptance;
 use crate::field::analysis::{FieldAnalysis, MethodResult};

@@ -17,6 +17,7 @@ pub mod nonlinear;
 pub mod peak;
 pub mod run;
 pub mod speeds;
+pub mod study;
 pub mod test_profile;
 
 pub use run::{Method, Outcome, RunConfig, Simulation, Snapshot};

@@ -1,0 +1,492 @@
+//! The `simulate-2d` workflow: validated inputs, the run in an output folder that
+//! the workflow owns (snapshots, checkpoint on interruption, resume), and the files
+//! and summary of a finished run (Figs. 7a, 7b).
+//!
+//! Files in the folder: `profile_final.csv`, `snapshots/profile_<wheelset
+//! passes>.csv`, `peak_history.csv`, `summary.json`, figures `fig7a_profiles` and
+//! `fig7b_peak_growth`, and while running `checkpoint.bin` (see docs/formats.md).
+
+use super::accel::accel_error;
+use super::nonlinear::HertzContact;
+use super::{Method, RunConfig, Simulation, SpeedSource};
+use crate::control::spread_scaled;
+use crate::error::{short, Error, Result};
+use crate::growth::{GrowthModel, GrowthRate, WavelengthRange};
+use crate::io::{read_profile, CheckpointClock, OwnedOutputs, Profile};
+use crate::plot::{Chart, Series};
+use crate::report::text::{sci, Text};
+use crate::site::Site;
+use serde_json::{json, Value};
+use std::cell::{Cell, RefCell};
+use std::path::{Path, PathBuf};
+
+/// Contact model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Contact {
+    /// Linearised contact and wear (Eq. 20): Kb, Kc of the site.
+    Linear,
+    /// Hertz force with loss of contact, wear from frictional power.
+    Hertz,
+}
+
+/// How the linear model is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Path2d {
+    /// Time domain, every pass from rest at the profile start.
+    Time,
+    /// Spectral multiplication by H(2πV/λ) (exact for a periodic profile).
+    Periodic,
+}
+
+/// What to simulate, as the user gave it.
+#[derive(Debug, Clone)]
+pub struct Request2d {
+    /// Wheelset passes.
+    pub passes: u64,
+    /// Each simulated pass stands for `accel` wheelset passes.
+    pub accel: f64,
+    /// Seed and spread scale of speeds drawn from the site's distribution.
+    pub seed: u64,
+    pub sd_scale: f64,
+    /// Snapshot every K simulated passes (default: 20 snapshots over the run).
+    pub snapshot_every: Option<u64>,
+    pub contact: Contact,
+    pub path: Path2d,
+    pub hertz: HertzContact,
+    /// Band of the dominant-peak analysis (m).
+    pub band_m: (f64, f64),
+    /// Remove the least-squares line from the profile first.
+    pub detrend: bool,
+    /// Seconds between checkpoints, and every K simulated passes if set.
+    pub checkpoint_every_s: f64,
+    pub checkpoint_every_passes: Option<u64>,
+}
+
+/// Everything a run needs, validated.
+#[derive(Debug, Clone)]
+pub struct Run2d {
+    pub request: Request2d,
+    /// The profile's name in messages (its file).
+    pub profile_name: String,
+    pub model: GrowthModel,
+    pub profile: Profile,
+    pub speeds: SpeedSource,
+    pub config: RunConfig,
+    /// The analytic growth rate (Eq. 23) of drawn speeds, computed before the run so
+    /// that it cannot fail after the passes.
+    pub analytic: Option<GrowthRate>,
+}
+
+/// How [`Run2d::execute`] runs: continue from the checkpoint, or discard one; stop
+/// as if interrupted after some passes (tests); an external stop; progress.
+pub struct RunControl<'a> {
+    pub resume: bool,
+    pub overwrite: bool,
+    pub stop_after: Option<u64>,
+    pub stop: &'a dyn Fn() -> bool,
+    /// Simulated passes done, now and then.
+    pub progress: &'a dyn Fn(u64),
+}
+
+/// The summary of a finished run (also in `summary.json`) and its printed table.
+#[derive(Debug, Clone)]
+pub struct Finished2d {
+    pub summary: Value,
+    pub text: Text,
+}
+
+fn request_error(e: impl std::fmt::Display, what: impl std::fmt::Display) -> Error {
+    Error::Request(format!("{what}: {e}"))
+}
+
+/// Validates a request on a site and a profile (`profile_name` names it in messages);
+/// `speed_log_kmh` replaces the site's distribution by logged speeds.
+pub fn prepare(
+    site: &Site,
+    mut profile: Profile,
+    profile_name: &str,
+    speed_log_kmh: Option<Vec<f64>>,
+    r: &Request2d,
+) -> Result<Run2d> {
+    let model = site.model()?.clone();
+    if r.detrend {
+        profile.heights_m = crate::field::filter::detrend(&profile.heights_m);
+    }
+    // A flat profile has no amplitude to grow: its growth rate is 0/0.
+    let (lo, hi) = profile
+        .heights_m
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &h| {
+            (a.min(h), b.max(h))
+        });
+    if hi <= lo {
+        return Err(Error::Request(format!(
+            "profile {profile_name} is flat (every height equal{}): it has no roughness to grow, so its growth rate is undefined",
+            if r.detrend { " after --detrend" } else { "" }
+        )));
+    }
+    if !(r.checkpoint_every_s.is_finite() && r.checkpoint_every_s > 0.0) {
+        return Err(Error::Request(format!(
+            "--checkpoint-every-s must be finite and > 0, got {}",
+            short(r.checkpoint_every_s)
+        )));
+    }
+    let speeds = match speed_log_kmh {
+        Some(kmh) => SpeedSource::log(kmh.into_iter().map(crate::units::kmh_to_ms).collect())?,
+        None => SpeedSource::Random {
+            distribution: spread_scaled(site.speed()?, r.sd_scale)
+                .map_err(|e| request_error(e, "--sd-scale"))?,
+            seed: r.seed,
+        },
+    };
+    if r.passes == 0 {
+        return Err(Error::Request("--passes must be ≥ 1".into()));
+    }
+    if !(r.accel >= 1.0 && r.accel.is_finite()) {
+        return Err(Error::Request(format!(
+            "--accel must be finite and ≥ 1 (each simulated pass stands for A wheelset passes), got {}",
+            short(r.accel)
+        )));
+    }
+    let simulated = (r.passes as f64 / r.accel).ceil().max(1.0) as u64;
+    let method =
+        match (r.contact, r.path) {
+            (Contact::Hertz, Path2d::Periodic) => return Err(Error::Request(
+                "--contact hertz is nonlinear: it has no periodic spectral path (use --path time)"
+                    .into(),
+            )),
+            (Contact::Hertz, Path2d::Time) => Method::Hertz(r.hertz),
+            (Contact::Linear, Path2d::Time) => Method::TimeDomain,
+            (Contact::Linear, Path2d::Periodic) => Method::Periodic,
+        };
+    let config = RunConfig {
+        passes: simulated,
+        accel: r.accel,
+        snapshot_every: r.snapshot_every.unwrap_or(simulated.div_ceil(20).max(1)),
+        method,
+        band_m: r.band_m,
+    };
+    config
+        .validate()
+        .map_err(|e| request_error(e, "invalid option"))?;
+    let analytic = None;
+    let mut run = Run2d {
+        request: r.clone(),
+        profile_name: profile_name.to_string(),
+        model,
+        profile,
+        speeds,
+        config,
+        analytic,
+    };
+    run.analytic = match &run.speeds {
+        SpeedSource::Random { distribution, .. } => Some(
+            run.model
+                .growth_rate(distribution, WavelengthRange::default())
+                .map_err(|e| request_error(e, "analytic growth rate of the site"))?,
+        ),
+        SpeedSource::Log(_) => None,
+    };
+    Ok(run)
+}
+
+/// The files `simulate-2d` writes in its folder.
+pub fn outputs(dir: &Path) -> OwnedOutputs {
+    OwnedOutputs {
+        dir: dir.to_path_buf(),
+        checkpoint: "checkpoint.bin",
+        owns: |name| {
+            ["profile_final.csv", "peak_history.csv", "summary.json"].contains(&name)
+                || crate::io::is_figure_of(&["fig7a_profiles", "fig7b_peak_growth"], name)
+        },
+        sub: &[("snapshots", |name| {
+            name.starts_with("profile_") && name.ends_with(".csv")
+        })],
+    }
+}
+
+/// Writes a file whole (temporary + rename); the error reads "cannot write PATH: …".
+fn write(path: &Path, bytes: &[u8]) -> Result<()> {
+    crate::io::atomic_write(path, bytes).map_err(|e| match e {
+        Error::Io { cause, .. } => Error::Io {
+            path: format!("cannot write {}", path.display()),
+            cause,
+        },
+        other => other,
+    })
+}
+
+fn snapshot_path(dir: &Path, wheelset_passes: f64) -> PathBuf {
+    dir.join(format!("profile_{:010.0}.csv", wheelset_passes))
+}
+
+fn write_snapshot(dir: &Path, sim: &Simulation) -> Result<()> {
+    let passes = sim.done() as f64 * sim.config().accel;
+    write(
+        &snapshot_path(dir, passes),
+        sim.profile().to_csv().as_bytes(),
+    )
+}
+
+impl Run2d {
+    /// Runs (or resumes) in the folder `out`: prepares it (after every input was
+    /// validated), writes snapshots and periodic checkpoints, a checkpoint and an
+    /// error on interruption, the outputs of a finished run.
+    pub fn execute(&self, out: &Path, control: &RunControl<'_>) -> Result<Finished2d> {
+        let r = &self.request;
+        let mut clock = CheckpointClock::new(r.checkpoint_every_s, r.checkpoint_every_passes)?;
+        let owned = outputs(out);
+        let checkpoint = owned.checkpoint_path();
+        let (speeds, config) = (self.speeds.clone(), self.config.clone());
+        let mut sim = if control.resume {
+            owned.prepare(true, false)?;
+            let bytes = std::fs::read(&checkpoint).map_err(|cause| Error::Io {
+                path: format!("--resume: cannot read {}", checkpoint.display()),
+                cause,
+            })?;
+            Simulation::resume(&self.model, &self.profile, speeds, config, &bytes)
+                .map_err(|e| request_error(e, format!("--resume from {}", checkpoint.display())))?
+        } else {
+            let sim = Simulation::new(&self.model, &self.profile, speeds, config)
+                .map_err(|e| request_error(e, format!("profile {}", self.profile_name)))?;
+            owned.prepare(false, control.overwrite)?;
+            sim
+        };
+        let snap_dir = out.join("snapshots");
+        crate::io::create_dir(&snap_dir)?;
+        if sim.done() == 0 {
+            write_snapshot(&snap_dir, &sim)?;
+        }
+        (control.progress)(sim.done());
+        let halt = Cell::new(false);
+        let io_error = RefCell::new(None);
+        let stop_after = control.stop_after.unwrap_or(u64::MAX);
+        let finished = sim.run(&|| halt.get() || (control.stop)(), &mut |s, snap| {
+            if s.done() >= stop_after {
+                halt.set(true);
+            }
+            if s.done() % 256 == 0 {
+                (control.progress)(s.done());
+            }
+            let result = (|| -> Result<()> {
+                if snap {
+                    write_snapshot(&snap_dir, s)?;
+                }
+                if !s.finished() && clock.due(s.done()) {
+                    write(&checkpoint, &s.checkpoint_bytes())?;
+                }
+                Ok(())
+            })();
+            if let Err(e) = result {
+                io_error.borrow_mut().get_or_insert(e);
+                halt.set(true); // end the run; the error is reported
+            }
+        });
+        if let Some(e) = io_error.into_inner() {
+            return Err(e);
+        }
+        if !finished {
+            write(&checkpoint, &sim.checkpoint_bytes())?;
+            return Err(Error::Request(format!(
+                "interrupted after {} of {} simulated passes; checkpoint written to {} — rerun with the same arguments and --resume",
+                sim.done(),
+                self.config.passes,
+                checkpoint.display()
+            )));
+        }
+        let done = self.finish(out, &sim)?;
+        owned.finish()?;
+        Ok(done)
+    }
+
+    /// Outputs of a finished run.
+    fn finish(&self, dir: &Path, sim: &Simulation) -> Result<Finished2d> {
+        let out = sim.outcome()?;
+        write(
+            &dir.join("profile_final.csv"),
+            sim.profile().to_csv().as_bytes(),
+        )?;
+        let mut hist = String::from("wheelset_passes,peak_wavelength_m,peak_um,dominant_um\n");
+        let j = sim.history().last().and_then(|s| {
+            s.spectrum
+                .wavelengths_m
+                .iter()
+                .position(|&l| l == out.dominant_wavelength_m)
+        });
+        for s in sim.history() {
+            let (l, a) = s.peak();
+            let dom = j.map(|j| s.spectrum.amplitudes_m[j]).unwrap_or(f64::NAN);
+            hist.push_str(&format!(
+                "{},{l:.6e},{:.6e},{:.6e}\n",
+                s.wheelset_passes,
+                a * 1e6,
+                dom * 1e6
+            ));
+        }
+        write(&dir.join("peak_history.csv"), hist.as_bytes())?;
+        let err = accel_error(
+            &self.model,
+            &self.speeds,
+            out.dominant_wavelength_m,
+            self.config.accel,
+            out.wheelset_passes,
+        );
+        profiles_chart(&dir.join("snapshots"), sim, &self.profile)?
+            .write(&dir.join("fig7a_profiles"))?;
+        peak_chart(sim, out.dominant_wavelength_m).write(&dir.join("fig7b_peak_growth"))?;
+        let lower = |v: &dyn std::fmt::Debug| format!("{v:?}").to_lowercase();
+        let at_dominant = match &self.speeds {
+            SpeedSource::Random { distribution, .. } => Some(
+                self.model
+                    .growth_at(distribution, out.dominant_wavelength_m),
+            ),
+            SpeedSource::Log(_) => None,
+        };
+        let analytic = self.analytic.map(|a| a.growth_rate);
+        let summary = json!({
+            "passes": out.wheelset_passes,
+            "simulated_passes": out.simulated_passes,
+            "accel": self.config.accel,
+            "peak_growth_rate": out.peak_growth_rate,
+            "endpoint_growth_rate": out.endpoint_growth_rate,
+            "dominant_wavelength_m": out.dominant_wavelength_m,
+            "initial_peak_um": out.initial_peak_m * 1e6,
+            "final_peak_um": out.final_peak_m * 1e6,
+            "analytic_growth_rate": analytic,
+            "analytic_growth_at_dominant_wavelength": at_dominant,
+            "accel_relative_bias": err.relative_bias,
+            "speed_sampling_relative_sd": err.relative_sampling_sd,
+            "analysis_start_m": sim.analysis_start_m(),
+            "contact": lower(&self.request.contact),
+            "path": lower(&self.request.path),
+            "speeds": self.speeds.summary(),
+            "profile_final": dir.join("profile_final.csv"),
+        });
+        let pretty =
+            serde_json::to_string_pretty(&summary).map_err(|e| Error::Numerical(e.to_string()))?;
+        write(&dir.join("summary.json"), pretty.as_bytes())?;
+        let rows = [
+            [
+                "wheelset passes".into(),
+                crate::format::count(out.wheelset_passes),
+            ],
+            ["simulated passes".into(), out.simulated_passes.to_string()],
+            [
+                "peak growth rate (fit, per pass)".into(),
+                sci(out.peak_growth_rate),
+            ],
+            [
+                "analytic Gr (per pass)".into(),
+                analytic.map(sci).unwrap_or("-".into()),
+            ],
+            [
+                "dominant wavelength (mm)".into(),
+                sci(out.dominant_wavelength_m * 1e3),
+            ],
+            ["initial peak (µm)".into(), sci(out.initial_peak_m * 1e6)],
+            ["final peak (µm)".into(), sci(out.final_peak_m * 1e6)],
+            ["accel bias (relative)".into(), sci(err.relative_bias)],
+        ];
+        let rows: Vec<Vec<String>> = rows.into_iter().map(Vec::from).collect();
+        let mut text = Text::new();
+        text.table(&["quantity", "value"], &rows);
+        Ok(Finished2d { summary, text })
+    }
+}
+
+/// Fig. 7a: the initial profile and profiles at intervals (from this run's snapshot
+/// files, named by its own history, never by what else the folder holds), over a
+/// 1 m excerpt after the analysis start.
+fn profiles_chart(dir: &Path, sim: &Simulation, initial: &Profile) -> Result<Chart> {
+    let files: Vec<PathBuf> = sim
+        .history()
+        .iter()
+        .map(|s| snapshot_path(dir, s.wheelset_passes))
+        .collect();
+    let pick: Vec<PathBuf> = if files.len() <= 5 {
+        files
+    } else {
+        (0..5)
+            .map(|i| files[i * (files.len() - 1) / 4].clone())
+            .collect()
+    };
+    let x0 = sim.analysis_start_m();
+    let mut series = Vec::new();
+    for f in &pick {
+        let p =
+            read_profile(f).map_err(|e| request_error(e, format!("snapshot {}", f.display())))?;
+        let label = f
+            .file_stem()
+            .map(|s| {
+                s.to_string_lossy()
+                    .trim_start_matches("profile_")
+                    .trim_start_matches('0')
+                    .to_string()
+            })
+            .unwrap_or_default();
+        let label = if label.is_empty() { "0".into() } else { label };
+        series.push(Series::line(
+            format!("{label} passes"),
+            excerpt(&p, x0, 1.0),
+        ));
+    }
+    if series.is_empty() {
+        series.push(Series::line("initial", excerpt(initial, x0, 1.0)));
+    }
+    Ok(Chart {
+        title: "Simulated profile evolution (Fig. 7a)".into(),
+        x_label: "distance (m)".into(),
+        y_label: "height (µm)".into(),
+        series,
+        x_log: false,
+        y_log: false,
+    })
+}
+
+fn excerpt(p: &Profile, from: f64, length: f64) -> Vec<(f64, f64)> {
+    p.heights_m
+        .iter()
+        .enumerate()
+        // + 0.0 turns −0 into 0 (the figure's bits stay those of earlier runs).
+        .map(|(i, h)| (p.distance_m(i), h * 1e6 + 0.0))
+        .filter(|(x, _)| *x >= from && *x <= from + length)
+        .collect()
+}
+
+/// Fig. 7b: peak amplitude against passes, with the exponential fit.
+fn peak_chart(sim: &Simulation, dominant: f64) -> Chart {
+    let hist = sim.history();
+    let j = hist
+        .last()
+        .and_then(|s| s.spectrum.wavelengths_m.iter().position(|&l| l == dominant));
+    let dom: Vec<(f64, f64)> = hist
+        .iter()
+        .filter_map(|s| j.map(|j| (s.wheelset_passes, s.spectrum.amplitudes_m[j] * 1e6)))
+        .collect();
+    let peak: Vec<(f64, f64)> = hist
+        .iter()
+        .map(|s| (s.wheelset_passes, s.peak().1 * 1e6))
+        .collect();
+    let mut series = vec![
+        Series::points("largest FFT peak (30–300 mm)", peak),
+        Series::line(
+            format!("component at {:.1} mm", dominant * 1e3),
+            dom.clone(),
+        ),
+    ];
+    if let (Some(first), Some(g)) = (dom.first(), sim.outcome().ok().map(|o| o.peak_growth_rate)) {
+        let fit: Vec<(f64, f64)> = dom
+            .iter()
+            .map(|(n, _)| (*n, first.1 * ((n - first.0) * g.ln_1p()).exp()))
+            .collect();
+        series.push(Series::dashed(format!("exponential, Gr = {g:.3e}"), fit));
+    }
+    Chart {
+        title: "Corrugation peak growth (Fig. 7b)".into(),
+        x_label: "wheelset passes".into(),
+        y_label: "FFT peak amplitude (µm)".into(),
+        series,
+        x_log: false,
+        y_log: true,
+    }
+}
