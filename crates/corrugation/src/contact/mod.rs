@@ -29,6 +29,7 @@ pub mod flexibility;
 pub mod hertz;
 pub mod kalker;
 pub mod laws;
+pub mod study;
 
 pub use fastsim::{
     fastsim, fastsim_with_density, Bound, FastsimOptions, FastsimVariant, PowerDensity,

@@ -1,0 +1,374 @@
+//! The `creep` workflow: the forces of one contact by one law, Kalker's coefficients,
+//! optionally FASTSIM's grid convergence and the creep curves of every law, as JSON,
+//! text, CSV and figures.
+
+use super::{
+    creep_forces, fastsim, kalker_coefficients, Bound, ContactForces, ContactInput, Creepage,
+    FastsimOptions, FastsimVariant, KalkerCoefficients, Law, PolachParams,
+};
+use crate::error::Result;
+use crate::plot::{Chart, Series};
+use crate::report::text::{sci, Text};
+use serde_json::{json, Value};
+
+/// What `creep` computes.
+#[derive(Debug, Clone, Copy)]
+pub struct CreepRequest {
+    pub law: Law,
+    pub input: ContactInput,
+    /// FASTSIM grid (N × N) and flexibilities of the convergence study and the curves.
+    pub grid: usize,
+    pub variant: FastsimVariant,
+    /// Whether to add FASTSIM's grid convergence (both bounds, N = 10 … 1280).
+    pub convergence: bool,
+    /// Whether to compute the creep curves of every law.
+    pub curves: bool,
+}
+
+/// The results of a [`CreepRequest`].
+#[derive(Debug, Clone)]
+pub struct CreepStudy {
+    pub request: CreepRequest,
+    pub forces: ContactForces,
+    pub kalker: KalkerCoefficients,
+    pub convergence: Option<Convergence>,
+    /// The adhesion range (η ≤ 20 ‰, every law) and the sliding range (η ≤ 200 ‰).
+    pub curves: Vec<CreepCurves>,
+}
+
+/// The name of a law on the command line and in JSON.
+pub fn law_key(law: &Law) -> &'static str {
+    match law {
+        Law::Linear => "linear",
+        Law::ShenHedrickElkins => "she",
+        Law::Polach(_) => "polach",
+        Law::Fastsim(_) => "fastsim",
+    }
+}
+
+fn lower(v: impl std::fmt::Debug) -> String {
+    format!("{v:?}").to_lowercase()
+}
+
+/// Runs the request (validates the input first).
+pub fn creep_study(request: &CreepRequest) -> Result<CreepStudy> {
+    let input = &request.input;
+    input.validate()?;
+    let forces = creep_forces(&request.law, input)?;
+    let kalker = kalker_coefficients(input.a_m, input.b_m, input.material.poisson_ratio)?;
+    let convergence = match request.convergence {
+        true => Some(convergence(input, request.variant)?),
+        false => None,
+    };
+    let curves = match request.curves {
+        true => {
+            let laws = curve_laws(request.grid, request.variant);
+            let sliding = laws.iter().filter(|(n, _)| !n.starts_with("linear"));
+            vec![
+                CreepCurves::of("creep_curves", 2e-4, input, laws.clone())?,
+                CreepCurves::of(
+                    "creep_curves_sliding",
+                    2e-3,
+                    input,
+                    sliding.cloned().collect(),
+                )?,
+            ]
+        }
+        false => Vec::new(),
+    };
+    Ok(CreepStudy {
+        request: *request,
+        forces,
+        kalker,
+        convergence,
+        curves,
+    })
+}
+
+impl CreepStudy {
+    /// μ Fn, the saturation force.
+    fn limit(&self) -> f64 {
+        self.request.input.mu * self.request.input.normal_force_n
+    }
+
+    /// The JSON object of docs/json.md (`creep`).
+    pub fn json(&self) -> Value {
+        let (f, k, limit) = (&self.forces, &self.kalker, self.limit());
+        let mut v = json!({
+            "law": law_key(&self.request.law),
+            "fx_n": f.fx_n,
+            "fy_n": f.fy_n,
+            "mz_nm": f.mz_nm,
+            "frictional_power_w": f.power.total_w(),
+            "longitudinal_power_w": f.power.longitudinal_w,
+            "lateral_power_w": f.power.lateral_w,
+            "spin_power_w": f.power.spin_w,
+            "fx_over_mu_fn": f.fx_n / limit,
+            "fy_over_mu_fn": f.fy_n / limit,
+            "kalker": {"c11": k.c11, "c22": k.c22, "c23": k.c23, "c33": k.c33,
+                "c33_simplified": k.c33_simplified},
+        });
+        // Only FASTSIM integrates the power density over the patch: absent, not null.
+        if let Some(p) = f.patch_power_w {
+            v["patch_power_w"] = json!(p);
+        }
+        let fastsim = match self.request.law {
+            Law::Fastsim(o) => Some(o),
+            _ => None,
+        };
+        if fastsim.is_some() || self.convergence.is_some() {
+            v["fastsim_variant"] = json!(lower(self.request.variant));
+        }
+        if let Some(o) = fastsim {
+            v["bound"] = json!(lower(o.bound));
+            v["grid"] = json!(self.request.grid);
+        }
+        if let Some(c) = &self.convergence {
+            v["convergence"] = c.json();
+        }
+        v
+    }
+
+    /// The printed report: the adhesion-range curves (if computed), the forces and
+    /// the convergence study (if computed).
+    pub fn text(&self) -> Text {
+        let mut t = Text::new();
+        if let Some(c) = self.curves.first() {
+            t.text(&c.text()).line("");
+        }
+        let (f, limit) = (&self.forces, self.limit());
+        let mut rows = vec![
+            vec!["Fx (N)".into(), sci(f.fx_n)],
+            vec!["Fy (N)".into(), sci(f.fy_n)],
+            vec!["Mz (N m)".into(), sci(f.mz_nm)],
+            vec!["Fx/(μ Fn)".into(), sci(f.fx_n / limit)],
+            vec!["Fy/(μ Fn)".into(), sci(f.fy_n / limit)],
+            vec!["frictional power (W)".into(), sci(f.power.total_w())],
+            vec![
+                "  longitudinal −Fx ξ V (W)".into(),
+                sci(f.power.longitudinal_w),
+            ],
+            vec!["  lateral −Fy η V (W)".into(), sci(f.power.lateral_w)],
+            vec!["  spin −Mz φ V (W)".into(), sci(f.power.spin_w)],
+        ];
+        if let Some(p) = f.patch_power_w {
+            rows.push(vec!["∫ power density dA (W)".into(), sci(p)]);
+        }
+        t.table(&["quantity", "value"], &rows);
+        if let Some(c) = &self.convergence {
+            t.line("").text(&c.text());
+        }
+        t
+    }
+}
+
+/// FASTSIM grid study of one input.
+#[derive(Debug, Clone)]
+pub struct Convergence {
+    /// (bound, N, Fy/(μFn), Mz).
+    pub points: Vec<(Bound, usize, f64, f64)>,
+    /// (bound, observed order of Fy, of Mz) from the three finest grids.
+    pub orders: Vec<(Bound, f64, f64)>,
+}
+
+/// Grids of the convergence study.
+pub const GRIDS: [usize; 8] = [10, 20, 40, 80, 160, 320, 640, 1280];
+
+/// Observed order of convergence from the last three values of a grid sequence that
+/// halves the step each time: log2 of the ratio of successive differences.
+fn observed_order(v: &[f64]) -> f64 {
+    let n = v.len();
+    let (d1, d2) = (v[n - 2] - v[n - 3], v[n - 1] - v[n - 2]);
+    (d1 / d2).abs().log2()
+}
+
+/// FASTSIM on every grid of [`GRIDS`] for both bounds.
+pub fn convergence(input: &ContactInput, variant: FastsimVariant) -> Result<Convergence> {
+    let limit = input.mu * input.normal_force_n;
+    let mut c = Convergence {
+        points: Vec::new(),
+        orders: Vec::new(),
+    };
+    for bound in [Bound::Parabolic, Bound::Elliptic] {
+        let (mut fy, mut mz) = (Vec::new(), Vec::new());
+        for n in GRIDS {
+            let f = fastsim(input, &FastsimOptions::new(bound, n).with_variant(variant))?;
+            c.points.push((bound, n, f.fy_n / limit, f.mz_nm));
+            fy.push(f.fy_n / limit);
+            mz.push(f.mz_nm);
+        }
+        c.orders
+            .push((bound, observed_order(&fy), observed_order(&mz)));
+    }
+    Ok(c)
+}
+
+impl Convergence {
+    pub fn json(&self) -> Value {
+        json!({
+            "points": self.points.iter().map(|(b, n, fy, mz)| json!({
+                "bound": lower(b), "grid": n,
+                "fy_over_mu_fn": fy, "mz_nm": mz})).collect::<Vec<_>>(),
+            "observed_order": self.orders.iter().map(|(b, o_fy, o_mz)| json!({
+                "bound": lower(b), "fy": o_fy, "mz": o_mz}))
+                .collect::<Vec<_>>(),
+        })
+    }
+
+    pub fn text(&self) -> Text {
+        let mut t = Text::new();
+        t.line("FASTSIM grid convergence (N strips × N elements)");
+        let rows: Vec<Vec<String>> = self
+            .points
+            .iter()
+            .map(|(b, n, fy, mz)| {
+                vec![
+                    lower(b),
+                    n.to_string(),
+                    format!("{fy:.6}"),
+                    format!("{mz:.5}"),
+                ]
+            })
+            .collect();
+        t.table(&["bound", "N", "Fy/(μ Fn)", "Mz (N m)"], &rows);
+        for (b, o_fy, o_mz) in &self.orders {
+            t.line(format!(
+                "observed order ({b:?}, N = 320/640/1280): Fy {o_fy:.2}, Mz {o_mz:.2}"
+            ));
+        }
+        t
+    }
+}
+
+/// The laws drawn in the creep-curve figure.
+fn curve_laws(grid: usize, variant: FastsimVariant) -> Vec<(&'static str, Law)> {
+    let fastsim = |bound| Law::Fastsim(FastsimOptions::new(bound, grid).with_variant(variant));
+    vec![
+        ("linear Kalker", Law::Linear),
+        ("Shen–Hedrick–Elkins", Law::ShenHedrickElkins),
+        ("Polach kA=kS=1, A=1", Law::Polach(PolachParams::KALKER)),
+        ("Polach dry", Law::Polach(PolachParams::DRY)),
+        ("Polach wet", Law::Polach(PolachParams::WET)),
+        ("FASTSIM parabolic", fastsim(Bound::Parabolic)),
+        ("FASTSIM elliptic", fastsim(Bound::Elliptic)),
+    ]
+}
+
+/// −Fy/(μ0 Fn) of several laws against pure lateral creepage η = 0, step, … 100 step.
+#[derive(Debug, Clone)]
+pub struct CreepCurves {
+    /// File stem (`creep_curves`, `creep_curves_sliding`).
+    pub stem: &'static str,
+    pub laws: Vec<&'static str>,
+    pub etas: Vec<f64>,
+    /// `table[i][j]`: law j at η i.
+    pub table: Vec<Vec<f64>>,
+}
+
+impl CreepCurves {
+    fn of(
+        stem: &'static str,
+        step: f64,
+        base: &ContactInput,
+        laws: Vec<(&'static str, Law)>,
+    ) -> Result<Self> {
+        let limit = base.mu * base.normal_force_n;
+        let etas: Vec<f64> = (0..=100).map(|i| step * i as f64).collect();
+        let mut table = vec![vec![0.0; laws.len()]; etas.len()];
+        for (i, eta) in etas.iter().enumerate() {
+            let input = ContactInput {
+                creepage: Creepage {
+                    xi: 0.0,
+                    eta: *eta,
+                    phi_per_m: 0.0,
+                },
+                ..*base
+            };
+            for (j, (_, law)) in laws.iter().enumerate() {
+                // + 0.0 turns −0 into 0 for printing.
+                table[i][j] = -creep_forces(law, &input)?.fy_n / limit + 0.0;
+            }
+        }
+        Ok(CreepCurves {
+            stem,
+            laws: laws.iter().map(|(n, _)| *n).collect(),
+            etas,
+            table,
+        })
+    }
+
+    /// `eta,<law>,…` with every η.
+    pub fn csv(&self) -> String {
+        let mut csv = String::from("eta");
+        for name in &self.laws {
+            csv.push_str(&format!(",{}", name.replace(',', ";")));
+        }
+        csv.push('\n');
+        for (eta, row) in self.etas.iter().zip(&self.table) {
+            csv.push_str(&format!("{eta:e}"));
+            for v in row {
+                csv.push_str(&format!(",{v:.6e}"));
+            }
+            csv.push('\n');
+        }
+        csv
+    }
+
+    /// The figure (curves cut above 1.3 μ0 Fn; the linear law dashed).
+    pub fn chart(&self, base: &ContactInput) -> Chart {
+        let series = self
+            .laws
+            .iter()
+            .enumerate()
+            .map(|(j, name)| {
+                let pts: Vec<(f64, f64)> = self
+                    .etas
+                    .iter()
+                    .zip(&self.table)
+                    .map(|(e, row)| (e * 1e3, row[j]))
+                    .filter(|(_, y)| *y <= 1.3)
+                    .collect();
+                match j {
+                    0 => Series::dashed(*name, pts),
+                    _ => Series::line(*name, pts),
+                }
+            })
+            .collect();
+        Chart {
+            title: format!(
+                "Creep curves: a = {:.1} mm, b = {:.1} mm, Fn = {:.0} kN, μ0 = {}, V = {} m/s",
+                base.a_m * 1e3,
+                base.b_m * 1e3,
+                base.normal_force_n * 1e-3,
+                base.mu,
+                base.speed_m_s
+            ),
+            x_label: "lateral creepage η (‰), ξ = φ = 0".into(),
+            y_label: "−Fy / (μ0 Fn) (–)".into(),
+            series,
+            x_log: false,
+            y_log: false,
+        }
+    }
+
+    /// Every tenth η of the table.
+    pub fn text(&self) -> Text {
+        let mut t = Text::new();
+        t.line("Creep curves −Fy/(μ0 Fn) versus η (every 2‰; full table in creep_curves.csv)");
+        let mut header = vec!["η"];
+        header.extend(self.laws.iter().copied());
+        let rows: Vec<Vec<String>> = self
+            .etas
+            .iter()
+            .zip(&self.table)
+            .step_by(10)
+            .map(|(e, row)| {
+                let mut r = vec![format!("{e:.4}")];
+                r.extend(row.iter().map(|v| format!("{v:.4}")));
+                r
+            })
+            .collect();
+        t.table(&header, &rows);
+        t
+    }
+}
