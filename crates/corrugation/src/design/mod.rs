@@ -19,6 +19,7 @@
 //! particle swarm + Nelder–Mead).
 
 pub mod optimise;
+pub mod report;
 pub mod strategy;
 
 use crate::control::{

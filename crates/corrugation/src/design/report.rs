@@ -1,0 +1,284 @@
+//! The `design` report: the best strategy and the Pareto front beside the measured
+//! traffic, one row per journey-time budget and the paper's scenarios, as JSON, text
+//! and figures.
+
+use super::Strategy;
+use super::{design_for_budgets, DesignProblem, DesignResult, Evaluation, Family, SearchOptions};
+use crate::error::Result;
+use crate::plot::{Chart, Series};
+use crate::report::text::{sci, Text};
+use crate::site::speed_from_raw;
+use crate::units::ms_to_kmh;
+use serde_json::{json, Value};
+use std::path::Path;
+
+/// The name of a strategy family in reports.
+pub fn family_name(f: Family) -> String {
+    match f {
+        Family::Spread => "spread".into(),
+        Family::Classes(k) => format!("{k} classes"),
+        Family::Band => "band".into(),
+    }
+}
+
+/// One row of the budget table: the best strategy for a journey-time budget, or a
+/// reference scenario of the paper; an infeasible budget keeps its message.
+#[derive(Debug, Clone)]
+pub struct BudgetRow {
+    pub label: String,
+    pub budget_s: Option<f64>,
+    pub eval: std::result::Result<Evaluation, String>,
+}
+
+/// The rows of `budgets` (none if empty) and the paper's sd ×2 scenarios at full
+/// and at 50 % compliance, under the same site length and traction setup.
+pub fn budget_rows(
+    problem: &DesignProblem<'_>,
+    budgets: &[f64],
+    search: SearchOptions,
+) -> Result<Vec<BudgetRow>> {
+    if budgets.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut rows: Vec<BudgetRow> = design_for_budgets(problem, budgets, search)?
+        .into_iter()
+        .map(|(b, e)| BudgetRow {
+            label: format!("budget {b} s"),
+            budget_s: Some(b),
+            eval: e.map_err(|e| e.to_string()),
+        })
+        .collect();
+    for (label, c) in [
+        ("paper: sd ×2 (Section 5)", 1.0),
+        ("paper: sd ×2, 50 % compliance (Section 6.2)", 0.5),
+    ] {
+        rows.push(BudgetRow {
+            label: label.into(),
+            budget_s: None,
+            eval: problem
+                .evaluate_at_compliance(&Strategy::Spread { sd_scale: 2.0 }, c)
+                .map_err(|e| e.to_string()),
+        });
+    }
+    Ok(rows)
+}
+
+fn evaluation_json(e: &Evaluation) -> Result<Value> {
+    Ok(json!({
+        "growth_rate": e.growth.growth_rate,
+        "dominant_wavelength_m": e.growth.dominant_wavelength_m,
+        "dominant_frequency_hz": e.growth.dominant_frequency_hz,
+        "journey_time_penalty_s": e.journey_time_penalty_s,
+        "traction_relative_increase": e.traction_relative_increase,
+        "grind_interval_factor": e.grind_interval_factor,
+        "grinding_cost_saving_fraction": e.grinding_cost_saving_fraction,
+        "compliance": e.compliance,
+        "within_limits": e.feasible,
+        "strategy": e.strategy.to_json(),
+        "speed": serde_json::to_value(&e.speed)
+            .map_err(|e| crate::Error::Numerical(e.to_string()))?,
+    }))
+}
+
+/// The JSON object of docs/json.md (`design`).
+pub fn json(
+    site: &str,
+    p: &DesignProblem<'_>,
+    r: &DesignResult,
+    budgets: &[BudgetRow],
+) -> Result<Value> {
+    let limits = &p.limits;
+    let budgets = budgets.iter().map(|b| {
+        Ok(json!({
+            "label": b.label,
+            "journey_time_budget_s": b.budget_s,
+            "result": match &b.eval { Ok(e) => evaluation_json(e)?, Err(m) => json!({"error": m}) },
+        }))
+    });
+    Ok(json!({
+        "site": site,
+        "family": family_name(p.family),
+        "limits": {
+            "line_speed_kmh": ms_to_kmh(limits.line_speed),
+            "min_speed_kmh": ms_to_kmh(limits.min_speed),
+            "site_length_m": limits.site_length,
+            "journey_time_budget_s": limits.journey_time_budget,
+            "max_traction_increase": limits.max_traction_increase,
+            "compliance": limits.compliance,
+        },
+        "baseline": {
+            "growth_rate": r.baseline.growth_rate,
+            "dominant_wavelength_m": r.baseline.dominant_wavelength_m,
+            "journey_time_s": r.baseline_journey_time_s,
+            "mean_abs_accel_m_s2": r.baseline_mean_abs_accel_m_s2,
+        },
+        "best": evaluation_json(&r.best)?,
+        "pareto": r.pareto,
+        "budgets": budgets.collect::<Result<Vec<_>>>()?,
+        "evaluations": r.evaluations,
+    }))
+}
+
+/// The header of a site file written with the best `[speed]` section.
+pub fn site_header(p: &DesignProblem<'_>, r: &DesignResult) -> String {
+    format!(
+        "# Written by `corrugation design` ({}): best strategy {}\n# Gr {} per pass against {} measured.\n",
+        family_name(p.family),
+        r.best.strategy.describe(),
+        sci(r.best.growth.growth_rate),
+        sci(r.baseline.growth_rate)
+    )
+}
+
+/// The printed summary: best against measured, the Pareto front, the budget rows.
+pub fn text(site: &str, p: &DesignProblem<'_>, r: &DesignResult, budgets: &[BudgetRow]) -> Text {
+    let (l, b) = (&p.limits, &r.best);
+    let mut t = Text::new();
+    t.line(format!(
+        "{site}: {} within targets [{:.1}, {:.1}] km/h, site {} m, compliance {}",
+        family_name(p.family),
+        ms_to_kmh(l.min_speed),
+        ms_to_kmh(l.line_speed),
+        l.site_length,
+        l.compliance
+    ));
+    t.line(format!("best strategy: {}", b.strategy.describe()));
+    let journey = r.baseline_journey_time_s;
+    let rows = [
+        [
+            "growth rate Gr (per pass)".into(),
+            sci(r.baseline.growth_rate),
+            sci(b.growth.growth_rate),
+        ],
+        [
+            "dominant wavelength (mm)".into(),
+            sci(1e3 * r.baseline.dominant_wavelength_m),
+            sci(1e3 * b.growth.dominant_wavelength_m),
+        ],
+        [
+            "mean journey time over the site (s)".into(),
+            format!("{journey:.2}"),
+            format!("{:.2}", journey + b.journey_time_penalty_s),
+        ],
+        [
+            "grind-interval factor".into(),
+            "1".into(),
+            format!("{:.3}", b.grind_interval_factor),
+        ],
+        [
+            "grinding cost saving (%)".into(),
+            "0".into(),
+            format!("{:.1}", 100.0 * b.grinding_cost_saving_fraction),
+        ],
+        [
+            "traction ⟨|a|⟩ change (%)".into(),
+            "0".into(),
+            format!("{:+.2}", 100.0 * b.traction_relative_increase),
+        ],
+    ];
+    let rows: Vec<Vec<String>> = rows.into_iter().map(Vec::from).collect();
+    t.table(&["quantity", "measured", "best"], &rows);
+    if !r.pareto.is_empty() {
+        t.line("\nPareto front (Gr against journey-time penalty):");
+        let rows: Vec<Vec<String>> = r
+            .pareto
+            .iter()
+            .map(|p| {
+                vec![
+                    format!("{:.2}", p.journey_time_penalty_s),
+                    sci(p.growth_rate),
+                ]
+            })
+            .collect();
+        t.table(&["journey-time penalty (s)", "Gr (per pass)"], &rows);
+    }
+    if !budgets.is_empty() {
+        t.line(format!(
+            "\nBest strategy per journey-time budget (site {} m):",
+            l.site_length
+        ));
+        let rows: Vec<Vec<String>> = budgets.iter().map(budget_cells).collect();
+        let header = [
+            "case",
+            "Gr",
+            "interval factor",
+            "saving (%)",
+            "penalty (s)",
+            "traction (%)",
+            "within limits",
+            "strategy",
+        ];
+        t.table(&header, &rows);
+    }
+    t
+}
+
+fn budget_cells(b: &BudgetRow) -> Vec<String> {
+    match &b.eval {
+        Ok(e) => vec![
+            b.label.clone(),
+            sci(e.growth.growth_rate),
+            format!("{:.3}", e.grind_interval_factor),
+            format!("{:.1}", 100.0 * e.grinding_cost_saving_fraction),
+            format!("{:+.2}", e.journey_time_penalty_s),
+            format!("{:+.2}", 100.0 * e.traction_relative_increase),
+            if e.feasible { "yes" } else { "no" }.into(),
+            e.strategy.describe(),
+        ],
+        Err(m) => vec![b.label.clone(), format!("infeasible: {m}")],
+    }
+}
+
+/// The figures `_pareto` (Gr against the journey-time penalty) and `_spectrum`
+/// (G(λ) of the measured and the best distribution), by file-name suffix.
+pub fn charts(p: &DesignProblem<'_>, r: &DesignResult) -> Result<Vec<(&'static str, Chart)>> {
+    let pareto = Chart {
+        title: "Pareto front: growth rate against journey-time penalty".into(),
+        x_label: format!(
+            "mean journey-time penalty over {} m (s per train)",
+            p.limits.site_length
+        ),
+        y_label: "growth rate Gr (×10⁻⁶ per pass)".into(),
+        series: vec![
+            Series::line(
+                "minimum Gr for the penalty",
+                r.pareto
+                    .iter()
+                    .map(|p| (p.journey_time_penalty_s, p.growth_rate * 1e6))
+                    .collect(),
+            ),
+            Series::points(
+                "best under the limits",
+                vec![(
+                    r.best.journey_time_penalty_s,
+                    r.best.growth.growth_rate * 1e6,
+                )],
+            ),
+            Series::points("measured", vec![(0.0, r.baseline.growth_rate * 1e6)]),
+        ],
+        x_log: false,
+        y_log: false,
+    };
+    let best = speed_from_raw(&r.best.speed, "speed", Path::new("."))?;
+    let to_plot = |d| -> Vec<(f64, f64)> {
+        crate::report::spectrum(p.model, d, p.range, 600)
+            .into_iter()
+            .map(|(l, g)| (l * 1e3, g * 1e6))
+            .collect()
+    };
+    let spectrum = Chart {
+        title: "Expected growth spectrum G(λ) before and after (Eq. 23)".into(),
+        x_label: "wavelength λ (mm)".into(),
+        y_label: "growth per pass G (×10⁻⁶)".into(),
+        series: vec![
+            Series::line("measured speeds", to_plot(p.baseline.dist)),
+            Series::dashed(
+                format!("best: {}", r.best.strategy.describe()),
+                to_plot(&best),
+            ),
+        ],
+        x_log: true,
+        y_log: false,
+    };
+    Ok(vec![("_pareto", pareto), ("_spectrum", spectrum)])
+}
