@@ -18,6 +18,8 @@
 //! The distribution of T follows by seeded Monte Carlo (the same draws for every
 //! strategy, so savings are paired).
 
+pub mod report;
+
 use crate::error::{require_positive, Error, Result};
 use crate::field::growth_fit::GrowthFit;
 use crate::growth::{GrowthModel, Mode, WavelengthRange};

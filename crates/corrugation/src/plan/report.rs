@@ -1,0 +1,258 @@
+//! The `plan` workflow: the measured rate from a campaign, a given interval or the
+//! site model; the measured traffic and an optional strategy; the plan as JSON, text
+//! and the amplitude figure.
+
+use super::{
+    model_rate, plan, strategy_effect, FieldRate, ModelUncertainty, Plan, PlanInputs, Quantiles,
+    StrategyEffect,
+};
+use crate::error::{Error, Result};
+use crate::field::{analyse_campaign, FieldMeasurement, FieldOptions};
+use crate::growth::WavelengthRange;
+use crate::report::text::{sci, Text};
+use crate::site::Site;
+use crate::speed::SpeedDistribution;
+use serde_json::{json, Value};
+
+/// Where the measured growth rate comes from.
+pub enum MeasuredRate<'a> {
+    /// A field campaign (its FFT fit and 95 % interval), named `name` in messages.
+    Campaign {
+        name: String,
+        measurements: &'a [FieldMeasurement],
+    },
+    /// A growth rate per pass and its 95 % interval `[low, high]`.
+    Given { growth_rate: f64, ci95: &'a [f64] },
+    /// The site model's Gr with the tuning uncertainty.
+    SiteModel,
+}
+
+/// What `plan` computes (amplitudes in µm as given).
+pub struct PlanRequest<'a> {
+    pub site: &'a Site,
+    pub rate: MeasuredRate<'a>,
+    /// The speed distribution of a strategy compared with the measured traffic.
+    pub strategy: Option<&'a SpeedDistribution>,
+    /// Default: the campaign's fitted start, else 5 µm.
+    pub initial_amplitude_um: Option<f64>,
+    pub limit_amplitude_um: f64,
+    /// Default: the site's traffic.
+    pub passes_per_year: Option<f64>,
+    pub cost_per_grind: f64,
+    pub horizon_years: f64,
+    /// Relative sd of every tuned model parameter.
+    pub tuning_rel_sd: f64,
+    pub samples: usize,
+    pub seed: u64,
+    pub range: WavelengthRange,
+}
+
+/// A plan with its inputs.
+#[derive(Debug, Clone)]
+pub struct PlanReport {
+    pub site: String,
+    /// Where the measured rate came from, in words.
+    pub source: String,
+    pub inputs: PlanInputs,
+    pub plan: Plan,
+    pub limit_amplitude_um: f64,
+    pub tuning_rel_sd: f64,
+}
+
+fn in_context(what: &str) -> impl Fn(Error) -> Error + '_ {
+    move |e| Error::Request(format!("{what}: {e}"))
+}
+
+/// The measured rate, its source in words and a campaign's fitted start amplitude.
+fn field_rate(
+    r: &PlanRequest<'_>,
+    unc: &ModelUncertainty,
+) -> Result<(FieldRate, String, Option<f64>)> {
+    match &r.rate {
+        MeasuredRate::Campaign { name, measurements } => {
+            let options = FieldOptions {
+                limit_amplitude_m: r.limit_amplitude_um * 1e-6,
+                ..FieldOptions::default()
+            };
+            let a = analyse_campaign(measurements, options)
+                .map_err(in_context(&format!("cannot analyse campaign {name}")))?;
+            let f =
+                FieldRate::from_fit(&a.fft.fit).map_err(in_context(&format!("campaign {name}")))?;
+            let source = format!("campaign {name} (FFT fit)");
+            Ok((f, source, Some(a.fft.fit.initial_amplitude)))
+        }
+        MeasuredRate::Given { growth_rate, ci95 } => {
+            if ci95.len() != 2 {
+                return Err(Error::Request(
+                    "--growth-rate needs --growth-rate-ci95 LOW,HIGH".into(),
+                ));
+            }
+            let f = FieldRate::from_ci95(*growth_rate, ci95[0], ci95[1])?;
+            Ok((f, "given growth rate and 95 % interval".into(), None))
+        }
+        MeasuredRate::SiteModel => {
+            let f = model_rate(r.site.model()?, r.site.speed()?, r.range, unc)?;
+            let source = format!("site model, tuning sd {} per parameter", r.tuning_rel_sd);
+            Ok((f, source, None))
+        }
+    }
+}
+
+/// Runs the plan.
+pub fn plan_report(r: &PlanRequest<'_>) -> Result<PlanReport> {
+    let (model, measured) = (r.site.model()?, r.site.speed()?);
+    if !(0.0..=1.0).contains(&r.tuning_rel_sd) {
+        return Err(Error::Request(format!(
+            "--tuning-rel-sd must be in [0, 1], got {}",
+            r.tuning_rel_sd
+        )));
+    }
+    let unc = ModelUncertainty::uniform(r.tuning_rel_sd);
+    let passes_per_year = match r.passes_per_year {
+        Some(n) => n,
+        None => r.site.passes_per_year().map_err(in_context(
+            "give --passes-per-year or a site with [traffic]",
+        ))?,
+    };
+    let (field, source, fitted_a0) = field_rate(r, &unc)?;
+    let mut strategies = vec![StrategyEffect::measured()];
+    if let Some(d) = r.strategy {
+        strategies.push(strategy_effect(
+            "strategy", model, measured, d, r.range, &unc,
+        )?);
+    }
+    let initial_amplitude = r.initial_amplitude_um.map(|a| a * 1e-6);
+    let inputs = PlanInputs {
+        field,
+        strategies,
+        initial_amplitude: initial_amplitude.or(fitted_a0).unwrap_or(5e-6),
+        limit_amplitude: r.limit_amplitude_um * 1e-6,
+        passes_per_year,
+        cost_per_grind: r.cost_per_grind,
+        horizon_years: r.horizon_years,
+        samples: r.samples,
+        seed: r.seed,
+        band_points: 400,
+    };
+    let plan = plan(&inputs)?;
+    Ok(PlanReport {
+        site: r.site.name.clone(),
+        source,
+        inputs,
+        plan,
+        limit_amplitude_um: r.limit_amplitude_um,
+        tuning_rel_sd: r.tuning_rel_sd,
+    })
+}
+
+fn q(v: Option<f64>) -> String {
+    v.map(|x| format!("{x:.2}"))
+        .unwrap_or_else(|| "never".into())
+}
+
+fn band(x: &Quantiles) -> (String, String, String) {
+    (
+        q(x.p50),
+        format!("{} – {}", q(x.p25), q(x.p75)),
+        format!("{} – {}", q(x.p05), q(x.p95)),
+    )
+}
+
+impl PlanReport {
+    /// The amplitude-against-time figure.
+    pub fn chart(&self) -> crate::plot::Chart {
+        super::amplitude_chart(&self.plan, self.inputs.limit_amplitude)
+    }
+
+    /// The JSON object of docs/json.md (`plan`).
+    pub fn json(&self) -> Result<Value> {
+        let mut v = to_value(&self.plan)?;
+        if let Some(arr) = v["strategies"].as_array_mut() {
+            for (s, e) in arr.iter_mut().zip(&self.inputs.strategies) {
+                // The figure data is long; the bands are in grind_dates_years.
+                if let Some(o) = s.as_object_mut() {
+                    o.remove("amplitude");
+                }
+                s["growth_log_ratio"] = json!(e.log_ratio);
+                s["growth_log_ratio_sd"] = json!(e.log_ratio_sd);
+            }
+        }
+        let i = &self.inputs;
+        v["site"] = json!(self.site);
+        v["growth_rate_source"] = json!(self.source);
+        v["field"] = to_value(&i.field)?;
+        v["initial_amplitude_um"] = json!(i.initial_amplitude * 1e6);
+        v["limit_amplitude_um"] = json!(self.limit_amplitude_um);
+        v["passes_per_year"] = json!(i.passes_per_year);
+        v["tuning_rel_sd"] = json!(self.tuning_rel_sd);
+        Ok(v)
+    }
+
+    /// The printed plan: intervals and costs per strategy, grind dates, assumptions.
+    pub fn text(&self) -> Text {
+        let (p, i) = (&self.plan, &self.inputs);
+        let mut t = Text::new();
+        t.line(format!(
+            "Grinding plan: {}; A0 {} µm → limit {} µm, {} passes a year, horizon {} years",
+            self.source,
+            sci(i.initial_amplitude * 1e6),
+            sci(i.limit_amplitude * 1e6),
+            sci(i.passes_per_year),
+            i.horizon_years
+        ));
+        let rows: Vec<Vec<String>> = p
+            .strategies
+            .iter()
+            .map(|s| {
+                let (m, b50, b90) = band(&s.grind_interval_years);
+                vec![
+                    s.name.clone(),
+                    m,
+                    b50,
+                    b90,
+                    sci(s.annual_cost),
+                    sci(s.annual_saving),
+                    format!("{:.1}", 100.0 * s.saving_fraction),
+                ]
+            })
+            .collect();
+        let header = [
+            "strategy",
+            "interval p50 (y)",
+            "50 % band (y)",
+            "90 % band (y)",
+            "annual cost",
+            "annual saving",
+            "saving (%)",
+        ];
+        t.table(&header, &rows);
+        for s in &p.strategies {
+            t.line(format!(
+                "\n{}: grind dates (years from the last grind)",
+                s.name
+            ));
+            let rows: Vec<Vec<String>> = s
+                .grind_dates_years
+                .iter()
+                .enumerate()
+                .map(|(k, d)| {
+                    let (m, b50, b90) = band(d);
+                    vec![format!("grind {}", k + 1), m, b50, b90]
+                })
+                .collect();
+            t.table(
+                &["grind", "p50 (y)", "50 % band (y)", "90 % band (y)"],
+                &rows,
+            );
+        }
+        t.line("\nAssumptions:");
+        for a in &p.assumptions {
+            t.line(format!("- {a}"));
+        }
+        t
+    }
+}
+
+fn to_value<T: serde::Serialize>(v: &T) -> Result<Value> {
+    serde_json::to_value(v).map_err(|e| Error::Numerical(e.to_string()))
+}
