@@ -85,3 +85,91 @@ pub fn tuned_site(site: &Site, t: &Tuning, base: &Path) -> Result<Site> {
     }
     Site::from_raw(raw, &site.source, base)
 }
+
+/// Damping priors from a receptance: its 5-mode fit (fewer for a short file), the
+/// fitted mode nearest in frequency (log ratio) to each model mode of `start`, with
+/// relative sd `rel_sd`.
+pub fn damping_priors_from_receptance(
+    data: &mut FieldData,
+    start: &crate::growth::GrowthModel,
+    receptance: &crate::dynamics::MeasuredReceptance,
+    rel_sd: f64,
+) -> Result<()> {
+    let fit = crate::fit::fit_receptance(receptance, 5.min(receptance.len() / 3).max(1))?;
+    for (i, m) in start.modes.iter().enumerate() {
+        let distance =
+            |x: &crate::fit::FittedMode| (x.term.natural_frequency_rad_s() / m.omega).ln().abs();
+        let nearest = fit
+            .modes
+            .iter()
+            .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+            .ok_or_else(|| Error::Numerical("empty fit".into()))?;
+        data.damping_prior[i] = Some((nearest.damping_ratio, rel_sd));
+    }
+    Ok(())
+}
+
+/// The printed tuning: parameters with sds, field against tuned, fit quality.
+pub fn tuning_text(t: &Tuning, data: &FieldData) -> crate::report::text::Text {
+    use crate::report::text::sci;
+    let row = |name: &str, e: &crate::fit::tune::Estimate| {
+        vec![
+            name.to_string(),
+            sci(e.value),
+            e.sd.map(sci).unwrap_or_else(|| "-".into()),
+            match e.identified {
+                true => "yes".into(),
+                false => "no (depends on start)".into(),
+            },
+        ]
+    };
+    let mut rows = vec![row("Kb", &t.kb)];
+    for (i, m) in t.modes.iter().enumerate() {
+        rows.push(row(&format!("Kc[{i}]"), &m.kc));
+        rows.push(row(
+            &format!("omega[{i}] (rad/s)"),
+            &m.natural_frequency_rad_s,
+        ));
+        rows.push(row(&format!("zeta[{i}]"), &m.damping_ratio));
+    }
+    let mut text = crate::report::text::Text::new();
+    text.table(&["parameter", "value", "sd", "identified"], &rows);
+    text.line(format!(
+        "field Gr {} ± {}, λ {} mm; tuned Gr {}, λ {} mm",
+        sci(data.growth_rate),
+        sci(data.growth_rate_sd),
+        sci(data.dominant_wavelength_m * 1e3),
+        sci(t.growth_rate),
+        sci(t.dominant_wavelength_m * 1e3),
+    ));
+    let residuals: Vec<String> = t
+        .residuals
+        .iter()
+        .map(|(name, r)| format!("{name} {}", sci(*r)))
+        .collect();
+    let quality = match t.quality.acceptable {
+        true => "good, every observation met within its standard deviation",
+        false => "POOR",
+    };
+    text.line(format!(
+        "fit quality: {quality} (normalised residuals, model − field in standard deviations: {}); optimiser {}",
+        residuals.join(", "),
+        t.termination
+    ));
+    text
+}
+
+/// The refusal of a poor fit (`site_requested`: a tuned site was to be written).
+pub fn poor_fit_message(t: &Tuning, site_requested: bool) -> String {
+    format!(
+        "poor fit: the tuned model misses the field data by up to {} standard \
+         deviations ({}){}; --accept-poor-fit to accept it",
+        crate::report::text::sci(t.quality.max_abs_normalised_residual),
+        t.termination,
+        if site_requested {
+            "; the site was not written"
+        } else {
+            ""
+        }
+    )
+}
