@@ -1,14 +1,12 @@
 //! `field --campaign F`: measured spectra, dominant wavelength and field growth rate
 //! (Section 3, Eq. 1, Figs. 2–5).
 
-use crate::common::{count, print_json, print_table, sci, OutputArg, SiteArg};
+use crate::common::{data_root, emit, print_json, write_chart, OutputArg, SiteArg};
 use anyhow::{Context, Result};
-use corrugation::field::analysis::{FieldAnalysis, MethodResult};
 use corrugation::field::{analyse_campaign, load_campaign, FieldOptions, ProfileOptions};
 use corrugation::io::Campaign;
-use corrugation::plot::Chart;
-use serde_json::{json, Value};
-use std::path::{Path, PathBuf};
+use serde_json::json;
+use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -37,7 +35,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let site = args.site.load()?;
-    let campaign = Campaign::from_file_in(&args.campaign, crate::common::data_root())
+    let campaign = Campaign::from_file_in(&args.campaign, data_root())
         .with_context(|| format!("cannot read campaign {}", args.campaign.display()))?;
     let measurements = load_campaign(&campaign)?;
     let options = FieldOptions {
@@ -51,122 +49,16 @@ pub fn run(args: Args) -> Result<()> {
     let analysis = analyse_campaign(&measurements, options)
         .with_context(|| format!("cannot analyse campaign {}", args.campaign.display()))?;
     if let Some(dir) = &args.plot {
-        write_figures(&analysis, dir)?;
+        corrugation::io::create_dir(dir)?;
+        for (stem, chart) in corrugation::report::field_charts(&analysis) {
+            write_chart(&chart, &dir.join(stem))?;
+        }
     }
     if args.output.json {
-        let mut v = to_json(&analysis);
+        let mut v = corrugation::output::field_json(&analysis);
         v["campaign"] = json!(args.campaign.display().to_string());
         v["campaign_name"] = json!(campaign.name);
         return print_json(&v);
     }
-    print_summary(&analysis, &campaign.name);
-    Ok(())
-}
-
-/// The JSON object of docs/json.md (`field`), with the details of both methods.
-pub fn to_json(a: &FieldAnalysis) -> Value {
-    corrugation::output::field_json(a)
-}
-
-fn opt(v: Option<f64>) -> String {
-    v.map(sci).unwrap_or_else(|| "-".into())
-}
-
-fn print_summary(a: &FieldAnalysis, name: &str) {
-    if !name.is_empty() {
-        println!("{name}");
-    }
-    let rows: Vec<Vec<String>> = a
-        .measurements
-        .iter()
-        .map(|m| {
-            vec![
-                m.name.clone(),
-                m.wheelset_passes.to_string(),
-                sci(m.fft_peak.amplitude_m * 1e6),
-                sci(m.fft_peak.wavelength_m * 1e3),
-                sci(m.dominant_band_level_db),
-            ]
-        })
-        .collect();
-    print_table(
-        &[
-            "measurement",
-            "wheelset passes",
-            "FFT peak (µm)",
-            "at λ (mm)",
-            &format!(
-                "{} mm band (dB re 1 µm)",
-                sci(a.dominant_band.nominal_wavelength_m * 1e3)
-            ),
-        ],
-        &rows,
-    );
-    println!();
-    let ci = |m: &MethodResult| {
-        m.fit
-            .ci95
-            .map(|(l, h)| format!("[{}, {}]", sci(l), sci(h)))
-            .unwrap_or_else(|| "- (needs 3 measurements)".into())
-    };
-    print_table(
-        &["quantity", "FFT peak", "third octave"],
-        &[
-            vec![
-                "growth rate Gr (per wheelset pass)".into(),
-                sci(a.fft.fit.growth_rate),
-                sci(a.third_octave.fit.growth_rate),
-            ],
-            vec!["95 % CI".into(), ci(&a.fft), ci(&a.third_octave)],
-            vec![
-                "annual rate Gr·n_year".into(),
-                opt(a.fft.annual_rate),
-                opt(a.third_octave.annual_rate),
-            ],
-            vec![
-                "amplitude factor per year (1+Gr)^n_year".into(),
-                opt(a.fft.annual_factor),
-                opt(a.third_octave.annual_factor),
-            ],
-            vec![
-                format!(
-                    "passes since grinding to {} µm",
-                    sci(a.options.limit_amplitude_m * 1e6)
-                ),
-                a.fft
-                    .passes_to_limit
-                    .map(count)
-                    .unwrap_or_else(|| "-".into()),
-                a.third_octave
-                    .passes_to_limit
-                    .map(count)
-                    .unwrap_or_else(|| "-".into()),
-            ],
-            vec![
-                "years since grinding to the limit".into(),
-                opt(a.fft.years_to_limit),
-                opt(a.third_octave.years_to_limit),
-            ],
-        ],
-    );
-    println!(
-        "dominant wavelength: {} mm",
-        sci(a.dominant_wavelength_m * 1e3)
-    );
-}
-
-/// Figs. 2, 3, 4a, 4b and 5 of the campaign.
-pub fn charts(a: &FieldAnalysis) -> Vec<(&'static str, Chart)> {
-    corrugation::report::field_charts(a)
-}
-
-/// Writes the figures into `dir`.
-pub fn write_figures(a: &FieldAnalysis, dir: &Path) -> Result<()> {
-    corrugation::io::create_dir(dir)?;
-    for (stem, chart) in charts(a) {
-        chart
-            .write(&dir.join(stem))
-            .with_context(|| format!("cannot write figure {}", dir.join(stem).display()))?;
-    }
-    Ok(())
+    emit(corrugation::field::report::field_text(&analysis, &campaign.name).as_str())
 }

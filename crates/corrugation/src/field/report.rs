@@ -1,0 +1,162 @@
+//! The printed reports of `field` and `speeds`, and the `speeds` JSON with the site
+//! beside the log.
+
+use super::analysis::{FieldAnalysis, MethodResult};
+use super::speed_stats::SpeedLogStats;
+use crate::format::count;
+use crate::report::text::{sci, sci_or_dash, Text};
+use crate::speed::SpeedDistribution;
+use crate::units::ms_to_kmh;
+use serde_json::{json, Value};
+
+/// The printed `field` report: one row per measurement, then both methods' rates.
+pub fn field_text(a: &FieldAnalysis, campaign_name: &str) -> Text {
+    let mut t = Text::new();
+    if !campaign_name.is_empty() {
+        t.line(campaign_name);
+    }
+    let rows: Vec<Vec<String>> = a
+        .measurements
+        .iter()
+        .map(|m| {
+            vec![
+                m.name.clone(),
+                m.wheelset_passes.to_string(),
+                sci(m.fft_peak.amplitude_m * 1e6),
+                sci(m.fft_peak.wavelength_m * 1e3),
+                sci(m.dominant_band_level_db),
+            ]
+        })
+        .collect();
+    let band = format!(
+        "{} mm band (dB re 1 µm)",
+        sci(a.dominant_band.nominal_wavelength_m * 1e3)
+    );
+    let header = [
+        "measurement",
+        "wheelset passes",
+        "FFT peak (µm)",
+        "at λ (mm)",
+        &band,
+    ];
+    t.table(&header, &rows).line("");
+    let ci = |m: &MethodResult| {
+        m.fit
+            .ci95
+            .map(|(l, h)| format!("[{}, {}]", sci(l), sci(h)))
+            .unwrap_or_else(|| "- (needs 3 measurements)".into())
+    };
+    let passes = |m: &MethodResult| m.passes_to_limit.map(count).unwrap_or_else(|| "-".into());
+    let (f, o) = (&a.fft, &a.third_octave);
+    let limit_um = sci(a.options.limit_amplitude_m * 1e6);
+    let rows = [
+        [
+            "growth rate Gr (per wheelset pass)".into(),
+            sci(f.fit.growth_rate),
+            sci(o.fit.growth_rate),
+        ],
+        ["95 % CI".into(), ci(f), ci(o)],
+        [
+            "annual rate Gr·n_year".into(),
+            sci_or_dash(f.annual_rate),
+            sci_or_dash(o.annual_rate),
+        ],
+        [
+            "amplitude factor per year (1+Gr)^n_year".into(),
+            sci_or_dash(f.annual_factor),
+            sci_or_dash(o.annual_factor),
+        ],
+        [
+            format!("passes since grinding to {limit_um} µm"),
+            passes(f),
+            passes(o),
+        ],
+        [
+            "years since grinding to the limit".into(),
+            sci_or_dash(f.years_to_limit),
+            sci_or_dash(o.years_to_limit),
+        ],
+    ];
+    let rows: Vec<Vec<String>> = rows.into_iter().map(Vec::from).collect();
+    t.table(&["quantity", "FFT peak", "third octave"], &rows);
+    t.line(format!(
+        "dominant wavelength: {} mm",
+        sci(a.dominant_wavelength_m * 1e3)
+    ));
+    t
+}
+
+/// The `speeds` JSON of a log (`file`), with a site's distribution beside it.
+pub fn speeds_json(
+    s: &SpeedLogStats,
+    file: &str,
+    site: Option<(&str, &SpeedDistribution)>,
+) -> Value {
+    let mut v = crate::output::speeds_json(s);
+    v["file"] = json!(file);
+    if let Some((name, d)) = site {
+        v["site"] = json!({
+            "name": name,
+            "speed_distribution": d.describe_kmh(),
+            "mean_kmh": ms_to_kmh(d.mean()),
+            "sd_kmh": ms_to_kmh(d.sd()),
+        });
+    }
+    v
+}
+
+/// The printed `speeds` report.
+pub fn speeds_text(s: &SpeedLogStats, site: Option<(&str, &SpeedDistribution)>) -> Text {
+    let mut rows = vec![
+        vec!["passes n".into(), s.n.to_string()],
+        vec!["mean (km/h)".into(), sci(s.mean_kmh)],
+        vec!["sd, n−1 (km/h)".into(), sci(s.sd_kmh)],
+        vec![
+            "min / max (km/h)".into(),
+            format!("{} / {}", sci(s.min_kmh), sci(s.max_kmh)),
+        ],
+    ];
+    for (p, q) in &s.quantiles_kmh {
+        rows.push(vec![format!("quantile {:.0} % (km/h)", 100.0 * p), sci(*q)]);
+    }
+    rows.push(vec![
+        "KDE bandwidth, Silverman (km/h)".into(),
+        sci(s.kde_bandwidth_kmh),
+    ]);
+    rows.push(vec![
+        "normal fit (km/h)".into(),
+        format!("N({}, {})", sci(s.normal_mean_kmh), sci(s.normal_sd_kmh)),
+    ]);
+    let kmh = |v: f64| sci(ms_to_kmh(v));
+    if let Some((name, d)) = site {
+        rows.push(vec![format!("site \"{name}\": mean (km/h)"), kmh(d.mean())]);
+        rows.push(vec!["site: sd (km/h)".into(), kmh(d.sd())]);
+    }
+    let mut t = Text::new();
+    t.table(&["quantity", "value"], &rows);
+    if let Some((_, d)) = site {
+        t.line(format!("site speed distribution: {}", d.describe_kmh()));
+    }
+    t
+}
+
+/// Most histogram bins of the speed figure (far more than a figure can show).
+pub const MAX_BINS: u64 = 100_000;
+
+/// Checks the histogram bin width of the speed figure: > 0 and at most
+/// [`MAX_BINS`] bins over the logged range (one bin is allocated per width).
+pub fn check_bin_width(s: &SpeedLogStats, bin_kmh: f64) -> crate::Result<()> {
+    use crate::error::short;
+    crate::error::require_positive("--bin-kmh", bin_kmh)?;
+    let bins = (s.max_kmh - s.min_kmh) / bin_kmh;
+    if !(bins <= MAX_BINS as f64) {
+        return Err(crate::Error::Request(format!(
+            "--bin-kmh {} gives {} bins over {}–{} km/h; at most {MAX_BINS}",
+            short(bin_kmh),
+            short(bins.ceil()),
+            short(s.min_kmh),
+            short(s.max_kmh)
+        )));
+    }
+    Ok(())
+}
