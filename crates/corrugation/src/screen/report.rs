@@ -212,3 +212,99 @@ pub fn benefit_chart(report: &ScreenReport) -> Chart {
         ..Chart::default()
     }
 }
+
+/// Validated settings from the values a user gave (amplitudes in µm; the limit must
+/// exceed the initial amplitude; a price per metre ≥ 0).
+pub fn settings(
+    initial_amplitude_um: f64,
+    limit_amplitude_um: f64,
+    grind_cost_per_m: Option<f64>,
+    node_step_kmh: f64,
+) -> crate::Result<super::ScreenSettings> {
+    use crate::error::{require_in_range, require_positive};
+    let um = |key: &str, v: f64| require_positive(key, v).map(|v| v * 1e-6);
+    let amplitudes = crate::control::GrindAmplitudes {
+        initial: um("initial_amplitude_um", initial_amplitude_um)?,
+        limit: um("limit_amplitude_um", limit_amplitude_um)?,
+    };
+    if !(amplitudes.limit > amplitudes.initial) {
+        return Err(crate::Error::Request(format!(
+            "--limit-amplitude-um ({limit_amplitude_um}) must exceed --initial-amplitude-um ({initial_amplitude_um})"
+        )));
+    }
+    if let Some(c) = grind_cost_per_m {
+        require_in_range("grind_cost_per_m", c, 0.0, f64::MAX)?;
+    }
+    Ok(super::ScreenSettings {
+        amplitudes,
+        grind_cost_per_m,
+        node_step_kmh,
+        ..super::ScreenSettings::default()
+    })
+}
+
+/// The line on stderr after a screening: sites computed, reused, failed.
+pub fn counts_line(report: &ScreenReport, sites_dir: &str, errors_csv: &str) -> String {
+    format!(
+        "screened {} sites ({} computed, {} reused from {sites_dir}), {} failed (see {errors_csv}); {} physical speed nodes computed",
+        report.results.len(),
+        report.computed,
+        report.reused,
+        report.failures.len(),
+        report.nodes_computed
+    )
+}
+
+/// The printed table: the 20 fastest-growing sites, every strategy of each.
+pub fn text(report: &ScreenReport, results_csv: &str) -> crate::report::text::Text {
+    let rows: Vec<Vec<String>> = ranked(report)
+        .into_iter()
+        .take(20)
+        .flat_map(|s| {
+            s.strategies.iter().map(move |r| {
+                vec![
+                    s.site_id.clone(),
+                    r.strategy.clone(),
+                    s.model.name().to_string(),
+                    crate::report::text::sci(r.growth_rate),
+                    format!("{:.1}", r.dominant_wavelength_m * 1e3),
+                    r.grind_interval_years
+                        .map_or("never".into(), |y| format!("{y:.2}")),
+                    r.grind_interval_factor
+                        .map_or("-".into(), |f| format!("{f:.2}")),
+                ]
+            })
+        })
+        .collect();
+    let mut t = crate::report::text::Text::new();
+    t.line(format!(
+        "Fastest-growing sites (of {}; all in {results_csv}):",
+        report.results.len()
+    ));
+    let header = [
+        "site",
+        "strategy",
+        "model",
+        "Gr",
+        "λ (mm)",
+        "grind interval (years)",
+        "factor",
+    ];
+    t.table(&header, &rows);
+    t
+}
+
+/// The summary figures by file stem (none without results).
+pub fn charts(report: &ScreenReport) -> Vec<(&'static str, Chart)> {
+    if report.results.is_empty() {
+        return Vec::new();
+    }
+    vec![
+        (
+            "fig_growth_rate_distribution",
+            growth_distribution_chart(report),
+        ),
+        ("fig_top_sites", top_sites_chart(report)),
+        ("fig_speed_control_benefit", benefit_chart(report)),
+    ]
+}
