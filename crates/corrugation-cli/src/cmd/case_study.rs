@@ -1,8 +1,8 @@
 //! `case-study`: the whole paper on the embedded site, each quantity beside the
 //! paper's value (`corrugation::case_study`), with its stages and progress on stderr.
 
-use crate::common::{print_json, print_table, sci, write_text, OutputArg};
-use anyhow::{Context, Result};
+use crate::common::{emit, print_json, write_chart, write_text, OutputArg};
+use anyhow::Result;
 use corrugation::case_study::{self, html::report_html, Observer, Stage};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -125,38 +125,15 @@ pub fn run(args: Args) -> Result<()> {
     let rows = &cs.rows;
     if let Some(dir) = &args.out {
         for f in &cs.figures {
-            f.chart
-                .write(&dir.join(&f.name))
-                .with_context(|| format!("cannot write figure {}", dir.join(&f.name).display()))?;
+            write_chart(&f.chart, &dir.join(&f.name))?;
         }
         write_text(&dir.join("case_study.csv"), &case_study::csv(rows))?;
-        write_text(
-            &dir.join("case_study.json"),
-            &serde_json::to_string_pretty(&case_study::json(rows))?,
-        )?;
+        let json = serde_json::to_string_pretty(&case_study::json(rows))?;
+        write_text(&dir.join("case_study.json"), &json)?;
         write_text(&dir.join("report.html"), &report_html(&cs))?;
     }
-    if args.output.json {
-        return print_json(&case_study::json(rows));
+    match args.output.json {
+        true => print_json(&case_study::json(rows)),
+        false => emit(case_study::text::text(&cs).as_str()),
     }
-    let table: Vec<Vec<String>> = rows
-        .iter()
-        .map(|r| {
-            vec![
-                format!("{} ({})", r.quantity, r.unit),
-                sci(r.this_tool),
-                r.paper.map(sci).unwrap_or_else(|| "-".into()),
-                r.relative_difference()
-                    .map(|d| format!("{:+.1} %", 100.0 * d))
-                    .unwrap_or_else(|| "-".into()),
-            ]
-        })
-        .collect();
-    println!("Case study: {}", cs.site_name);
-    print_table(&["quantity", "this tool", "paper", "difference"], &table);
-    println!();
-    for r in rows {
-        println!("- {}: {}", r.quantity, r.note);
-    }
-    Ok(())
 }

@@ -8,6 +8,7 @@ mod field;
 pub mod html;
 mod sim2d;
 mod sim3d;
+pub mod text;
 mod tuning;
 
 use crate::error::{Error, Result};
