@@ -1,13 +1,9 @@
 //! `growth`: expected growth spectrum G(λ) and growth rate Gr (Eq. 2, 3, 23).
 
-use crate::common::{print_json, print_table, sci, write_text, OutputArg, SiteArg};
-use anyhow::{Context, Result};
-use corrugation::control::spread_scaled;
-use corrugation::growth::{GrowthModel, GrowthRate, WavelengthRange};
-use corrugation::plot::Chart;
-use corrugation::speed::SpeedDistribution;
-use corrugation::units::ms_to_kmh;
-use serde_json::json;
+use crate::common::{emit, print_json, write_chart, write_text, OutputArg, SiteArg};
+use anyhow::Result;
+use corrugation::growth::{GrowthRate, WavelengthRange};
+use corrugation::report::analytic::{growth_json, growth_text, range_edge_warning, spectrum_csv};
 use std::path::PathBuf;
 
 /// Wavelength range options shared by the growth commands.
@@ -55,86 +51,35 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let site = args.site.load()?;
-    let model = site.model()?;
-    let dist = site.speed()?;
+    let (model, dist) = (site.model()?, site.speed()?);
     let range = args.range.range()?;
     let gr = model.growth_rate(dist, range)?;
     warn_if_on_range_edge("", &gr, range);
     if let Some(path) = &args.spectrum_csv {
-        let mut text = String::from("wavelength_m,growth_per_pass\n");
-        for (l, g) in spectrum(model, dist, range, args.points) {
-            text.push_str(&format!("{l:.9e},{g:.9e}\n"));
-        }
-        write_text(path, &text)?;
+        let points = corrugation::report::spectrum(model, dist, range, args.points);
+        write_text(path, &spectrum_csv(&points))?;
     }
     if let Some(stem) = &args.plot {
-        let controlled = spread_scaled(dist, args.sd_scale)?;
-        spectrum_chart(model, dist, &controlled, args.sd_scale, range)?
-            .write(stem)
-            .with_context(|| format!("cannot write figure {}", stem.display()))?;
+        let controlled = corrugation::control::spread_scaled(dist, args.sd_scale)?;
+        let chart = corrugation::report::growth_spectrum_chart(
+            model,
+            dist,
+            &controlled,
+            args.sd_scale,
+            range,
+        );
+        write_chart(&chart, stem)?;
     }
-    if args.output.json {
-        return print_json(&json!({
-            "site": site.name,
-            "growth_rate": gr.growth_rate,
-            "dominant_wavelength_m": gr.dominant_wavelength_m,
-            "dominant_frequency_hz": gr.dominant_frequency_hz,
-            "peak_at_range_edge": gr.peak_at_range_edge,
-            "mean_speed_kmh": ms_to_kmh(dist.mean()),
-            "sd_speed_kmh": ms_to_kmh(dist.sd()),
-            "annual_rate": site.wheelset_passes_per_year.map(|n| gr.growth_rate * n),
-        }));
+    match args.output.json {
+        true => print_json(&growth_json(&site, dist, &gr)),
+        false => emit(growth_text(&site, dist, &gr).as_str()),
     }
-    println!("{} ({})", site.name, site.source);
-    print_table(
-        &["quantity", "value"],
-        &[
-            vec!["mean speed (km/h)".into(), sci(ms_to_kmh(dist.mean()))],
-            vec!["speed sd (km/h)".into(), sci(ms_to_kmh(dist.sd()))],
-            vec!["growth rate Gr (per pass)".into(), sci(gr.growth_rate)],
-            vec![
-                "dominant wavelength (mm)".into(),
-                sci(gr.dominant_wavelength_m * 1e3),
-            ],
-            vec![
-                "dominant frequency (Hz)".into(),
-                sci(gr.dominant_frequency_hz),
-            ],
-        ],
-    );
-    Ok(())
 }
 
-/// A warning on stderr when the maximum of G(λ) lies on an end of the searched range
-/// (the true maximum is then outside it); `what` names the distribution if several.
+/// A warning on stderr when the maximum of G(λ) lies on an end of the searched range;
+/// `what` names the distribution if several.
 pub fn warn_if_on_range_edge(what: &str, gr: &GrowthRate, range: WavelengthRange) {
-    if !gr.peak_at_range_edge {
-        return;
+    if let Some(w) = range_edge_warning(what, gr, range) {
+        eprintln!("warning: {w}");
     }
-    let (end, option) = if gr.dominant_wavelength_m <= range.min_m {
-        ("lower", "--min-wavelength-mm")
-    } else {
-        ("upper", "--max-wavelength-mm")
-    };
-    eprintln!(
-        "warning: {what}the maximum of G(λ) lies on the {end} end of the wavelength range \
-         ({} mm): the true maximum is outside the range and Gr is only the largest value \
-         inside it; widen {option}",
-        sci(1e3 * gr.dominant_wavelength_m)
-    );
-}
-
-pub use corrugation::report::spectrum;
-
-/// The G(λ) figure for the existing and a controlled distribution.
-pub fn spectrum_chart(
-    model: &GrowthModel,
-    existing: &SpeedDistribution,
-    controlled: &SpeedDistribution,
-    sd_scale: f64,
-    range: WavelengthRange,
-) -> Result<Chart> {
-    Ok(corrugation::report::growth_spectrum_chart(
-        model, existing, controlled, sd_scale, range,
-    ))
 }

@@ -2,11 +2,11 @@
 //! site (Section 6.1, Eq. 4, 5).
 
 use super::control::TargetArg;
-use crate::common::{print_json, print_table, sci, OutputArg, SiteArg};
+use crate::common::{emit, print_json, OutputArg, SiteArg};
 use anyhow::Result;
-use corrugation::control::{mean_abs_acceleration, StationSpeeds};
-use corrugation::units::{kmh_to_ms, ms_to_kmh};
-use serde_json::json;
+use corrugation::control::StationSpeeds;
+use corrugation::report::analytic::TractionStudy;
+use corrugation::units::kmh_to_ms;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -35,11 +35,12 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     use corrugation::error::{require_in_range, require_positive};
+    let (stopping_kmh, express_kmh) = (args.stopping_speed_kmh, args.express_speed_kmh);
     require_positive("--approach-distance-m", args.approach_distance_m)?;
     require_in_range("--stopping-fraction", args.stopping_fraction, 0.0, 1.0)?;
     // A station speed is ≥ 0 (0: stopping trains, half-normal) and below any train's.
-    require_in_range("--stopping-speed-kmh", args.stopping_speed_kmh, 0.0, 1000.0)?;
-    require_in_range("--express-speed-kmh", args.express_speed_kmh, 0.0, 1000.0)?;
+    require_in_range("--stopping-speed-kmh", stopping_kmh, 0.0, 1000.0)?;
+    require_in_range("--express-speed-kmh", express_kmh, 0.0, 1000.0)?;
     if let Some(sd) = args.station_sd_kmh {
         require_in_range("--station-sd-kmh", sd, 1e-6, 500.0)?;
     }
@@ -48,42 +49,13 @@ pub fn run(args: Args) -> Result<()> {
     let controlled = args.target.controlled(existing)?;
     let station = StationSpeeds {
         stopping_fraction: args.stopping_fraction,
-        stopping_speed: kmh_to_ms(args.stopping_speed_kmh),
-        express_speed: kmh_to_ms(args.express_speed_kmh),
-        sd: args
-            .station_sd_kmh
-            .map(kmh_to_ms)
-            .unwrap_or_else(|| existing.sd()),
+        stopping_speed: kmh_to_ms(stopping_kmh),
+        express_speed: kmh_to_ms(express_kmh),
+        sd: args.station_sd_kmh.map_or(existing.sd(), kmh_to_ms),
     };
-    let p1 = station.distribution()?;
-    let before = mean_abs_acceleration(&p1, existing, args.approach_distance_m)?;
-    let after = mean_abs_acceleration(&p1, &controlled, args.approach_distance_m)?;
-    let increase = after / before - 1.0;
-    if args.output.json {
-        return print_json(&json!({
-            "site": site.name,
-            "approach_distance_m": args.approach_distance_m,
-            "station": {
-                "stopping_fraction": station.stopping_fraction,
-                "stopping_speed_kmh": args.stopping_speed_kmh,
-                "express_speed_kmh": args.express_speed_kmh,
-                "sd_kmh": ms_to_kmh(station.sd),
-            },
-            "uncontrolled_mean_abs_accel_m_s2": before,
-            "controlled_mean_abs_accel_m_s2": after,
-            "relative_increase": increase,
-        }));
+    let study = TractionStudy::new(station, existing, &controlled, args.approach_distance_m)?;
+    match args.output.json {
+        true => print_json(&study.json(&site.name, stopping_kmh, express_kmh)),
+        false => emit(study.text().as_str()),
     }
-    print_table(
-        &["quantity", "value"],
-        &[
-            vec!["mean |a| uncontrolled (m/s²)".into(), sci(before)],
-            vec!["mean |a| controlled (m/s²)".into(), sci(after)],
-            vec![
-                "relative increase (%)".into(),
-                format!("{:.3}", 100.0 * increase),
-            ],
-        ],
-    );
-    Ok(())
 }

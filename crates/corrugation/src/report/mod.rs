@@ -1,6 +1,7 @@
 //! Figures as data: the charts of every command and of the case study, built from
 //! typed results (no file is read here; [`Chart::write`] writes SVG and PNG).
 
+pub mod analytic;
 pub mod sim3d;
 pub mod text;
 

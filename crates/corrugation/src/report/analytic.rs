@@ -1,0 +1,224 @@
+//! The printed and JSON reports of the analytic commands (`growth`, `control`,
+//! `compliance`, `traction`), built from their typed results.
+
+use crate::control::{mean_abs_acceleration, ControlStudy, StationSpeeds};
+use crate::error::Result;
+use crate::format::count;
+use crate::growth::{GrowthRate, WavelengthRange};
+use crate::report::text::{sci, sci_or_dash, Text};
+use crate::site::Site;
+use crate::speed::SpeedDistribution;
+use crate::units::ms_to_kmh;
+use serde_json::{json, Value};
+
+/// The warning when the maximum of G(λ) lies on an end of the searched range (the
+/// true maximum is then outside it); `what` names the distribution if several.
+pub fn range_edge_warning(what: &str, gr: &GrowthRate, range: WavelengthRange) -> Option<String> {
+    if !gr.peak_at_range_edge {
+        return None;
+    }
+    let (end, option) = if gr.dominant_wavelength_m <= range.min_m {
+        ("lower", "--min-wavelength-mm")
+    } else {
+        ("upper", "--max-wavelength-mm")
+    };
+    Some(format!(
+        "{what}the maximum of G(λ) lies on the {end} end of the wavelength range \
+         ({} mm): the true maximum is outside the range and Gr is only the largest value \
+         inside it; widen {option}",
+        sci(1e3 * gr.dominant_wavelength_m)
+    ))
+}
+
+/// The `growth` JSON.
+pub fn growth_json(site: &Site, dist: &SpeedDistribution, gr: &GrowthRate) -> Value {
+    json!({
+        "site": site.name,
+        "growth_rate": gr.growth_rate,
+        "dominant_wavelength_m": gr.dominant_wavelength_m,
+        "dominant_frequency_hz": gr.dominant_frequency_hz,
+        "peak_at_range_edge": gr.peak_at_range_edge,
+        "mean_speed_kmh": ms_to_kmh(dist.mean()),
+        "sd_speed_kmh": ms_to_kmh(dist.sd()),
+        "annual_rate": site.wheelset_passes_per_year.map(|n| gr.growth_rate * n),
+    })
+}
+
+/// The printed `growth` report.
+pub fn growth_text(site: &Site, dist: &SpeedDistribution, gr: &GrowthRate) -> Text {
+    let rows = [
+        ["mean speed (km/h)".into(), sci(ms_to_kmh(dist.mean()))],
+        ["speed sd (km/h)".into(), sci(ms_to_kmh(dist.sd()))],
+        ["growth rate Gr (per pass)".into(), sci(gr.growth_rate)],
+        [
+            "dominant wavelength (mm)".into(),
+            sci(gr.dominant_wavelength_m * 1e3),
+        ],
+        [
+            "dominant frequency (Hz)".into(),
+            sci(gr.dominant_frequency_hz),
+        ],
+    ];
+    let rows: Vec<Vec<String>> = rows.into_iter().map(Vec::from).collect();
+    let mut t = Text::new();
+    t.line(format!("{} ({})", site.name, site.source));
+    t.table(&["quantity", "value"], &rows);
+    t
+}
+
+/// G(λ) as CSV (`wavelength_m,growth_per_pass`).
+pub fn spectrum_csv(points: &[(f64, f64)]) -> String {
+    let mut text = String::from("wavelength_m,growth_per_pass\n");
+    for (l, g) in points {
+        text.push_str(&format!("{l:.9e},{g:.9e}\n"));
+    }
+    text
+}
+
+/// The `control` JSON.
+pub fn control_json(site: &Site, s: &ControlStudy, compliance: f64) -> Result<Value> {
+    let mut v = serde_json::to_value(s).map_err(|e| crate::Error::Numerical(e.to_string()))?;
+    v["peak_at_range_edge"] =
+        (s.baseline.rate.peak_at_range_edge || s.controlled.rate.peak_at_range_edge).into();
+    v["site"] = site.name.clone().into();
+    v["compliance"] = compliance.into();
+    Ok(v)
+}
+
+/// The printed `control` report.
+pub fn control_text(site: &Site, s: &ControlStudy, compliance: f64) -> Text {
+    let (b, c) = (&s.baseline, &s.controlled);
+    let rows = [
+        [
+            "growth rate Gr (per pass)".into(),
+            sci(b.rate.growth_rate),
+            sci(c.rate.growth_rate),
+        ],
+        [
+            "dominant wavelength (mm)".into(),
+            sci(1e3 * b.rate.dominant_wavelength_m),
+            sci(1e3 * c.rate.dominant_wavelength_m),
+        ],
+        [
+            "passes to limit".into(),
+            count(b.passes_to_limit),
+            count(c.passes_to_limit),
+        ],
+        [
+            "years to limit".into(),
+            sci_or_dash(b.years_to_limit),
+            sci_or_dash(c.years_to_limit),
+        ],
+        [
+            "annual rate Gr·n_year".into(),
+            sci_or_dash(b.annual_rate),
+            sci_or_dash(c.annual_rate),
+        ],
+    ];
+    let rows: Vec<Vec<String>> = rows.into_iter().map(Vec::from).collect();
+    let mut t = Text::new();
+    t.line(format!(
+        "{} ({}), compliance {compliance}",
+        site.name, site.source
+    ));
+    t.table(&["quantity", "baseline", "controlled"], &rows);
+    t.line(format!(
+        "grind-interval factor {}  cost saving {:.1} %  growth-rate reduction {:.1} %",
+        sci(s.grind_interval_factor),
+        100.0 * s.grinding_cost_saving_fraction,
+        100.0 * s.growth_rate_reduction_fraction
+    ));
+    t
+}
+
+/// The `compliance` JSON.
+pub fn compliance_json(site: &str, points: &[(f64, GrowthRate)]) -> Value {
+    let pts: Vec<_> = points
+        .iter()
+        .map(|(c, g)| json!({"compliance": c, "growth_rate": g.growth_rate, "dominant_wavelength_m": g.dominant_wavelength_m, "peak_at_range_edge": g.peak_at_range_edge}))
+        .collect();
+    let on_edge = points.iter().any(|(_, g)| g.peak_at_range_edge);
+    json!({"site": site, "points": pts, "peak_at_range_edge": on_edge})
+}
+
+/// The printed `compliance` table.
+pub fn compliance_text(points: &[(f64, GrowthRate)]) -> Text {
+    let rows: Vec<Vec<String>> = points
+        .iter()
+        .map(|(c, g)| {
+            vec![
+                format!("{:.0} %", 100.0 * c),
+                sci(g.growth_rate),
+                sci(1e3 * g.dominant_wavelength_m),
+            ]
+        })
+        .collect();
+    let mut t = Text::new();
+    t.table(&["compliance", "growth rate", "wavelength (mm)"], &rows);
+    t
+}
+
+/// The traction side effect of a changed distribution before the site (Eq. 4, 5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TractionStudy {
+    pub station: StationSpeeds,
+    pub approach_distance_m: f64,
+    /// ⟨|a|⟩ with the existing and the controlled distribution (m/s²).
+    pub before_m_s2: f64,
+    pub after_m_s2: f64,
+}
+
+impl TractionStudy {
+    /// Eq. (4)–(5) for both distributions.
+    pub fn new(
+        station: StationSpeeds,
+        existing: &SpeedDistribution,
+        controlled: &SpeedDistribution,
+        approach_distance_m: f64,
+    ) -> Result<Self> {
+        let p1 = station.distribution()?;
+        Ok(TractionStudy {
+            station,
+            approach_distance_m,
+            before_m_s2: mean_abs_acceleration(&p1, existing, approach_distance_m)?,
+            after_m_s2: mean_abs_acceleration(&p1, controlled, approach_distance_m)?,
+        })
+    }
+
+    pub fn relative_increase(&self) -> f64 {
+        self.after_m_s2 / self.before_m_s2 - 1.0
+    }
+
+    /// The `traction` JSON; the station speeds in km/h as given.
+    pub fn json(&self, site: &str, stopping_speed_kmh: f64, express_speed_kmh: f64) -> Value {
+        json!({
+            "site": site,
+            "approach_distance_m": self.approach_distance_m,
+            "station": {
+                "stopping_fraction": self.station.stopping_fraction,
+                "stopping_speed_kmh": stopping_speed_kmh,
+                "express_speed_kmh": express_speed_kmh,
+                "sd_kmh": ms_to_kmh(self.station.sd),
+            },
+            "uncontrolled_mean_abs_accel_m_s2": self.before_m_s2,
+            "controlled_mean_abs_accel_m_s2": self.after_m_s2,
+            "relative_increase": self.relative_increase(),
+        })
+    }
+
+    /// The printed `traction` table.
+    pub fn text(&self) -> Text {
+        let rows = [
+            ["mean |a| uncontrolled (m/s²)".into(), sci(self.before_m_s2)],
+            ["mean |a| controlled (m/s²)".into(), sci(self.after_m_s2)],
+            [
+                "relative increase (%)".into(),
+                format!("{:.3}", 100.0 * self.relative_increase()),
+            ],
+        ];
+        let rows: Vec<Vec<String>> = rows.into_iter().map(Vec::from).collect();
+        let mut t = Text::new();
+        t.table(&["quantity", "value"], &rows);
+        t
+    }
+}
