@@ -428,3 +428,37 @@ fn log_axis_ticks_and_unwrapped_phase() {
         "phase axis reaches +150°"
     );
 }
+
+/// `corrugation fit-receptance … | head`: a reader that closes the pipe early ends
+/// the command quietly (exit 0, nothing on stderr) instead of a panic on the broken
+/// pipe (before: "failed printing to stdout", exit 101). The read end is closed
+/// before the command has fitted anything, so every write meets a closed pipe.
+#[test]
+fn a_closed_stdout_pipe_ends_quietly() {
+    let receptance = examples().join("receptance/lateral_midspan.csv");
+    for args in [
+        vec!["fit-receptance", p(&receptance)],
+        vec!["fit-receptance", p(&receptance), "--json"],
+        vec!["growth"],
+    ] {
+        let mut child = bin()
+            .args(&args)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("binary runs");
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        assert!(
+            out.status.success(),
+            "{args:?}: {:?} {}",
+            out.status,
+            stderr(&out)
+        );
+        assert!(
+            !stderr(&out).contains("panicked"),
+            "{args:?}: {}",
+            stderr(&out)
+        );
+    }
+}

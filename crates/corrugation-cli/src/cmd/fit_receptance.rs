@@ -2,11 +2,11 @@
 //! Fig. 8, 9) by Levenberg–Marquardt; `--plot STEM` writes measured vs fitted
 //! magnitude (STEM_magnitude.svg/.png) and phase (STEM_phase.svg/.png).
 
-use crate::common::{print_json, print_table, sci, OutputArg};
+use crate::common::{emit, print_json, OutputArg};
 use anyhow::{Context, Result};
-use corrugation::dynamics::MeasuredReceptance;
-use corrugation::fit::{fit_receptance, ReceptanceFit};
-use std::path::{Path, PathBuf};
+use corrugation::fit::fit_receptance;
+pub use corrugation::report::with_suffix;
+use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -23,83 +23,25 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let data = corrugation::io::read_receptance(&args.file)
-        .with_context(|| format!("cannot read receptance {}", args.file.display()))?;
+    let file = &args.file;
+    let data = corrugation::io::read_receptance(file)
+        .with_context(|| format!("cannot read receptance {}", file.display()))?;
     let fit = fit_receptance(&data, args.modes)
-        .with_context(|| format!("cannot fit {} modes to {}", args.modes, args.file.display()))?;
+        .with_context(|| format!("cannot fit {} modes to {}", args.modes, file.display()))?;
     if let Some(stem) = &args.plot {
-        let title = args
-            .file
-            .file_stem()
-            .map(|s| s.to_string_lossy().to_string())
-            .unwrap_or_default();
-        write_figures(&data, &fit, &title, stem)?;
+        let title = file.file_stem().map(|s| s.to_string_lossy().to_string());
+        let charts =
+            corrugation::report::receptance_fit_charts(&data, &fit, &title.unwrap_or_default());
+        for (suffix, chart) in charts {
+            chart
+                .write(&with_suffix(stem, suffix))
+                .with_context(|| format!("cannot write{} figure", suffix.replace('_', " ")))?;
+        }
     }
-    if args.output.json {
-        return print_json(&fit_json(&fit));
+    match args.output.json {
+        true => print_json(&corrugation::output::fit_json(&fit)),
+        false => {
+            emit(corrugation::fit::report::fit_text(&file.display().to_string(), &fit).as_str())
+        }
     }
-    println!(
-        "{}: {} points, {} modes, RMS relative residual {:.4} ({})",
-        args.file.display(),
-        fit.points,
-        fit.modes.len(),
-        fit.rms_relative_residual,
-        fit.termination
-    );
-    let rows: Vec<Vec<String>> = fit
-        .modes
-        .iter()
-        .map(|m| {
-            vec![
-                sci(m.natural_frequency_hz),
-                sci(m.damping_ratio),
-                sci(m.term.mass_kg),
-                sci(m.term.stiffness_n_per_m),
-                sci(m.term.damping_ns_per_m),
-                format!("{:.2} %", 100.0 * m.natural_frequency_rel_sd),
-                format!("{:.1} %", 100.0 * m.damping_ratio_rel_sd),
-                if m.identified {
-                    "yes".into()
-                } else {
-                    "no".into()
-                },
-            ]
-        })
-        .collect();
-    print_table(
-        &[
-            "f_n (Hz)",
-            "zeta",
-            "m (kg)",
-            "k (N/m)",
-            "c (Ns/m)",
-            "sd f_n",
-            "sd zeta",
-            "identified",
-        ],
-        &rows,
-    );
-    Ok(())
 }
-
-/// The JSON of a fit: `modes: [{mass_kg, stiffness_n_per_m, damping_ns_per_m, …}]`.
-pub fn fit_json(fit: &ReceptanceFit) -> serde_json::Value {
-    corrugation::output::fit_json(fit)
-}
-
-/// Fig. 8/9 style: measured and fitted |R| (log–log) and phase.
-pub fn write_figures(
-    data: &MeasuredReceptance,
-    fit: &ReceptanceFit,
-    title: &str,
-    stem: &Path,
-) -> Result<()> {
-    for (suffix, chart) in corrugation::report::receptance_fit_charts(data, fit, title) {
-        chart
-            .write(&with_suffix(stem, suffix))
-            .with_context(|| format!("cannot write{} figure", suffix.replace('_', " ")))?;
-    }
-    Ok(())
-}
-
-pub use corrugation::report::with_suffix;

@@ -2,6 +2,7 @@
 //! Fig. 8, 9) and the tuning of the 2D model to field data (Section 4.1, Table 1).
 
 pub mod receptance;
+pub mod report;
 
 pub use receptance::{fit_receptance, FittedMode, ReceptanceFit};
 pub mod tune;
