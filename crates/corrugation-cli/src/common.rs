@@ -107,6 +107,17 @@ pub fn count_usize<const MIN: u64, const MAX: u64>(text: &str) -> Result<usize, 
     count_u64::<MIN, MAX>(text).and_then(|v| usize::try_from(v).map_err(|e| e.to_string()))
 }
 
+/// A value among a library type's names (`corrugation::named::Named`), parsed by its
+/// `FromStr`: the possible values show in `--help` and in the error for another one.
+pub fn choice<T>() -> impl clap::builder::TypedValueParser<Value = T>
+where
+    T: corrugation::named::Named + std::str::FromStr<Err = corrugation::Error>,
+    T: Clone + Send + Sync + 'static,
+{
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(T::NAMES).try_map(|s| s.parse::<T>())
+}
+
 /// Lets every numeric option take values that start with `-` (`--eta -6.25e-4`,
 /// `--sd-scale -1`, `--xi -inf`): clap's own negative-number test does not know the
 /// exponent form, and the range checks with their messages belong to the tool.

@@ -7,6 +7,9 @@
 // `!(x > 0.0)` is the idiom that also rejects NaN; `x <= 0.0` would let NaN through.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+#[macro_use]
+pub mod named;
+
 pub mod case_study;
 pub mod contact;
 pub mod control;

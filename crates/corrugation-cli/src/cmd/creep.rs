@@ -2,58 +2,25 @@
 //! (`corrugation::contact::study`); optionally the creep curves of every law and
 //! FASTSIM's grid convergence.
 
-use crate::common::{emit, print_json, write_text, OutputArg};
+use crate::common::{choice, emit, print_json, write_text, OutputArg};
 use anyhow::{Context, Result};
-use corrugation::contact::study::{creep_study, CreepRequest};
-use corrugation::contact::{
-    Bound, ContactInput, Creepage, FastsimOptions, FastsimVariant, Law, Material, PolachParams,
-};
+use corrugation::contact::study::{creep_study, CreepRequest, LawName};
+use corrugation::contact::{Bound, ContactInput, Creepage, FastsimVariant, Material, PolachParams};
 use std::path::PathBuf;
-
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LawArg {
-    Linear,
-    She,
-    Polach,
-    Fastsim,
-}
-
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BoundArg {
-    Parabolic,
-    Elliptic,
-}
-
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FastsimVariantArg {
-    /// Vollebregt's CONTACT large-creepage correction (full sliding follows the slip).
-    Corrected,
-    /// Kalker's original three flexibilities at every creepage.
-    Classic,
-}
-
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PolachSetArg {
-    /// Polach (2005) dry: kA 1.0, kS 0.4, A 0.4, B 0.6 s/m.
-    Dry,
-    /// Polach (2005) wet: kA 0.3, kS 0.1, A 0.4, B 0.2 s/m.
-    Wet,
-    /// kA = kS = 1, constant friction (initial slope = Kalker).
-    Kalker,
-}
 
 /// Defaults: the reference case of issue 5 (a = 8 mm, b = 4 mm, Fn = 82 kN, …).
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Creep-force law.
-    #[arg(long, value_enum)]
-    pub law: LawArg,
+    /// Creep-force law: linear Kalker, Shen–Hedrick–Elkins, Polach, FASTSIM.
+    #[arg(long, value_parser = choice::<LawName>())]
+    pub law: LawName,
     /// FASTSIM traction bound.
-    #[arg(long, value_enum, default_value = "parabolic")]
-    pub bound: BoundArg,
-    /// FASTSIM flexibilities (also used by --convergence and --curves-out).
-    #[arg(long, value_enum, default_value = "corrected")]
-    pub fastsim_variant: FastsimVariantArg,
+    #[arg(long, default_value = "parabolic", value_parser = choice::<Bound>())]
+    pub bound: Bound,
+    /// FASTSIM flexibilities: CONTACT's large-creepage correction or Kalker's
+    /// (also used by --convergence and --curves-out).
+    #[arg(long, default_value = "corrected", value_parser = choice::<FastsimVariant>())]
+    pub fastsim_variant: FastsimVariant,
     /// Normal load (N).
     #[arg(long, default_value_t = 82e3)]
     pub fn_n: f64,
@@ -87,9 +54,10 @@ pub struct Args {
     /// FASTSIM grid: N strips × N elements.
     #[arg(long, default_value_t = 40, value_parser = crate::common::count_usize::<2, 2_000>)]
     pub grid: usize,
-    /// Parameter set of Polach's law.
-    #[arg(long, value_enum, default_value = "dry")]
-    pub polach_set: PolachSetArg,
+    /// Parameter set of Polach's law: Polach (2005) dry or wet, or kA = kS = 1 with
+    /// constant friction (docs/models.md).
+    #[arg(long, default_value = "dry", value_parser = choice::<PolachParams>())]
+    pub polach_set: PolachParams,
     /// Also report FASTSIM's grid convergence (both bounds, N = 10 … 1280).
     #[arg(long)]
     pub convergence: bool,
@@ -130,25 +98,7 @@ fn with_flag<T>(r: corrugation::Result<T>) -> Result<T> {
 }
 
 fn request(a: &Args) -> Result<CreepRequest> {
-    let bound = match a.bound {
-        BoundArg::Parabolic => Bound::Parabolic,
-        BoundArg::Elliptic => Bound::Elliptic,
-    };
-    let variant = match a.fastsim_variant {
-        FastsimVariantArg::Corrected => FastsimVariant::Corrected,
-        FastsimVariantArg::Classic => FastsimVariant::Classic,
-    };
-    let polach = match a.polach_set {
-        PolachSetArg::Dry => PolachParams::DRY,
-        PolachSetArg::Wet => PolachParams::WET,
-        PolachSetArg::Kalker => PolachParams::KALKER,
-    };
-    let law = match a.law {
-        LawArg::Linear => Law::Linear,
-        LawArg::She => Law::ShenHedrickElkins,
-        LawArg::Polach => Law::Polach(polach),
-        LawArg::Fastsim => Law::Fastsim(FastsimOptions::new(bound, a.grid).with_variant(variant)),
-    };
+    let law = a.law.law(a.polach_set, a.bound, a.grid, a.fastsim_variant);
     let creepage = Creepage {
         xi: a.xi,
         eta: a.eta,
@@ -168,7 +118,7 @@ fn request(a: &Args) -> Result<CreepRequest> {
         law,
         input,
         grid,
-        variant,
+        variant: a.fastsim_variant,
         convergence,
         curves,
     })

@@ -2,7 +2,7 @@
 //! Appendix A), the profile evolved pass by pass (`corrugation::sim2d::study`).
 //! The output folder, its files and the checkpoint and resume rules: docs/formats.md.
 
-use crate::common::{emit, print_json, progress, OutputArg, SiteArg};
+use crate::common::{choice, emit, print_json, progress, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::io::{read_profile, read_speed_log};
 use corrugation::sim2d::nonlinear::HertzContact;
@@ -10,25 +10,6 @@ use corrugation::sim2d::study::{prepare, Contact, Path2d, Request2d, RunControl}
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-
-/// Contact model.
-#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ContactArg {
-    /// Linearised contact and wear (Eq. 20): Kb, Kc of the site.
-    Linear,
-    /// Hertz force with loss of contact, wear from frictional power.
-    Hertz,
-}
-
-/// How the linear model is computed.
-#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PathArg {
-    /// Time domain, every pass from rest at the profile start (exact for the
-    /// linearly interpolated profile).
-    Time,
-    /// Spectral multiplication by H(2πV/λ) (exact for a periodic profile).
-    Periodic,
-}
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -56,11 +37,14 @@ pub struct Args {
     /// (default: 20 snapshots over the run).
     #[arg(long, value_name = "K", value_parser = crate::common::count_u64::<1, 1_000_000_000_000>)]
     pub snapshot_every: Option<u64>,
-    #[arg(long, value_enum, default_value_t = ContactArg::Linear)]
-    pub contact: ContactArg,
-    /// Computation of the linear model.
-    #[arg(long = "path", value_enum, default_value_t = PathArg::Time)]
-    pub path: PathArg,
+    /// Contact: linear (Eq. 20, Kb and Kc of the site) or hertz (Hertz force with loss
+    /// of contact, wear from frictional power).
+    #[arg(long, default_value = "linear", value_parser = choice::<Contact>())]
+    pub contact: Contact,
+    /// Linear model: time domain from rest at the profile start, or periodic (spectral
+    /// multiplication by H(2πV/λ), exact for a periodic profile).
+    #[arg(long, default_value = "time", value_parser = choice::<Path2d>())]
+    pub path: Path2d,
     /// Hertz option: static wheel load (kN).
     #[arg(long, default_value_t = 62.784)]
     pub static_load_kn: f64,
@@ -123,14 +107,8 @@ pub fn run(args: Args) -> Result<()> {
         seed: args.seed,
         sd_scale: args.sd_scale,
         snapshot_every: args.snapshot_every,
-        contact: match args.contact {
-            ContactArg::Linear => Contact::Linear,
-            ContactArg::Hertz => Contact::Hertz,
-        },
-        path: match args.path {
-            PathArg::Time => Path2d::Time,
-            PathArg::Periodic => Path2d::Periodic,
-        },
+        contact: args.contact,
+        path: args.path,
         hertz,
         band_m: (args.band_min_mm * 1e-3, args.band_max_mm * 1e-3),
         detrend: args.detrend,

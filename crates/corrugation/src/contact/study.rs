@@ -36,6 +36,45 @@ pub struct CreepStudy {
     pub curves: Vec<CreepCurves>,
 }
 
+named!(Bound, "bound", ["parabolic" => Bound::Parabolic, "elliptic" => Bound::Elliptic]);
+named!(FastsimVariant, "fastsim_variant", [
+    "corrected" => FastsimVariant::Corrected,
+    "classic" => FastsimVariant::Classic,
+]);
+named!(PolachParams, "polach_set", [
+    "dry" => PolachParams::DRY,
+    "wet" => PolachParams::WET,
+    "kalker" => PolachParams::KALKER,
+]);
+
+/// A creep-force law by name; [`LawName::law`] adds its parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LawName {
+    Linear,
+    She,
+    Polach,
+    Fastsim,
+}
+
+named!(LawName, "law", [
+    "linear" => LawName::Linear,
+    "she" => LawName::She,
+    "polach" => LawName::Polach,
+    "fastsim" => LawName::Fastsim,
+]);
+
+impl LawName {
+    /// The law with Polach's parameters, or FASTSIM's bound, N × N grid and variant.
+    pub fn law(self, polach: PolachParams, bound: Bound, grid: usize, v: FastsimVariant) -> Law {
+        match self {
+            LawName::Linear => Law::Linear,
+            LawName::She => Law::ShenHedrickElkins,
+            LawName::Polach => Law::Polach(polach),
+            LawName::Fastsim => Law::Fastsim(FastsimOptions::new(bound, grid).with_variant(v)),
+        }
+    }
+}
+
 /// The name of a law on the command line and in JSON.
 pub fn law_key(law: &Law) -> &'static str {
     match law {

@@ -38,6 +38,9 @@ pub enum Path2d {
     Periodic,
 }
 
+named!(Contact, "contact", ["linear" => Contact::Linear, "hertz" => Contact::Hertz]);
+named!(Path2d, "path", ["time" => Path2d::Time, "periodic" => Path2d::Periodic]);
+
 /// What to simulate, as the user gave it.
 #[derive(Debug, Clone)]
 pub struct Request2d {
