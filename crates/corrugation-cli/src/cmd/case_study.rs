@@ -1,13 +1,13 @@
 //! `case-study`: the whole paper on the embedded site, each quantity beside the
 //! paper's value (`corrugation::case_study`), with its stages and progress on stderr.
 
-use crate::common::{emit, print_json, write_chart, write_text, OutputArg};
+use crate::common::{emit, print_json, progress, write_chart, write_text, OutputArg};
 use anyhow::Result;
+use corrugation::case_study::text::StageLog;
 use corrugation::case_study::{self, html::report_html, Observer, Stage};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Mutex;
-use std::time::Instant;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -23,69 +23,25 @@ pub struct Args {
 struct StderrProgress {
     quiet: bool,
     terminal: bool,
-    start: Instant,
-    state: Mutex<StageState>,
-}
-
-struct StageState {
-    started: Instant,
-    /// Quarter of the current stage last reported (non-terminal).
-    quarter: u64,
-    bar: Option<indicatif::ProgressBar>,
+    state: Mutex<(StageLog, Option<indicatif::ProgressBar>)>,
 }
 
 impl StderrProgress {
-    fn new(quiet: bool) -> Self {
-        StderrProgress {
-            quiet,
-            terminal: std::io::stderr().is_terminal(),
-            start: Instant::now(),
-            state: Mutex::new(StageState {
-                started: Instant::now(),
-                quarter: 0,
-                bar: None,
-            }),
-        }
-    }
-
-    fn end_stage(&self, s: &mut StageState) {
-        if let Some(bar) = s.bar.take() {
+    fn end_bar(&self) -> std::sync::MutexGuard<'_, (StageLog, Option<indicatif::ProgressBar>)> {
+        let mut s = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(bar) = s.1.take() {
             bar.finish_and_clear();
         }
-    }
-
-    fn finish(&self) {
-        let mut s = self.state.lock().unwrap_or_else(|e| e.into_inner());
-        self.end_stage(&mut s);
-        if !self.quiet {
-            eprintln!(
-                "case-study: done in {:.0} s",
-                self.start.elapsed().as_secs_f64()
-            );
-        }
+        s
     }
 }
 
 impl Observer for StderrProgress {
     fn stage(&self, stage: Stage) {
-        let mut s = self.state.lock().unwrap_or_else(|e| e.into_inner());
-        self.end_stage(&mut s);
-        if self.quiet {
-            return;
+        let mut s = self.end_bar();
+        for line in s.0.stage(stage).iter().filter(|_| !self.quiet) {
+            eprintln!("{line}");
         }
-        if stage.index > 1 {
-            eprintln!(
-                "case-study:   stage {} took {:.1} s",
-                stage.index - 1,
-                s.started.elapsed().as_secs_f64()
-            );
-        }
-        eprintln!(
-            "case-study: [{}/{}] {}",
-            stage.index, stage.total, stage.name
-        );
-        s.started = Instant::now();
-        s.quarter = 0;
     }
 
     fn progress(&self, done: u64, total: u64) {
@@ -94,20 +50,11 @@ impl Observer for StderrProgress {
         }
         let mut s = self.state.lock().unwrap_or_else(|e| e.into_inner());
         if self.terminal {
-            let bar = s
-                .bar
-                .get_or_insert_with(|| crate::common::progress(total, false, "  simulated passes"));
+            let bar =
+                s.1.get_or_insert_with(|| progress(total, false, "  simulated passes"));
             bar.set_position(done);
-        } else {
-            let quarter = 4 * done / total;
-            if quarter > s.quarter {
-                s.quarter = quarter;
-                eprintln!(
-                    "case-study:   {:.0} % of {total} simulated passes ({:.0} s)",
-                    100.0 * done as f64 / total as f64,
-                    s.started.elapsed().as_secs_f64()
-                );
-            }
+        } else if let Some(line) = s.0.progress(done, total) {
+            eprintln!("{line}");
         }
     }
 }
@@ -116,9 +63,17 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(dir) = &args.out {
         corrugation::io::create_dir(dir)?;
     }
-    let observer = StderrProgress::new(args.output.quiet);
+    let observer = StderrProgress {
+        quiet: args.output.quiet,
+        terminal: std::io::stderr().is_terminal(),
+        state: Mutex::new((StageLog::default(), None)),
+    };
     let cs = case_study::run(&observer)?;
-    observer.finish();
+    let log = observer.end_bar();
+    if !args.output.quiet {
+        eprintln!("{}", log.0.done());
+    }
+    drop(log);
     for w in &cs.warnings {
         eprintln!("warning: {w}");
     }
