@@ -1,12 +1,10 @@
 //! `screen NETWORK.csv [--strategies F] --out DIR`: many sites × strategies
 //! (`corrugation::screen`), resumable; the files in DIR: docs/screen.md.
 
-use crate::common::{emit, print_json, progress, write_text, OutputArg};
-use anyhow::{Context, Result};
-use corrugation::screen::{
-    catalog::Catalog, network::Network, physical::NodeCache, report, store::FolderStore, strategy,
-    Progress, ScreenInputs,
-};
+use crate::common::{emit, print_json, progress, OutputArg};
+use anyhow::Result;
+use corrugation::screen::folder::{screen_folder, FolderRequest};
+use corrugation::screen::{report, Progress};
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -48,57 +46,27 @@ pub fn run(a: Args) -> Result<()> {
         a.grind_cost_per_m,
         a.node_step_kmh,
     )?;
-    let network = Network::from_file(&a.network)
-        .with_context(|| format!("cannot read network {}", a.network.display()))?;
-    let (strategies, strategies_text) = match &a.strategies {
-        Some(p) => (
-            strategy::read_strategies(p)
-                .with_context(|| format!("cannot read strategies {}", p.display()))?,
-            std::fs::read_to_string(p).unwrap_or_default(),
-        ),
-        None => (vec![strategy::Strategy::baseline()], String::new()),
+    let request = FolderRequest {
+        network: &a.network,
+        strategies: a.strategies.as_deref(),
+        types: a.types.as_deref(),
+        out: &a.out,
+        settings,
     };
-    let types = a.types.clone().or_else(|| {
-        let d = a.network.parent()?.join("types");
-        d.is_dir().then_some(d)
-    });
-    let catalog = match &types {
-        Some(d) => Catalog::with_folder(d)
-            .with_context(|| format!("cannot read the types in {}", d.display()))?,
-        None => Catalog::shipped(),
-    };
-    corrugation::io::create_dir(&a.out)?;
-    let store = FolderStore::new(&a.out.join("sites"))?;
-    let cache = NodeCache::in_folder(a.out.join("cache").join("physical"));
     let bar = progress(0, a.output.quiet, "screen");
     let on_progress = |p: Progress| match p {
         Progress::Start { total } => bar.set_length(total as u64),
         Progress::Step => bar.inc(1),
     };
-    let inputs = ScreenInputs {
-        strategies: &strategies,
-        strategies_text: &strategies_text,
-        catalog: &catalog,
-        settings: &settings,
-    };
-    let rep = corrugation::screen::screen_network(&network, &inputs, &store, &cache, &on_progress);
+    let rep = screen_folder(&request, &on_progress);
     bar.finish_and_clear();
-    let (results, errors) = (a.out.join("results.csv"), a.out.join("errors.csv"));
-    write_text(&results, &report::results_csv(&rep))?;
-    write_text(&errors, &report::errors_csv(&rep.failures))?;
-    let json = report::json(&rep);
-    let pretty = serde_json::to_string_pretty(&json)?;
-    write_text(&a.out.join("results.json"), &pretty)?;
-    for (stem, chart) in report::charts(&rep) {
-        chart.write(&a.out.join(stem))?;
-    }
-    let sites = a.out.join("sites").display().to_string();
-    eprintln!(
-        "{}",
-        report::counts_line(&rep, &sites, &errors.display().to_string())
-    );
+    let rep = rep?;
+    let (sites, errors) = (a.out.join("sites"), a.out.join("errors.csv"));
+    let (sites, errors) = (sites.display().to_string(), errors.display().to_string());
+    eprintln!("{}", report::counts_line(&rep, &sites, &errors));
+    let results = a.out.join("results.csv").display().to_string();
     match a.output.json {
-        true => print_json(&json),
-        false => emit(report::text(&rep, &results.display().to_string()).as_str()),
+        true => print_json(&report::json(&rep)),
+        false => emit(report::text(&rep, &results).as_str()),
     }
 }

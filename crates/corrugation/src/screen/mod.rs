@@ -29,6 +29,7 @@
 //! the run.
 
 pub mod catalog;
+pub mod folder;
 pub mod generate;
 pub mod network;
 pub mod physical;
