@@ -3,31 +3,19 @@
 //! `[speed]` section and the figures.
 
 use super::growth::RangeArg;
-use crate::common::{emit, print_json, write_chart, write_text, OutputArg, SiteArg};
-use anyhow::{bail, Context, Result};
-use corrugation::control::StationSpeeds;
-use corrugation::design::report::{self, budget_rows};
-use corrugation::design::strategy::absolute_files;
-use corrugation::design::{design, Baseline, DesignOptions, DesignProblem, Family, Limits};
-use corrugation::design::{SearchOptions, TractionSetup};
+use crate::common::{choice, emit, print_json, write_chart, write_text, OutputArg, SiteArg};
+use anyhow::Result;
+use corrugation::design::report::{design_study, DesignRequest, FamilyName};
 use corrugation::report::with_suffix;
-use corrugation::units::kmh_to_ms;
-use std::path::PathBuf;
-
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FamilyArg {
-    Spread,
-    Classes,
-    Band,
-}
+use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
     #[command(flatten)]
     pub site: SiteArg,
     /// Strategy family: spread scaling, k advisory speed classes, or a randomised band.
-    #[arg(long, value_enum, default_value_t = FamilyArg::Classes)]
-    pub family: FamilyArg,
+    #[arg(long, default_value = "classes", value_parser = choice::<FamilyName>())]
+    pub family: FamilyName,
     /// Number of advisory classes (family classes).
     #[arg(long, default_value_t = 2)]
     pub classes: usize,
@@ -90,76 +78,36 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let site = args.site.load()?;
-    let (model, dist) = (site.model()?, site.speed()?);
-    let raw = site.raw.speed.as_ref();
-    let raw = absolute_files(
-        raw.context("the site has no [speed] section")?,
-        args.site.folder(),
-    );
-    let family = match args.family {
-        FamilyArg::Spread => Family::Spread,
-        FamilyArg::Classes if !(1..=8).contains(&args.classes) => {
-            bail!("--classes must be in 1..=8, got {}", args.classes)
-        }
-        FamilyArg::Classes => Family::Classes(args.classes),
-        FamilyArg::Band => Family::Band,
-    };
-    let defaults = Limits::around(dist);
-    let limits = Limits {
-        line_speed: args.line_speed_kmh.map_or(defaults.line_speed, kmh_to_ms),
-        min_speed: args.min_speed_kmh.map_or(defaults.min_speed, kmh_to_ms),
-        site_length: args.site_length_m,
-        journey_time_budget: args.journey_time_budget_s,
+    let request = DesignRequest {
+        family: args.family,
+        classes: args.classes,
+        line_speed_kmh: args.line_speed_kmh,
+        min_speed_kmh: args.min_speed_kmh,
+        site_length_m: args.site_length_m,
+        journey_time_budget_s: args.journey_time_budget_s,
         max_traction_increase: args.max_traction_increase,
         compliance: args.compliance,
-    };
-    let station = StationSpeeds {
+        driver_sd_kmh: args.driver_sd_kmh,
+        seed: args.seed,
+        starts: args.starts,
+        pareto_points: args.pareto_points,
+        budgets_s: args.budgets_s.clone(),
+        approach_distance_m: args.approach_distance_m,
         stopping_fraction: args.stopping_fraction,
-        stopping_speed: 0.0,
-        express_speed: kmh_to_ms(args.express_speed_kmh),
-        sd: dist.sd(),
-    };
-    let problem = DesignProblem {
-        model,
-        baseline: Baseline { dist, raw: &raw },
+        express_speed_kmh: args.express_speed_kmh,
         range: args.range.range()?,
-        family,
-        driver_sd: args.driver_sd_kmh.map_or(dist.sd(), kmh_to_ms),
-        limits,
-        traction: TractionSetup {
-            station,
-            approach_distance: args.approach_distance_m,
-        },
+        charts: args.plot.is_some(),
     };
-    let (starts, seed) = (args.starts.clamp(1, 64), args.seed);
-    let search = SearchOptions {
-        starts,
-        seed,
-        ..SearchOptions::default()
-    };
-    let pareto_points = args.pareto_points.min(50);
-    let result = design(
-        &problem,
-        DesignOptions {
-            search,
-            pareto_points,
-        },
-    )
-    .context("design")?;
-    let budgets = budget_rows(&problem, &args.budgets_s, search)?;
+    let study = design_study(&site, args.site.folder(), &request)?;
     if let Some(path) = &args.write_site {
-        let mut out = site.clone();
-        out.raw.speed = Some(result.best.speed.clone());
-        let text = out.to_toml().context("cannot format the site")?;
-        write_text(path, &(report::site_header(&problem, &result) + &text))?;
+        write_text(path, &study.best_site_toml)?;
     }
-    if let Some(stem) = &args.plot {
-        for (suffix, chart) in report::charts(&problem, &result)? {
-            write_chart(&chart, &with_suffix(stem, suffix))?;
-        }
+    for (suffix, chart) in study.charts() {
+        let stem = args.plot.as_deref().unwrap_or(Path::new("design"));
+        write_chart(chart, &with_suffix(stem, suffix))?;
     }
-    if args.output.json {
-        return print_json(&report::json(&site.name, &problem, &result, &budgets)?);
+    match args.output.json {
+        true => print_json(study.json()),
+        false => emit(study.text().as_str()),
     }
-    emit(report::text(&site.name, &problem, &result, &budgets).as_str())
 }

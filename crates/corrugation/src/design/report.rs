@@ -1,16 +1,169 @@
-//! The `design` report: the best strategy and the Pareto front beside the measured
+//! The `design` workflow and report: the best strategy and the Pareto front beside the measured
 //! traffic, one row per journey-time budget and the paper's scenarios, as JSON, text
 //! and figures.
 
-use super::Strategy;
-use super::{design_for_budgets, DesignProblem, DesignResult, Evaluation, Family, SearchOptions};
+use super::strategy::absolute_files;
+use super::{design, design_for_budgets, Baseline, DesignOptions, DesignProblem, DesignResult};
+use super::{Evaluation, Family, Limits, SearchOptions, Strategy, TractionSetup};
+use crate::control::StationSpeeds;
 use crate::error::Result;
+use crate::growth::WavelengthRange;
 use crate::plot::{Chart, Series};
 use crate::report::text::{sci, Text};
 use crate::site::speed_from_raw;
+use crate::site::Site;
+use crate::units::kmh_to_ms;
 use crate::units::ms_to_kmh;
 use serde_json::{json, Value};
 use std::path::Path;
+
+/// A strategy family by name (the number of classes comes apart).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FamilyName {
+    Spread,
+    Classes,
+    Band,
+}
+
+named!(FamilyName, "family", [
+    "spread" => FamilyName::Spread,
+    "classes" => FamilyName::Classes,
+    "band" => FamilyName::Band,
+]);
+
+/// What `design` solves, as the user gave it (km/h, s, m; `None`: the default).
+#[derive(Debug, Clone)]
+pub struct DesignRequest {
+    pub family: FamilyName,
+    /// Advisory classes of the family `classes`, 1 to 8.
+    pub classes: usize,
+    /// Bounds of every target; default the measured mean ± 3 sd.
+    pub line_speed_kmh: Option<f64>,
+    pub min_speed_kmh: Option<f64>,
+    pub site_length_m: f64,
+    pub journey_time_budget_s: Option<f64>,
+    pub max_traction_increase: Option<f64>,
+    pub compliance: f64,
+    /// Driver scatter about a target; default the measured sd.
+    pub driver_sd_kmh: Option<f64>,
+    pub seed: u64,
+    /// Swarms of the search (clamped to 1..=64) and points of the front (at most 50).
+    pub starts: usize,
+    pub pareto_points: usize,
+    /// Journey-time budgets solved one by one beside the paper's scenarios.
+    pub budgets_s: Vec<f64>,
+    pub approach_distance_m: f64,
+    pub stopping_fraction: f64,
+    pub express_speed_kmh: f64,
+    pub range: WavelengthRange,
+    /// Whether to build the figures.
+    pub charts: bool,
+}
+
+/// A solved design with its budget rows; `site` with the best `[speed]` section.
+pub struct DesignStudy {
+    pub result: DesignResult,
+    pub budgets: Vec<BudgetRow>,
+    /// The text of the site with the best `[speed]` (header comment first).
+    pub best_site_toml: String,
+    json: Value,
+    text: Text,
+    charts: Vec<(&'static str, Chart)>,
+}
+
+impl DesignStudy {
+    /// The JSON object of docs/json.md (`design`).
+    pub fn json(&self) -> &Value {
+        &self.json
+    }
+
+    /// The printed summary.
+    pub fn text(&self) -> &Text {
+        &self.text
+    }
+
+    /// The figures by file-name suffix ([`charts`]; none unless requested).
+    pub fn charts(&self) -> &[(&'static str, Chart)] {
+        &self.charts
+    }
+}
+
+/// Solves `r` on `site` (`site_dir` resolves the files of its `[speed]` section).
+pub fn design_study(site: &Site, site_dir: &Path, r: &DesignRequest) -> Result<DesignStudy> {
+    let (model, dist) = (site.model()?, site.speed()?);
+    let raw = site
+        .raw
+        .speed
+        .as_ref()
+        .ok_or_else(|| crate::Error::Request("the site has no [speed] section".into()))?;
+    let raw = absolute_files(raw, site_dir);
+    let family = match r.family {
+        FamilyName::Spread => Family::Spread,
+        FamilyName::Classes if !(1..=8).contains(&r.classes) => {
+            return Err(crate::Error::Request(format!(
+                "--classes must be in 1..=8, got {}",
+                r.classes
+            )))
+        }
+        FamilyName::Classes => Family::Classes(r.classes),
+        FamilyName::Band => Family::Band,
+    };
+    let defaults = Limits::around(dist);
+    let limits = Limits {
+        line_speed: r.line_speed_kmh.map_or(defaults.line_speed, kmh_to_ms),
+        min_speed: r.min_speed_kmh.map_or(defaults.min_speed, kmh_to_ms),
+        site_length: r.site_length_m,
+        journey_time_budget: r.journey_time_budget_s,
+        max_traction_increase: r.max_traction_increase,
+        compliance: r.compliance,
+    };
+    let station = StationSpeeds {
+        stopping_fraction: r.stopping_fraction,
+        stopping_speed: 0.0,
+        express_speed: kmh_to_ms(r.express_speed_kmh),
+        sd: dist.sd(),
+    };
+    let problem = DesignProblem {
+        model,
+        baseline: Baseline { dist, raw: &raw },
+        range: r.range,
+        family,
+        driver_sd: r.driver_sd_kmh.map_or(dist.sd(), kmh_to_ms),
+        limits,
+        traction: TractionSetup {
+            station,
+            approach_distance: r.approach_distance_m,
+        },
+    };
+    let search = SearchOptions {
+        starts: r.starts.clamp(1, 64),
+        seed: r.seed,
+        ..SearchOptions::default()
+    };
+    let options = DesignOptions {
+        search,
+        pareto_points: r.pareto_points.min(50),
+    };
+    let result =
+        design(&problem, options).map_err(|e| crate::Error::Request(format!("design: {e}")))?;
+    let budgets = budget_rows(&problem, &r.budgets_s, search)?;
+    let mut out = site.clone();
+    out.raw.speed = Some(result.best.speed.clone());
+    let toml = out
+        .to_toml()
+        .map_err(|e| crate::Error::Request(format!("cannot format the site: {e}")))?;
+    Ok(DesignStudy {
+        best_site_toml: site_header(&problem, &result) + &toml,
+        json: json(&site.name, &problem, &result, &budgets)?,
+        text: text(&site.name, &problem, &result, &budgets),
+        charts: match r.charts {
+            true => charts(&problem, &result)?,
+            false => Vec::new(),
+        },
+        result,
+        budgets,
+    })
+}
 
 /// The name of a strategy family in reports.
 pub fn family_name(f: Family) -> String {
