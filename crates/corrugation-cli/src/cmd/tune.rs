@@ -3,9 +3,8 @@
 //! case-study site to the embedded synthetic example campaign.
 
 use crate::common::{emit, folder, print_json, sci, write_text, OutputArg, SiteArg};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use corrugation::fit::workflow as tune;
-use corrugation::growth::WavelengthRange;
 use corrugation::site::Site;
 use std::path::PathBuf;
 
@@ -40,29 +39,18 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let site = args.site.load()?;
-    let (start, dist) = (site.model()?, site.speed()?);
+    let request = tune::TuneRequest {
+        campaign: args.campaign.as_deref(),
+        receptance: args.receptance.as_deref(),
+        damping_ratio: args.damping_ratio,
+        damping_ratio_rel_sd: args.damping_ratio_rel_sd,
+    };
     let root = crate::common::data_root();
-    let analysis = tune::analyse_in(args.campaign.as_deref(), &site, root).with_context(|| {
-        match &args.campaign {
-            Some(p) => format!("cannot read campaign {}", p.display()),
-            None => "embedded example campaign".to_string(),
-        }
-    })?;
-    let mut data = tune::field_data(&analysis, start.modes.len())?;
-    let rel_sd = args.damping_ratio_rel_sd;
-    if let Some(p) = &args.receptance {
-        let r = corrugation::io::read_receptance(p)
-            .with_context(|| format!("cannot read receptance {}", p.display()))?;
-        corrugation::io::require_rows(&r, p, None)?;
-        tune::damping_priors_from_receptance(&mut data, start, &r, rel_sd)?;
-    }
-    if let Some(z) = args.damping_ratio {
-        corrugation::error::require_positive("damping_ratio", z)?;
-        corrugation::error::require_positive("damping_ratio_rel_sd", rel_sd)?;
-        data.damping_prior[0] = Some((z, rel_sd));
-    }
-    let t = corrugation::fit::tune(start, dist, &data, WavelengthRange::default())?;
-    let tuned = tune::tuned_site(&site, &t, args.site.folder())?;
+    let tune::TuneOutcome {
+        tuning: t,
+        data,
+        site: tuned,
+    } = tune::tune_site(&site, args.site.folder(), root, &request)?;
     let accepted = t.quality.acceptable || args.accept_poor_fit;
     if let Some(path) = args.write_site.as_ref().filter(|_| accepted) {
         let raw = tuned.raw.relocated(args.site.folder(), folder(path));

@@ -173,3 +173,56 @@ pub fn poor_fit_message(t: &Tuning, site_requested: bool) -> String {
         }
     )
 }
+
+/// What `tune` fits: the campaign (`None`: the embedded examples), an optional
+/// receptance for damping priors, an optional damping prior of the first mode.
+#[derive(Debug, Clone, Copy)]
+pub struct TuneRequest<'a> {
+    pub campaign: Option<&'a Path>,
+    pub receptance: Option<&'a Path>,
+    pub damping_ratio: Option<f64>,
+    pub damping_ratio_rel_sd: f64,
+}
+
+/// A tuning with its field data and the tuned site.
+#[derive(Debug, Clone)]
+pub struct TuneOutcome {
+    pub tuning: Tuning,
+    pub data: FieldData,
+    pub site: Site,
+}
+
+/// Tunes `site`'s model to the field data of `r` (files confined to `root`;
+/// `site_dir` resolves the site's relative paths).
+pub fn tune_site(
+    site: &Site,
+    site_dir: &Path,
+    root: &crate::io::DataRoot,
+    r: &TuneRequest<'_>,
+) -> Result<TuneOutcome> {
+    let in_context = |what: String| move |e: Error| Error::Request(format!("{what}: {e}"));
+    let (start, dist) = (site.model()?, site.speed()?);
+    let analysis = analyse_in(r.campaign, site, root).map_err(in_context(match r.campaign {
+        Some(p) => format!("cannot read campaign {}", p.display()),
+        None => "embedded example campaign".to_string(),
+    }))?;
+    let mut data = field_data(&analysis, start.modes.len())?;
+    let rel_sd = r.damping_ratio_rel_sd;
+    if let Some(p) = r.receptance {
+        let receptance = crate::io::read_receptance(p).map_err(in_context(format!(
+            "cannot read receptance {}",
+            p.display()
+        )))?;
+        crate::io::require_rows(&receptance, p, None)?;
+        damping_priors_from_receptance(&mut data, start, &receptance, rel_sd)?;
+    }
+    if let Some(z) = r.damping_ratio {
+        crate::error::require_positive("damping_ratio", z)?;
+        crate::error::require_positive("damping_ratio_rel_sd", rel_sd)?;
+        data.damping_prior[0] = Some((z, rel_sd));
+    }
+    let range = crate::growth::WavelengthRange::default();
+    let tuning = crate::fit::tune(start, dist, &data, range)?;
+    let site = tuned_site(site, &tuning, site_dir)?;
+    Ok(TuneOutcome { tuning, data, site })
+}
