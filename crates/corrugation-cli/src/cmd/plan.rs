@@ -3,11 +3,8 @@
 
 use super::growth::RangeArg;
 use crate::common::{emit, print_json, write_chart, OutputArg, SiteArg};
-use anyhow::{Context, Result};
-use corrugation::field::load_campaign;
-use corrugation::io::Campaign;
+use anyhow::Result;
 use corrugation::plan::report::{plan_report, MeasuredRate, PlanRequest};
-use corrugation::site::Site;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -62,40 +59,18 @@ pub struct Args {
 pub fn run(args: Args) -> Result<()> {
     let site = args.site.load()?;
     let range = args.range.range()?;
-    let measurements = match &args.campaign {
-        Some(path) => {
-            let campaign = Campaign::from_file(path)
-                .with_context(|| format!("cannot read campaign {}", path.display()))?;
-            Some((path.display().to_string(), load_campaign(&campaign)?))
-        }
-        None => None,
-    };
-    let rate = match (&measurements, args.growth_rate) {
-        (Some((name, m)), _) => MeasuredRate::Campaign {
-            name: name.clone(),
-            measurements: m,
-        },
+    let rate = match (&args.campaign, args.growth_rate) {
+        (Some(path), _) => MeasuredRate::Campaign(path),
         (None, Some(growth_rate)) => MeasuredRate::Given {
             growth_rate,
             ci95: &args.growth_rate_ci95,
         },
         (None, None) => MeasuredRate::SiteModel,
     };
-    let strategy = match &args.strategy_site {
-        Some(p) => {
-            let s = Site::from_file(p)
-                .with_context(|| format!("cannot load strategy site {}", p.display()))?;
-            let d = s
-                .speed()
-                .with_context(|| format!("strategy site {}", p.display()))?;
-            Some(d.clone())
-        }
-        None => None,
-    };
     let report = plan_report(&PlanRequest {
         site: &site,
         rate,
-        strategy: strategy.as_ref(),
+        strategy_site: args.strategy_site.as_deref(),
         initial_amplitude_um: args.initial_amplitude_um,
         limit_amplitude_um: args.limit_amplitude_um,
         passes_per_year: args.passes_per_year,

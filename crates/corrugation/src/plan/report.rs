@@ -7,20 +7,16 @@ use super::{
     StrategyEffect,
 };
 use crate::error::{Error, Result};
-use crate::field::{analyse_campaign, FieldMeasurement, FieldOptions};
+use crate::field::{analyse_campaign, load_campaign, FieldOptions};
 use crate::growth::WavelengthRange;
 use crate::report::text::{sci, Text};
 use crate::site::Site;
-use crate::speed::SpeedDistribution;
 use serde_json::{json, Value};
 
 /// Where the measured growth rate comes from.
 pub enum MeasuredRate<'a> {
-    /// A field campaign (its FFT fit and 95 % interval), named `name` in messages.
-    Campaign {
-        name: String,
-        measurements: &'a [FieldMeasurement],
-    },
+    /// A field campaign file (its FFT fit and 95 % interval).
+    Campaign(&'a std::path::Path),
     /// A growth rate per pass and its 95 % interval `[low, high]`.
     Given { growth_rate: f64, ci95: &'a [f64] },
     /// The site model's Gr with the tuning uncertainty.
@@ -31,8 +27,9 @@ pub enum MeasuredRate<'a> {
 pub struct PlanRequest<'a> {
     pub site: &'a Site,
     pub rate: MeasuredRate<'a>,
-    /// The speed distribution of a strategy compared with the measured traffic.
-    pub strategy: Option<&'a SpeedDistribution>,
+    /// A site whose `[speed]` section is the strategy compared with the measured
+    /// traffic (e.g. from `design --write-site`).
+    pub strategy_site: Option<&'a std::path::Path>,
     /// Default: the campaign's fitted start, else 5 µm.
     pub initial_amplitude_um: Option<f64>,
     pub limit_amplitude_um: f64,
@@ -69,7 +66,11 @@ fn field_rate(
     unc: &ModelUncertainty,
 ) -> Result<(FieldRate, String, Option<f64>)> {
     match &r.rate {
-        MeasuredRate::Campaign { name, measurements } => {
+        MeasuredRate::Campaign(path) => {
+            let name = path.display();
+            let campaign = crate::io::Campaign::from_file(path)
+                .map_err(in_context(&format!("cannot read campaign {name}")))?;
+            let measurements = &load_campaign(&campaign)?;
             let options = FieldOptions {
                 limit_amplitude_m: r.limit_amplitude_um * 1e-6,
                 ..FieldOptions::default()
@@ -116,7 +117,14 @@ pub fn plan_report(r: &PlanRequest<'_>) -> Result<PlanReport> {
     };
     let (field, source, fitted_a0) = field_rate(r, &unc)?;
     let mut strategies = vec![StrategyEffect::measured()];
-    if let Some(d) = r.strategy {
+    if let Some(p) = r.strategy_site {
+        let s = Site::from_file(p).map_err(in_context(&format!(
+            "cannot load strategy site {}",
+            p.display()
+        )))?;
+        let d = s
+            .speed()
+            .map_err(in_context(&format!("strategy site {}", p.display())))?;
         strategies.push(strategy_effect(
             "strategy", model, measured, d, r.range, &unc,
         )?);
