@@ -3,10 +3,9 @@
 //! The output folder, its files and the checkpoint and resume rules: docs/formats.md.
 
 use crate::common::{choice, emit, print_json, progress, OutputArg, SiteArg};
-use anyhow::{Context, Result};
-use corrugation::io::{read_profile, read_speed_log};
+use anyhow::Result;
 use corrugation::sim2d::nonlinear::HertzContact;
-use corrugation::sim2d::study::{prepare, Contact, Path2d, Request2d, RunControl};
+use corrugation::sim2d::study::{prepare_files, Contact, Path2d, Request2d, RunControl};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -88,14 +87,6 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     let site = args.site.load()?;
-    let profile = read_profile(&args.profile)
-        .with_context(|| format!("cannot read profile {}", args.profile.display()))?;
-    let log = match &args.speed_log {
-        Some(p) => Some(
-            read_speed_log(p).with_context(|| format!("cannot read speed log {}", p.display()))?,
-        ),
-        None => None,
-    };
     let hertz = HertzContact {
         static_load_n: args.static_load_kn * 1e3,
         static_deflection_m: args.static_deflection_um * 1e-6,
@@ -115,13 +106,7 @@ pub fn run(args: Args) -> Result<()> {
         checkpoint_every_s: args.checkpoint_every_s,
         checkpoint_every_passes: args.checkpoint_every_passes,
     };
-    let run = prepare(
-        &site,
-        profile,
-        &args.profile.display().to_string(),
-        log,
-        &request,
-    )?;
+    let run = prepare_files(&site, &args.profile, args.speed_log.as_deref(), &request)?;
     let stop = Arc::new(AtomicBool::new(false));
     let handler_stop = stop.clone();
     // A second handler cannot be installed in one process; ignore that case.

@@ -193,6 +193,26 @@ pub fn prepare(
     Ok(run)
 }
 
+/// [`prepare`] with the profile and the speed log read from their files.
+pub fn prepare_files(
+    site: &Site,
+    profile: &Path,
+    speed_log: Option<&Path>,
+    r: &Request2d,
+) -> Result<Run2d> {
+    let name = profile.display().to_string();
+    let profile = read_profile(profile)
+        .map_err(|e| request_error(e, format!("cannot read profile {name}")))?;
+    let log = match speed_log {
+        Some(p) => Some(
+            crate::io::read_speed_log(p)
+                .map_err(|e| request_error(e, format!("cannot read speed log {}", p.display())))?,
+        ),
+        None => None,
+    };
+    prepare(site, profile, &name, log, r)
+}
+
 /// The files `simulate-2d` writes in its folder.
 pub fn outputs(dir: &Path) -> OwnedOutputs {
     OwnedOutputs {
