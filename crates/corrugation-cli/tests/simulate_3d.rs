@@ -82,15 +82,20 @@ fn small_amplitude_json() {
             "peak_wavelength_2d_m",
             "growth_3d",
             "growth_2d",
+            "growth_2d_frozen",
         ] {
             assert!(!v[case][key].is_null(), "{case}.{key}");
         }
     }
-    // The decoupled 3D model is the 2D model (see sim3d::linear's test): same peak.
+    // The decoupled 3D model (full sliding: no contact damping, so the frozen-creepage
+    // limit of Eq. 18 applies) is the 2D model (see sim3d::linear's test): same peak.
     assert_eq!(
         v["decoupled"]["peak_wavelength_3d_m"],
-        v["decoupled"]["peak_wavelength_2d_m"]
+        v["decoupled"]["peak_wavelength_2d_frozen_m"]
     );
+    // At the site contact the constant-force Eq. 19 follows the 3D shape (issue 13).
+    let corr = v["site_contact"]["shape_correlation_3d_2d"].as_f64().unwrap();
+    assert!(corr >= 0.8, "{corr}");
     // Speed-averaged rows of the three models: each reported rate is the maximum of
     // its reported spectrum, and the ratio is their quotient.
     let models = v["speed_averaged"].as_array().expect("speed_averaged");

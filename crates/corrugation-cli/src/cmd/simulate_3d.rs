@@ -529,7 +529,7 @@ pub fn speed_averaged_chart(r: &[SpeedAveraged; 3]) -> Chart {
             .collect()
     };
     let mut series = Vec::new();
-    for m in r.iter().filter(|m| m.transfer != Transfer::Eq19) {
+    for m in r.iter() {
         let style = |label: String, p| match m.transfer {
             Transfer::ThreeD => Series::line(label, p),
             _ => Series::dashed(label, p),
@@ -538,7 +538,7 @@ pub fn speed_averaged_chart(r: &[SpeedAveraged; 3]) -> Chart {
         series.push(style(format!("{}, 2 x sd", m.name()), pts(&m.at_2sd)));
     }
     Chart {
-        title: "Speed-averaged small-amplitude growth, 3D and Eq. 18 (Fig. 14 top, linear)".into(),
+        title: "Speed-averaged small-amplitude growth, 3D, Eq. 19 and Eq. 18 (Fig. 14 top, linear)".into(),
         x_label: "wavelength (mm)".into(),
         y_label: "expected growth per wheelset pass (-)".into(),
         series,
@@ -548,10 +548,10 @@ pub fn speed_averaged_chart(r: &[SpeedAveraged; 3]) -> Chart {
 }
 
 /// Growth against wavelength of the small-amplitude comparison, each case divided by
-/// its 2D peak growth (the decoupled case wears ~300× less: low friction).
+/// its 3D peak growth (the decoupled case wears ~300× less: low friction).
 pub fn small_amplitude_chart(r: &[SmallAmplitudeGrowth; 2]) -> Chart {
     let pts = |g: &[f64], case: &SmallAmplitudeGrowth| -> Vec<(f64, f64)> {
-        let peak = case.growth_2d[SmallAmplitudeGrowth::peak(&case.growth_2d)];
+        let peak = case.growth_3d[SmallAmplitudeGrowth::peak(&case.growth_3d)].abs();
         case.wavelengths_m
             .iter()
             .zip(g)
@@ -565,12 +565,16 @@ pub fn small_amplitude_chart(r: &[SmallAmplitudeGrowth; 2]) -> Chart {
             full.speed_m_s * 3.6
         ),
         x_label: "wavelength (mm)".into(),
-        y_label: "growth per wheelset pass / 2D peak growth (-)".into(),
+        y_label: "growth per wheelset pass / 3D peak growth (-)".into(),
         series: vec![
             Series::line("3D, site contact", pts(&full.growth_3d, full)),
             Series::dashed(
-                "2D Eq. 19 (either case: normalised, the same curve)",
+                "2D Eq. 19 (constant lateral force), site contact",
                 pts(&full.growth_2d, full),
+            ),
+            Series::dashed(
+                "2D frozen creepage, site contact",
+                pts(&full.growth_2d_frozen, full),
             ),
             Series::dashed(
                 "2D Eq. 18 (lateral path kept), site contact",
@@ -579,6 +583,10 @@ pub fn small_amplitude_chart(r: &[SmallAmplitudeGrowth; 2]) -> Chart {
             Series::line(
                 "3D, decoupled (mu 0.002, no conicity)",
                 pts(&dec.growth_3d, dec),
+            ),
+            Series::dashed(
+                "2D frozen creepage, decoupled",
+                pts(&dec.growth_2d_frozen, dec),
             ),
         ],
         x_log: true,
@@ -642,10 +650,11 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
         speed_averaged_chart(&averaged.models).write(&dir.join("fig14_linear_growth_sd_2sd"))?;
     }
     let summary = |g: &SmallAmplitudeGrowth| {
-        let (i3, i2, i18) = (
+        let (i3, i2, i18, i_fr) = (
             SmallAmplitudeGrowth::peak(&g.growth_3d),
             SmallAmplitudeGrowth::peak(&g.growth_2d),
             SmallAmplitudeGrowth::peak(&g.growth_2d_lateral),
+            SmallAmplitudeGrowth::peak(&g.growth_2d_frozen),
         );
         let corr = SmallAmplitudeGrowth::shape_correlation;
         json!({
@@ -657,13 +666,18 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
             "peak_growth_2d_lateral": g.growth_2d_lateral[i18],
             "shape_correlation_3d_2d": corr(&g.growth_3d, &g.growth_2d),
             "shape_correlation_3d_2d_lateral": corr(&g.growth_3d, &g.growth_2d_lateral),
+            "peak_wavelength_2d_frozen_m": g.wavelengths_m[i_fr],
+            "peak_growth_2d_frozen": g.growth_2d_frozen[i_fr],
+            "shape_correlation_3d_2d_frozen": corr(&g.growth_3d, &g.growth_2d_frozen),
             "contact_damping_ns_per_m": g.contact_damping_ns_per_m,
             "wavelengths_m": g.wavelengths_m,
             "growth_3d": g.growth_3d,
             "growth_2d": g.growth_2d,
             "growth_2d_lateral": g.growth_2d_lateral,
+            "growth_2d_frozen": g.growth_2d_frozen,
             "impedance_ratio": g.impedance_ratio,
             "load_sensitivity": g.load_sensitivity,
+            "frozen_sensitivity": g.frozen_sensitivity,
             "steady_depth_m": g.steady_depth_m,
         })
     };
@@ -730,6 +744,12 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
                     .as_f64()
                     .unwrap_or(f64::NAN)
             ),
+            format!(
+                "{:.2}",
+                v["shape_correlation_3d_2d_frozen"]
+                    .as_f64()
+                    .unwrap_or(f64::NAN)
+            ),
         ]
     };
     print_table(
@@ -743,6 +763,7 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
             "Eq.18 peak (mm)",
             "Eq.18 growth",
             "corr 3D",
+            "frozen corr 3D",
         ],
         &[row("site", "site_contact"), row("decoupled", "decoupled")],
     );

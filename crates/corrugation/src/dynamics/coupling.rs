@@ -48,30 +48,67 @@ impl VerticalCoupling {
     /// Frequency of the maximum |P/z| inside [f_min, f_max] (Hz): a 1 Hz-or-finer scan
     /// then a golden-section refinement of the best bracket to 1e-6 Hz.
     pub fn dominant_frequency(&self, f_min: f64, f_max: f64) -> Result<DominantFrequency> {
-        require_positive("f_min_hz", f_min)?;
-        if !(f_max > f_min) {
-            return Err(Error::param("f_max_hz", "must be > f_min_hz"));
-        }
-        let n = ((f_max - f_min).ceil() as usize).clamp(100, 100_000);
-        let grid: Vec<f64> = (0..=n)
-            .map(|i| f_min + (f_max - f_min) * i as f64 / n as f64)
-            .collect();
-        let mag = |f: f64| self.force_per_profile(f).norm();
-        let (best, _) = grid
-            .iter()
-            .enumerate()
-            .map(|(i, &f)| (i, mag(f)))
-            .max_by(|a, b| a.1.total_cmp(&b.1))
-            .ok_or_else(|| Error::Numerical("empty frequency band".into()))?;
-        let lo = grid[best.saturating_sub(1)];
-        let hi = grid[(best + 1).min(n)];
-        let f = golden_max(mag, lo, hi, 1e-6);
-        Ok(DominantFrequency {
-            frequency_hz: f,
-            force_per_profile_n_per_m: mag(f),
-            at_band_edge: best == 0 || best == n,
-        })
+        dominant_of(|f| self.force_per_profile(f).norm(), f_min, f_max)
     }
+}
+
+/// The Fig. 17 system along a sleeper bay: one [`VerticalCoupling`] per position of
+/// the contact in the bay (equally spaced over one bay), each with the rail
+/// receptance there. A wheel rolling over the bay sees all of them, so the force
+/// spectrum is the rms over the positions, √(mean |P/z|²): the force does not depend
+/// linearly on the receptance near the coupled resonance, so this is not the force
+/// of the bay-averaged receptance (which gives a different peak).
+#[derive(Debug, Clone)]
+pub struct BayCoupling {
+    pub positions: Vec<VerticalCoupling>,
+}
+
+impl BayCoupling {
+    /// rms over the bay of |P/z| (N/m) at f (Hz).
+    pub fn force_per_profile_rms(&self, f: f64) -> f64 {
+        let n = self.positions.len().max(1) as f64;
+        (self
+            .positions
+            .iter()
+            .map(|c| c.force_per_profile(f).norm_sqr())
+            .sum::<f64>()
+            / n)
+            .sqrt()
+    }
+
+    /// Frequency of the maximum rms force in [f_min, f_max] (as `VerticalCoupling`).
+    pub fn dominant_frequency(&self, f_min: f64, f_max: f64) -> Result<DominantFrequency> {
+        if self.positions.is_empty() {
+            return Err(Error::param("positions", "needs at least one bay position"));
+        }
+        dominant_of(|f| self.force_per_profile_rms(f), f_min, f_max)
+    }
+}
+
+/// Maximum of `mag` over [f_min, f_max]: a 1 Hz-or-finer scan, then golden section.
+fn dominant_of(mag: impl Fn(f64) -> f64, f_min: f64, f_max: f64) -> Result<DominantFrequency> {
+    require_positive("f_min_hz", f_min)?;
+    if !(f_max > f_min) {
+        return Err(Error::param("f_max_hz", "must be > f_min_hz"));
+    }
+    let n = ((f_max - f_min).ceil() as usize).clamp(100, 100_000);
+    let grid: Vec<f64> = (0..=n)
+        .map(|i| f_min + (f_max - f_min) * i as f64 / n as f64)
+        .collect();
+    let (best, _) = grid
+        .iter()
+        .enumerate()
+        .map(|(i, &f)| (i, mag(f)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .ok_or_else(|| Error::Numerical("empty frequency band".into()))?;
+    let lo = grid[best.saturating_sub(1)];
+    let hi = grid[(best + 1).min(n)];
+    let f = golden_max(&mag, lo, hi, 1e-6);
+    Ok(DominantFrequency {
+        frequency_hz: f,
+        force_per_profile_n_per_m: mag(f),
+        at_band_edge: best == 0 || best == n,
+    })
 }
 
 /// Maximum of |P/z| in a band.
@@ -136,6 +173,27 @@ pub fn lateral_impedance_ratio(
 mod tests {
     use super::*;
     use crate::dynamics::{ModalReceptance, SdofTerm};
+
+    #[test]
+    fn bay_coupling_of_identical_positions_is_the_single_coupling() {
+        // rms over identical positions = the one position's |P/z|, and the same peak.
+        let rail = RailReceptance::Modal(crate::dynamics::appendix_b(
+            crate::dynamics::RailSet::VerticalSleeper,
+        ));
+        let one = VerticalCoupling::new(rail, 800.0, 1.2e9).unwrap();
+        let bay = BayCoupling {
+            positions: vec![one.clone(); 5],
+        };
+        for f in [60.0, 138.0, 400.0] {
+            let (a, b) = (bay.force_per_profile_rms(f), one.force_per_profile(f).norm());
+            assert!((a - b).abs() < 1e-12 * b, "{f}");
+        }
+        let (a, b) = (
+            bay.dominant_frequency(50.0, 500.0).unwrap(),
+            one.dominant_frequency(50.0, 500.0).unwrap(),
+        );
+        assert!((a.frequency_hz - b.frequency_hz).abs() < 1e-4);
+    }
 
     #[test]
     fn rigid_rail_gives_mass_on_contact_spring() {

@@ -56,14 +56,11 @@ pub fn initial_guess(veh: &Vehicle) -> Vec<f64> {
     let (_, a_n) = veh.curve_accelerations();
     let wheel_load = veh.p.total_mass() * a_n / 4.0;
     let delta0 = veh.tread.penetration(wheel_load);
-    let rail_defl: f64 = (0..l.n_vert)
-        .map(|i| wheel_load / veh.vertical.term(i, SETTLE_BAY_WEIGHT).stiffness)
-        .sum();
+    let rail_defl = wheel_load * veh.vertical.static_compliance(SETTLE_BAY_WEIGHT);
+    let coords = veh.vertical.static_coordinates(SETTLE_BAY_WEIGHT, wheel_load);
     for c in 0..4 {
         let r = l.rail(c);
-        for i in 0..l.n_vert {
-            y[r + i] = wheel_load / veh.vertical.term(i, SETTLE_BAY_WEIGHT).stiffness;
-        }
+        y[r..r + l.n_vert].copy_from_slice(&coords);
     }
     let s = &veh.p.suspension;
     let z_w = delta0 + rail_defl;

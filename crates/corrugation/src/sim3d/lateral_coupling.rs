@@ -146,7 +146,7 @@ impl LateralReceptance {
         let s = &veh.p.suspension;
         LateralReceptance {
             wheelset_mass_kg: wheelset.mass,
-            roll_inertia_kg_m2: veh.ws_rot_inertia,
+            roll_inertia_kg_m2: veh.roll_inertia,
             rolling_radius_m: wheelset.rolling_radius,
             half_spacing_m: veh.p.curve.contact_half_spacing,
             primary_stiffness_n_per_m: 2.0 * s.ky,
@@ -283,6 +283,48 @@ mod tests {
                 (held.re - root).abs() < 5e-3 * root.abs().max(1.0),
                 "{c}: {held} vs {root}"
             );
+        }
+    }
+
+    #[test]
+    fn eq18_tends_to_eq19_as_the_lateral_impedance_vanishes_and_to_frozen_when_stiff() {
+        // Eq. (18) with the site's own lateral receptance R_l(ω) scaled by s: the
+        // lateral impedance |Z_l| = 1/(ω|R_l|) scales by 1/s. s → ∞ (impedance small
+        // against the contact damping, the paper's premise) must give the
+        // constant-force C of Eq. (19); s → 0 (a stiff lateral system against the
+        // contact) the frozen-creepage C. The error of each limit is first order in
+        // the small ratio |Z_l|/c (or c/|Z_l|): at a ratio 1e-6 the tolerance 1e-4 of
+        // C leaves two decades for the numerical derivatives' O(1e-8) error.
+        let (veh, st) = site();
+        for w in 0..2 {
+            let c = 2 * w + LOW;
+            let lin = ContactLinearisation::at(&veh, &st, c);
+            let rec = LateralReceptance::new(&veh, &st, w, SETTLE_BAY_WEIGHT);
+            let damping = lin.contact_damping_ns_per_m(veh.speed);
+            let (eq19, frozen) = (lin.constant_force_sensitivity(), lin.frozen_sensitivity());
+            // The two limits differ at the leading low wheel, near saturation (else
+            // the test could not tell them apart); the trailing one is not.
+            if w == 0 {
+                assert!((eq19 - frozen).abs() > 0.5, "{eq19} vs {frozen}");
+            }
+            for f in [60.0, 130.0, 230.0, 400.0] {
+                let omega = 2.0 * std::f64::consts::PI * f;
+                let r_l = rec.total(omega);
+                let ratio = impedance_ratio(r_l, omega, damping);
+                let soft = 1e6 * ratio; // |Z_l|/c → 1e-6
+                let stiff = 1e-6 / ratio; // |Z_l|/c → 1e6
+                let c_soft = lin.load_sensitivity(omega, veh.speed, r_l * soft);
+                let c_stiff = lin.load_sensitivity(omega, veh.speed, r_l * stiff);
+                let tol = 1e-4 * eq19.abs().max(frozen.abs());
+                assert!(
+                    (c_soft - eq19).norm() < tol,
+                    "w{w} {f} Hz: {c_soft} vs Eq. 19 {eq19}"
+                );
+                assert!(
+                    (c_stiff - frozen).norm() < tol,
+                    "w{w} {f} Hz: {c_stiff} vs frozen {frozen}"
+                );
+            }
         }
     }
 

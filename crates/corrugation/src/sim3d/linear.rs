@@ -13,13 +13,17 @@
 //! roll inertia) on the linearised Hertz springs of its two tread contacts, each on
 //! the rail receptance of the same modal set (Appendix B at the same bay weight):
 //! the low-rail force per unit low-rail profile is T_w(ω) ([`WheelsetVertical`]; for
-//! one wheel it is `dynamics::coupling::VerticalCoupling`). Eq. (19), with the
-//! lateral dynamics neglected, makes the wear perturbation Δz₀_w · C_w · ΔP/P₀_w,
-//! where Δz₀_w is the steady worn depth of the pass, P₀_w the wheel's steady-curving
-//! normal force (with its load transfer) and C_w = ∂ln Ẇ/∂ln P the sensitivity of
-//! the frictional power to the normal load at the steady creepages (the C_ξP of
-//! Eq. 19 for this creep law). The contact-patch average of the 3D wear (the moving
-//! average over 2a, `wear::worn_depth`) is applied to both, so
+//! one wheel it is `dynamics::coupling::VerticalCoupling`). Eq. (19) makes the wear
+//! perturbation Δz₀_w · C_w · ΔP/P₀_w, where Δz₀_w is the steady worn depth of the
+//! pass, P₀_w the wheel's steady-curving normal force (with its load transfer) and
+//! C_w = ∂ln Ẇ/∂ln P the C_ξP of Eq. (19) for this creep law. Eq. (19) is the limit
+//! of Eq. (18) for a lateral rail impedance small against the contact damping: the
+//! lateral force cannot change (the rail yields), so the creepage adjusts to the load,
+//! C_w = (Ẇ_N − Ẇ_ν F_N/F_ν) N₀/Ẇ₀ (`lateral_coupling`, constant force). The opposite
+//! limit, creepages frozen (C_w = N₀Ẇ_N/Ẇ₀), is kept as `growth_2d_frozen`: it is the
+//! right one only where the contact damping is small against the impedance (a
+//! contact in full sliding, the decoupled test). The contact-patch average of the 3D
+//! wear (the moving average over 2a, `wear::worn_depth`) is applied to both, so
 //! G₂(k) = F_patch(k) Σ_w Δz₀_w C_w T_w(ωk)/P₀_w with ω = 2πV/λ.
 //!
 //! What the 3D model adds and the 2D omits: wheelset roll and bending, lateral and
@@ -49,9 +53,14 @@ pub struct SmallAmplitudeGrowth {
     pub wavelengths_m: Vec<f64>,
     /// Growth per wheelset pass at A = 1 (−Re G / 2), 3D time domain.
     pub growth_3d: Vec<f64>,
-    /// The same from the 2D frequency-domain model (Eq. 19: lateral dynamics
-    /// neglected, creepages frozen).
+    /// The same from the 2D frequency-domain model, Eq. (19): the limit of Eq. (18)
+    /// for a lateral rail impedance small against the contact damping, i.e. the
+    /// lateral force held and the creepage adjusting to the load (the
+    /// constant-force sensitivity, `ContactLinearisation::constant_force_sensitivity`).
     pub growth_2d: Vec<f64>,
+    /// The opposite limit (lateral system rigid against the contact: creepages
+    /// frozen, `load_sensitivity`). Before issue 13 this was reported as "Eq. 19".
+    pub growth_2d_frozen: Vec<f64>,
     /// The same with the lateral path of Eq. (15)–(18) kept (`lateral_coupling`).
     pub growth_2d_lateral: Vec<f64>,
     /// Fig. 16's |Z_l|/c at the leading low wheel, per bin.
@@ -59,8 +68,11 @@ pub struct SmallAmplitudeGrowth {
     /// Lateral contact damping of the leading low wheel (Ns/m).
     pub contact_damping_ns_per_m: f64,
     /// Per wheelset (leading, trailing): Δz₀ (m per pass at A = 1), C and P₀ (N).
+    /// `load_sensitivity` is the C of Eq. (19) (constant force), `frozen_sensitivity`
+    /// the frozen-creepage one.
     pub steady_depth_m: [f64; 2],
     pub load_sensitivity: [f64; 2],
+    pub frozen_sensitivity: [f64; 2],
     pub static_load_n: [f64; 2],
 }
 
@@ -161,8 +173,8 @@ pub struct WheelsetVertical {
 impl WheelsetVertical {
     pub fn new(veh: &Vehicle, st: &SteadyCurving, w: usize, rail: RailReceptance) -> Self {
         WheelsetVertical {
-            mass_kg: veh.p.wheelset.mass,
-            roll_inertia_kg_m2: veh.ws_rot_inertia,
+            mass_kg: veh.heave_mass,
+            roll_inertia_kg_m2: veh.roll_inertia,
             half_spacing_m: veh.p.curve.contact_half_spacing,
             contact_stiffness_n_per_m: [0, 1]
                 .map(|s| veh.tread.stiffness(st.contacts[2 * w + s].normal)),
@@ -198,11 +210,11 @@ impl WheelsetVertical {
 /// The vertical rail receptance of the bay-average track (the weight the 3D model
 /// uses without sleeper passing) as a 2D modal receptance.
 fn bay_average_receptance(veh: &Vehicle) -> Result<RailReceptance> {
-    let terms = (0..veh.vertical.len())
-        .map(|i| {
-            let t = veh.vertical.term(i, SETTLE_BAY_WEIGHT);
-            SdofTerm::new(t.mass, t.stiffness, t.damping)
-        })
+    let terms = veh
+        .vertical
+        .equivalent_terms(SETTLE_BAY_WEIGHT)
+        .iter()
+        .map(|t| SdofTerm::new(t.mass, t.stiffness, t.damping))
         .collect::<Result<Vec<_>>>()?;
     Ok(RailReceptance::Modal(ModalReceptance::new(terms)))
 }
@@ -262,7 +274,7 @@ pub fn small_amplitude_growth(
     let patch = patch_samples(a_mean, spacing);
     let rail = bay_average_receptance(&veh)?;
     let mut steady_depth = [0.0; 2];
-    let mut sens = [0.0; 2];
+    let mut frozen = [0.0; 2];
     let mut load = [0.0; 2];
     for w in 0..2 {
         let c = 2 * w + LOW;
@@ -278,7 +290,7 @@ pub fn small_amplitude_growth(
         }
         // Energy per metre Ẇ/V over the width 2b̄ (the 3D wear's pass-mean width).
         steady_depth[w] = m.wear_coefficient * power / veh.speed / (m.rail_density * 2.0 * b_mean);
-        sens[w] = load_sensitivity(&veh, &st, c);
+        frozen[w] = load_sensitivity(&veh, &st, c);
         load[w] = o.normal;
     }
     let wheelsets: Vec<WheelsetVertical> = (0..2)
@@ -302,7 +314,9 @@ pub fn small_amplitude_growth(
             .collect()
     };
     let omega = |f: f64| 2.0 * std::f64::consts::PI * f;
+    let sens = contacts.map(|c| c.constant_force_sensitivity());
     let growth_2d = growth_with(&|w, _| Complex64::new(sens[w], 0.0));
+    let growth_2d_frozen = growth_with(&|w, _| Complex64::new(frozen[w], 0.0));
     let growth_2d_lateral = growth_with(&|w, f| {
         contacts[w].load_sensitivity(omega(f), veh.speed, lateral[w].total(omega(f)))
     });
@@ -319,11 +333,13 @@ pub fn small_amplitude_growth(
         wavelengths_m: bins.iter().map(|b| b.1).collect(),
         growth_3d,
         growth_2d,
+        growth_2d_frozen,
         growth_2d_lateral,
         impedance_ratio,
         contact_damping_ns_per_m: damping,
         steady_depth_m: steady_depth,
         load_sensitivity: sens,
+        frozen_sensitivity: frozen,
         static_load_n: load,
     })
 }
@@ -380,31 +396,36 @@ mod tests {
     }
 
     #[test]
-    fn with_the_lateral_path_the_2d_model_follows_the_3d_at_the_site() {
-        // Site contact: the leading low wheel is near saturation (contact damping 11 %
-        // of the initial creep slope), so Eq. (19)'s frozen creepage misses the 3D
-        // response: its spectrum is nearly the 3D one mirrored. Keeping the lateral
-        // path (Eq. 15-18, reduced wheelset) must recover the 3D shape and peak.
-        // Tolerances: the reduced path omits yaw and the longitudinal creepage
-        // changes, so the shapes are not expected to coincide; a correlation above
-        // 0.6 (measured 0.81; Eq. 19 gives -0.84) and the peak within 3 % in
-        // wavelength (one bin near 67 mm is 1.1 %) say the lateral path is what the
-        // 3D model adds.
+    fn eq19_in_the_constant_force_limit_follows_the_3d_at_the_site() {
+        // Site contact. Eq. (19) is Eq. (18) in the limit of a lateral impedance small
+        // against the contact damping (lateral force held, creepage adjusting): its
+        // spectrum must have the 3D shape (correlation >= 0.8, issue 13). The frozen-
+        // creepage form (the opposite limit), which the tool called "Eq. 19" before,
+        // gives a nearly mirrored spectrum (-0.84 measured then): it must stay below
+        // the constant-force form. Eq. (18) with the reduced wheelset's lateral path
+        // keeps the 3D shape too (> 0.6: it omits yaw and the longitudinal creepage
+        // changes).
         let dt = Sim3dParams::case_study().model.time_step;
         let r = run_with_step(None, dt);
         let corr = SmallAmplitudeGrowth::shape_correlation;
-        let (with_lateral, frozen) = (
-            corr(&r.growth_3d, &r.growth_2d_lateral),
+        let (eq19, frozen, eq18) = (
             corr(&r.growth_3d, &r.growth_2d),
+            corr(&r.growth_3d, &r.growth_2d_frozen),
+            corr(&r.growth_3d, &r.growth_2d_lateral),
         );
         let peak = |g: &[f64]| r.wavelengths_m[SmallAmplitudeGrowth::peak(g)];
-        let (p3, p18) = (peak(&r.growth_3d), peak(&r.growth_2d_lateral));
         eprintln!(
-            "correlation with Eq. 18 {with_lateral:.3}, Eq. 19 {frozen:.3}; peaks {p3} {p18} m"
+            "correlation with Eq. 19 {eq19:.3}, frozen {frozen:.3}, Eq. 18 {eq18:.3}; peaks 3D {} Eq.19 {} frozen {} Eq.18 {} m; C {:?} frozen {:?}",
+            peak(&r.growth_3d),
+            peak(&r.growth_2d),
+            peak(&r.growth_2d_frozen),
+            peak(&r.growth_2d_lateral),
+            r.load_sensitivity,
+            r.frozen_sensitivity
         );
-        assert!(with_lateral > 0.6, "{with_lateral}");
-        assert!(frozen < 0.0, "{frozen}");
-        assert!((p18 / p3 - 1.0).abs() < 0.03, "{p3} vs {p18}");
+        assert!(eq19 >= 0.8, "{eq19}");
+        assert!(frozen < eq19, "{frozen}");
+        assert!(eq18 > 0.6, "{eq18}");
     }
 
     #[test]
@@ -462,26 +483,29 @@ mod tests {
         // then be the 2D model's. Tolerance: 20 % of the peak growth, against the
         // residual couplings the 2D model omits (primary suspension, flange contact,
         // the small remaining creep force), measured at 12 % at the resonance.
+        // In full sliding the contact damping is ~0 (F = μN whatever the creepage),
+        // the opposite of Eq. (19)'s premise: the limit that applies is the frozen
+        // creepage one (Eq. 18 with |Z_l|/c → ∞).
         let r = run(0.002, 0.0);
-        let peak_2d = SmallAmplitudeGrowth::peak(&r.growth_2d);
-        let scale = r.growth_2d[peak_2d];
+        let peak_2d = SmallAmplitudeGrowth::peak(&r.growth_2d_frozen);
+        let scale = r.growth_2d_frozen[peak_2d];
         assert!(scale > 0.0);
         for i in 0..r.wavelengths_m.len() {
-            let d = (r.growth_3d[i] - r.growth_2d[i]).abs();
+            let d = (r.growth_3d[i] - r.growth_2d_frozen[i]).abs();
             assert!(
                 d < 0.2 * scale,
                 "{:.1} mm: 3D {:e} vs 2D {:e}",
                 r.wavelengths_m[i] * 1e3,
                 r.growth_3d[i],
-                r.growth_2d[i]
+                r.growth_2d_frozen[i]
             );
         }
         assert_eq!(SmallAmplitudeGrowth::peak(&r.growth_3d), peak_2d);
         // Frozen-creepage sensitivity: ΔẆ/Ẇ = ΔN/N in full sliding (C = 1 to 1e-2).
         assert!(
-            (r.load_sensitivity[0] - 1.0).abs() < 1e-2,
+            (r.frozen_sensitivity[0] - 1.0).abs() < 1e-2,
             "{:?}",
-            r.load_sensitivity
+            r.frozen_sensitivity
         );
     }
 }

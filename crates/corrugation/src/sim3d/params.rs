@@ -70,6 +70,14 @@ pub struct RawWheelset {
     /// Flexible modes; absent: the first bending mode derived from the geometry.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub modes: Option<Vec<RawWheelsetMode>>,
+    /// Effective vertical (unsprung) mass at each wheel–rail contact (kg). Set: the
+    /// wheelset's heave mass is 2·m and its roll inertia 2·m·b² (b the contact
+    /// half-spacing), so each contact carries m and the two wheels are vertically
+    /// uncoupled, as in the one-wheel model of the paper's Fig. 17 (its "unsprung
+    /// mass"); weights and the other inertias stay those of `mass_kg`. Absent: the
+    /// rigid wheelset, whose point mass at one contact is 1/(1/M + b²/I) ≈ M/2.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unsprung_mass_per_contact_kg: Option<f64>,
 }
 
 /// `[suspension]` (Appendix B).
@@ -139,6 +147,10 @@ pub struct RawModel3d {
     /// see `contact_law`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub creep_law: Option<String>,
+    /// Blend of the mid-span and on-sleeper modal sets along the sleeper bay:
+    /// "receptance" (default), "mode_shape" or "term_by_term" (`track`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bay_interpolation: Option<String>,
 }
 
 /// The curve in SI.
@@ -189,6 +201,8 @@ pub struct Wheelset {
     pub flange_clearance: f64,
     /// Flexible modes (derived or user-supplied).
     pub modes: Vec<FlexMode>,
+    /// Effective vertical mass per contact (kg), `None`: rigid wheelset (see the raw key).
+    pub unsprung_mass_per_contact: Option<f64>,
 }
 
 /// Primary and secondary suspension, bogie and carbody load, SI.
@@ -242,6 +256,7 @@ pub struct Model3d {
     pub run_in: f64,
     pub wear_calibration: f64,
     pub creep_law: CreepLaw,
+    pub bay_interpolation: super::track::BayInterpolation,
 }
 
 /// Everything the 3D model needs.
@@ -439,6 +454,10 @@ fn wheelset_from_raw(w: &RawWheelset) -> Result<Wheelset> {
         conicity: require_in_range("wheelset.conicity", w.conicity.unwrap_or(0.05), 0.0, 0.5)?,
         flange_clearance: mm("flange_clearance_mm", w.flange_clearance_mm.unwrap_or(8.0))?,
         modes: Vec::new(),
+        unsprung_mass_per_contact: w
+            .unsprung_mass_per_contact_kg
+            .map(|m| require_in_range("wheelset.unsprung_mass_per_contact_kg", m, 10.0, 1e4))
+            .transpose()?,
     };
     ws.modes = match &w.modes {
         None => vec![derived_bending_mode(&ws)],
@@ -547,9 +566,19 @@ fn suspension_from_raw(s: &RawSuspension) -> Result<Suspension> {
     })
 }
 
+/// Most modes per rail set (the integrator keeps both sets' coordinates of one
+/// contact on the stack: 2 × 8).
+pub const MAX_RAIL_MODES: usize = 8;
+
 fn terms(key: &str, rows: &[[f64; 3]]) -> Result<Vec<ModalTerm>> {
     if rows.is_empty() {
         return Err(Error::param(key, "needs at least one mode"));
+    }
+    if rows.len() > MAX_RAIL_MODES {
+        return Err(Error::param(
+            key,
+            format!("at most {MAX_RAIL_MODES} modes, got {}", rows.len()),
+        ));
     }
     rows.iter()
         .enumerate()
@@ -602,8 +631,20 @@ fn model_from_raw(m: &RawModel3d) -> Result<Model3d> {
             format!("must be \"she\" or \"polach\", got {law_name:?}"),
         )
     })?;
+    let interp_name = m.bay_interpolation.as_deref().unwrap_or("receptance");
+    let bay_interpolation =
+        super::track::BayInterpolation::from_name(interp_name).ok_or_else(|| {
+            Error::param(
+                k("bay_interpolation"),
+                format!(
+                    "must be one of {:?}, got {interp_name:?}",
+                    super::track::BayInterpolation::NAMES
+                ),
+            )
+        })?;
     Ok(Model3d {
         creep_law,
+        bay_interpolation,
         peak_friction: mu0,
         high_creep_friction: mu_inf,
         wear_coefficient: pos(

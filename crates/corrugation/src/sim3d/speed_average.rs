@@ -32,7 +32,8 @@ use rayon::prelude::*;
 pub enum Transfer {
     /// The 3D time-domain model.
     ThreeD,
-    /// The 2D model of Eq. (19) from the same data (creepages frozen).
+    /// The 2D model of Eq. (19) from the same data (constant lateral force: the limit
+    /// of Eq. 18 for a lateral impedance small against the contact damping).
     Eq19,
     /// The 2D model with the lateral path of Eq. (15)–(18).
     Eq18,
@@ -256,11 +257,13 @@ mod tests {
                     wavelengths_m: wavelengths_m.clone(),
                     growth_3d: g.clone(),
                     growth_2d: g.iter().map(|x| -x).collect(),
+                    growth_2d_frozen: g.iter().map(|x| -x).collect(),
                     growth_2d_lateral: g,
                     impedance_ratio: vec![1.0; 3],
                     contact_damping_ns_per_m: 1.0,
                     steady_depth_m: [0.0; 2],
                     load_sensitivity: [0.0; 2],
+                    frozen_sensitivity: [0.0; 2],
                     static_load_n: [0.0; 2],
                 }
             })

@@ -12,6 +12,9 @@
 //! ≈ 120 Hz; or user-supplied modal data) move the contact points laterally/vertically.
 //! Wheelset roll/yaw inertia: 2(I_d + m_w b²) + m_axle ℓ²/12 with the axle mass from
 //! its diameter and length (steel 7850 kg/m³), the wheels at the contact half-spacing b.
+//! With `wheelset.unsprung_mass_per_contact_kg` = m the vertical dynamics use a heave
+//! mass 2m and roll inertia 2mb² instead (each contact carries m, the wheels
+//! uncoupled vertically: the paper's Fig. 17 one-wheel "unsprung mass").
 //!
 //! Bogie frame: y, z, roll, pitch, yaw (it runs at the imposed speed, no x). Primary
 //! suspension: at each axlebox (±a along, ±(L/2 + bearing) across) springs kx, ky, kz and
@@ -115,8 +118,12 @@ pub struct Vehicle {
     pub flange: Hertz,
     pub friction: Friction,
     pub speed: f64,
-    /// Wheelset roll and yaw inertia (kg m²).
+    /// Wheelset yaw inertia (kg m²); also its roll inertia of the rigid wheelset.
     pub ws_rot_inertia: f64,
+    /// Wheelset heave mass (kg) and roll inertia (kg m²) of the vertical dynamics:
+    /// the rigid wheelset's, or 2m and 2mb² with an unsprung mass m per contact.
+    pub heave_mass: f64,
+    pub roll_inertia: f64,
     /// Wheel spin inertias [wheelset][side].
     pub spin_inertia: [[f64; 2]; 2],
     pub torsion_k: f64,
@@ -130,10 +137,23 @@ pub struct Vehicle {
 impl Vehicle {
     pub fn new(p: &Sim3dParams, speed: f64) -> crate::Result<Self> {
         let w = &p.wheelset;
+        let interpolation = p.model.bay_interpolation;
+        let vertical = ModalTrack::with_interpolation(
+            p.rail.vertical_midspan.clone(),
+            p.rail.vertical_sleeper.clone(),
+            p.curve.sleeper_spacing,
+            interpolation,
+        );
+        let lateral = ModalTrack::with_interpolation(
+            p.rail.lateral_midspan.clone(),
+            p.rail.lateral_sleeper.clone(),
+            p.curve.sleeper_spacing,
+            interpolation,
+        );
         let layout = Layout {
             n_flex: w.modes.len(),
-            n_vert: p.rail.vertical_midspan.len(),
-            n_lat: p.rail.lateral_midspan.len(),
+            n_vert: vertical.len(),
+            n_lat: lateral.len(),
         };
         let b = p.curve.contact_half_spacing;
         let axle_len = w.axle_length + 2.0 * w.wheel_to_bearing;
@@ -141,6 +161,10 @@ impl Vehicle {
         let m_wheel = ((w.mass - m_axle) / 2.0).max(0.25 * w.mass);
         let ws_rot_inertia =
             2.0 * (w.wheel_diameter_inertia + m_wheel * b * b) + m_axle * axle_len.powi(2) / 12.0;
+        let (heave_mass, roll_inertia) = match w.unsprung_mass_per_contact {
+            Some(m) => (2.0 * m, 2.0 * m * b * b),
+            None => (w.mass, ws_rot_inertia),
+        };
         let torsion_k = axle_torsional_stiffness(w);
         let i_w = w.wheel_spin_inertia;
         let spin_inertia = [
@@ -153,16 +177,8 @@ impl Vehicle {
         Ok(Vehicle {
             p: p.clone(),
             layout,
-            vertical: ModalTrack::new(
-                p.rail.vertical_midspan.clone(),
-                p.rail.vertical_sleeper.clone(),
-                p.curve.sleeper_spacing,
-            ),
-            lateral: ModalTrack::new(
-                p.rail.lateral_midspan.clone(),
-                p.rail.lateral_sleeper.clone(),
-                p.curve.sleeper_spacing,
-            ),
+            vertical,
+            lateral,
             tread: Hertz::new(ContactGeometry {
                 wheel_radius: w.rolling_radius,
                 rail_transverse_radius: p.curve.rail_crown_radius,
@@ -179,6 +195,8 @@ impl Vehicle {
             },
             speed,
             ws_rot_inertia,
+            heave_mass,
+            roll_inertia,
             spin_inertia,
             torsion_k,
             torsion_c,
@@ -256,9 +274,11 @@ impl Vehicle {
                 let c = 2 * w + s;
                 let sg = side_sign(s);
                 let r = l.rail(c);
-                let uv: f64 = q[r..r + l.n_vert].iter().sum();
-                let ul: f64 = q[r + l.n_vert..r + l.n_vert + l.n_lat].iter().sum();
-                let uld: f64 = v[r + l.n_vert..r + l.n_vert + l.n_lat].iter().sum();
+                let bw = ex.bay_weight[c];
+                let lat = r + l.n_vert..r + l.n_vert + l.n_lat;
+                let uv = self.vertical.displacement(bw, &q[r..r + l.n_vert]);
+                let ul = self.lateral.displacement(bw, &q[lat.clone()]);
+                let uld = self.lateral.displacement(bw, &v[lat]);
                 // Flexible-mode contributions at this contact.
                 let (mut fl, mut fld, mut fv) = (0.0, 0.0, 0.0);
                 for (k, m) in w_.modes.iter().enumerate() {
@@ -432,8 +452,8 @@ impl Vehicle {
         for w in 0..2 {
             let o = l.wheelset(w);
             f[o] /= m_w;
-            f[o + 1] /= m_w;
-            f[o + 2] /= self.ws_rot_inertia;
+            f[o + 1] /= self.heave_mass;
+            f[o + 2] /= self.roll_inertia;
             f[o + 3] /= self.ws_rot_inertia;
             f[o + 4] /= m_w;
             f[o + 5] /= self.spin_inertia[w][LOW];
@@ -451,7 +471,7 @@ impl Vehicle {
         f[ob + 2] /= s.bogie_inertia[0];
         f[ob + 3] /= s.bogie_inertia[1];
         f[ob + 4] /= s.bogie_inertia[2];
-        let mut acc = [0.0; 16];
+        let mut acc = [0.0; 2 * super::params::MAX_RAIL_MODES];
         for c in 0..4 {
             let r = l.rail(c);
             let wv = ex.bay_weight[c];

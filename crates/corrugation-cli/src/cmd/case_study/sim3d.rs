@@ -163,8 +163,8 @@ pub fn rows(ctx: &Context) -> Result<Vec<Row>> {
     let [full, decoupled] = &small;
     let small_rows = vec![
         Row::new("3D small-amplitude peak wavelength", peak(&full.growth_3d, &full.wavelengths_m), None, "m", "one bogie pass at the mean speed, bay-average track; the 2D model from the same modal data peaks at the next row"),
-        Row::new("2D (same modal data) peak wavelength", peak(&full.growth_2d, &full.wavelengths_m), None, "m", "Eq. 19 with the 3D wheelset, Hertz and rail data; lateral dynamics neglected as in the paper"),
-        Row::new("3D / 2D small-amplitude peak growth", full.growth_3d[SmallAmplitudeGrowth::peak(&full.growth_3d)] / full.growth_2d[SmallAmplitudeGrowth::peak(&full.growth_2d)], None, "-", "the peaks are at different wavelengths: the near-saturated leading low wheel has little lateral contact damping, so the lateral dynamics the 2D model neglects matter"),
+        Row::new("2D (same modal data) peak wavelength", peak(&full.growth_2d, &full.wavelengths_m), None, "m", "Eq. 19 (constant lateral force, the limit of Eq. 18 for a small lateral impedance) with the 3D wheelset, Hertz and rail data"),
+        Row::new("3D / 2D small-amplitude peak growth", full.growth_3d[SmallAmplitudeGrowth::peak(&full.growth_3d)] / full.growth_2d[SmallAmplitudeGrowth::peak(&full.growth_2d)], None, "-", "peak growth of the two models"),
         Row::new("3D vs Eq. 19 spectrum shape correlation", SmallAmplitudeGrowth::shape_correlation(&full.growth_3d, &full.growth_2d), None, "-", "1 = same shape, -1 = mirrored"),
         Row::new("2D with the lateral path (Eq. 18) peak wavelength", peak(&full.growth_2d_lateral, &full.wavelengths_m), Some(peak(&full.growth_3d, &full.wavelengths_m)), "m", "Eq. 15-18 with the 3D creep-law derivatives, rail and reduced wheelset lateral receptance (reference column = 3D, not the paper)"),
         Row::new("3D vs Eq. 18 spectrum shape correlation", SmallAmplitudeGrowth::shape_correlation(&full.growth_3d, &full.growth_2d_lateral), None, "-", "the lateral path recovers the 3D shape; the reduced wheelset omits yaw and longitudinal creepage changes"),
