@@ -278,3 +278,37 @@ fn interrupted_mid_set_resumes_with_the_same_bits() {
         rest["lateral_frictional_power_fraction"]
     );
 }
+
+#[test]
+fn diagnose_reports_the_steady_state_per_wheel() {
+    // Issue 13: the steady curving state wheel by wheel. Checks by hand: the four
+    // wheel loads carry the bogie's weight (with the curve's normal acceleration: to
+    // 1e-3), the leading high wheel is in flange contact (pure rolling would need
+    // 19.8 mm > 8 mm clearance), the lateral creepage is minus the angle of attack,
+    // and the flange treatment switches sides in the alternative.
+    let v = json(&run(&["--diagnose", "--json"]));
+    let st = &v["steady_state"];
+    let c = st["contacts"].as_array().expect("contacts");
+    assert_eq!(c.len(), 4);
+    let treads: f64 = c.iter().map(|x| x["normal_n"].as_f64().unwrap()).sum();
+    // The treads and the flange's vertical part (contact angle 1.12 rad from the
+    // vertical) carry the 2 x 800 + 4000 + 20000 kg; the curve's normal acceleration
+    // g cos θ + V²/R sin θ is g to 0.5 % on the 56.2 mm cant: 2 %.
+    let load = treads + c[1]["flange_normal_n"].as_f64().unwrap() * 1.12_f64.cos();
+    let weight = 25_600.0 * 9.81;
+    assert!((load / weight - 1.0).abs() < 0.02, "{load} vs {weight}");
+    assert!(c[1]["flange_normal_n"].as_f64().unwrap() > 0.0);
+    for (i, x) in c.iter().enumerate() {
+        let attack = st["attack_angle_rad"][i / 2].as_f64().unwrap();
+        assert!((x["creep_lat"].as_f64().unwrap() + attack).abs() < 1e-6);
+        for k in ["contact_damping_ns_per_m", "fig16_ratio_max", "wear_mm_per_year", "lateral_share"] {
+            assert!(x[k].as_f64().is_some(), "{k}");
+        }
+    }
+    assert_eq!(v["flange_longitudinal_friction"], true);
+    assert_eq!(v["alternative_flange_treatment"]["flange_longitudinal_friction"], false);
+    // Without the flange's longitudinal friction the leading low tread loses its
+    // braking creep, so its lateral share rises (0.86 -> 0.99 measured).
+    let share = |s: &serde_json::Value| s["contacts"][0]["lateral_share"].as_f64().unwrap();
+    assert!(share(&v["alternative_flange_treatment"]["steady_state"]) > share(st));
+}

@@ -9,6 +9,7 @@ use corrugation::growth::WavelengthRange;
 use corrugation::io::read_profile;
 use corrugation::io::read_transverse_profile;
 use corrugation::plot::{Chart, Series};
+use corrugation::sim3d::diagnose::{steady_state_report, SteadyStateReport};
 use corrugation::sim3d::geometry::{profile_geometry, ProfileGeometry};
 use corrugation::sim3d::integrate::RailProfiles;
 use corrugation::sim3d::linear::{small_amplitude_growth, SmallAmplitudeGrowth};
@@ -99,6 +100,15 @@ pub struct Args {
     /// data, with the full contact and with the tangential coupling removed.
     #[arg(long)]
     pub small_amplitude: bool,
+    /// Instead of the Monte Carlo: the steady curving state at the mean speed, wheel
+    /// by wheel (creepages, forces, contact damping, Fig. 16 ratio, frictional power
+    /// split, steady wear per year), with the flange's longitudinal friction on and off.
+    #[arg(long)]
+    pub diagnose: bool,
+    /// The flange contact slides laterally only (`model_3d.flange_longitudinal_friction
+    /// = false`): no braking creep from the flange's larger rolling radius.
+    #[arg(long)]
+    pub no_flange_longitudinal_friction: bool,
     #[command(flatten)]
     pub output: OutputArg,
 }
@@ -106,8 +116,11 @@ pub struct Args {
 /// The site's 3D parameters, with the contact geometry from the transverse profiles
 /// if they are given (and that geometry, for the outputs).
 pub fn model_params(a: &Args, site: &Site) -> Result<(Sim3dParams, Option<ProfileGeometry>)> {
-    let params = Sim3dParams::from_raw(&site.raw)
+    let mut params = Sim3dParams::from_raw(&site.raw)
         .with_context(|| format!("{}: 3D model sections", site.source))?;
+    if a.no_flange_longitudinal_friction {
+        params.model.flange_longitudinal_friction = false;
+    }
     let (Some(w), Some(r)) = (&a.wheel_profile, &a.rail_profile) else {
         return Ok((params, None));
     };
@@ -790,9 +803,119 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
     Ok(())
 }
 
+/// The steady state at the site's mean speed (wear with the run's calibration).
+pub fn steady_state(site: &Site, params: &Sim3dParams) -> Result<SteadyStateReport> {
+    let veh = Vehicle::new(params, site.speed()?.mean())?;
+    Ok(steady_state_report(
+        &veh,
+        site.wheelset_passes_per_year.unwrap_or(f64::NAN),
+    )?)
+}
+
+fn run_diagnose(a: &Args) -> Result<()> {
+    let site = a.site.load()?;
+    let (mut params, _) = model_params(a, &site)?;
+    if let Some(c) = a.wear_calibration {
+        if !(c.is_finite() && c > 0.0) {
+            bail!("--wear-calibration must be > 0");
+        }
+        params.model.wear_calibration = c;
+    }
+    let r = steady_state(&site, &params)?;
+    let mut other = params.clone();
+    other.model.flange_longitudinal_friction = !params.model.flange_longitudinal_friction;
+    let alt = steady_state(&site, &other)?;
+    let share = |r: &SteadyStateReport| r.contacts[0].lateral_share;
+    if a.output.json {
+        return print_json(&json!({
+            "steady_state": r,
+            "flange_longitudinal_friction": params.model.flange_longitudinal_friction,
+            "alternative_flange_treatment": {
+                "flange_longitudinal_friction": other.model.flange_longitudinal_friction,
+                "steady_state": alt,
+            },
+        }));
+    }
+    println!(
+        "Steady curving at {:.1} km/h, R = {:.0} m ({}; flange longitudinal friction {})",
+        r.speed_m_s * 3.6,
+        r.curve_radius_m,
+        site.name,
+        if params.model.flange_longitudinal_friction { "on" } else { "off" }
+    );
+    println!(
+        "angle of attack leading / trailing {:.2} / {:.2} mrad (rigid bogie: difference 2a/R = {:.2} mrad); lateral shift {:.2} / {:.2} mm (pure rolling needs {:.1} mm, flange clearance {:.1} mm)",
+        r.attack_angle_rad[0] * 1e3,
+        r.attack_angle_rad[1] * 1e3,
+        r.rigid_bogie_attack_difference_rad * 1e3,
+        r.lateral_shift_m[0] * 1e3,
+        r.lateral_shift_m[1] * 1e3,
+        r.pure_rolling_shift_m * 1e3,
+        r.flange_clearance_m * 1e3
+    );
+    let rows: Vec<Vec<String>> = r
+        .contacts
+        .iter()
+        .map(|c| {
+            vec![
+                format!("{} {}", c.wheelset, c.rail),
+                format!("{:.1}", c.normal_n * 1e-3),
+                sci(c.creep_long),
+                sci(c.creep_lat),
+                format!("{:.2}", c.force_long_n * 1e-3),
+                format!("{:.2}", c.force_lat_n * 1e-3),
+                format!("{:.2}", c.friction_use),
+                format!("{:.1}", c.flange_normal_n * 1e-3),
+                sci(c.contact_damping_ns_per_m),
+                sci(c.fig16_ratio_max),
+                format!("{:.0}", c.power_long_w),
+                format!("{:.0}", c.power_lat_w),
+                format!("{:.0}", c.flange_power_w),
+                format!("{:.3}", c.lateral_share),
+                sci(c.wear_mm_per_year),
+            ]
+        })
+        .collect();
+    print_table(
+        &[
+            "wheel",
+            "N (kN)",
+            "creep x",
+            "creep y",
+            "Fx (kN)",
+            "Fy (kN)",
+            "|F|/mu N",
+            "flange N (kN)",
+            "c_lat (Ns/m)",
+            "max |Z_rail|/c",
+            "P long (W)",
+            "P lat (W)",
+            "P flange (W)",
+            "lat share",
+            "wear (mm/yr)",
+        ],
+        &rows,
+    );
+    println!(
+        "max lateral rail impedance in 30-300 mm: {} Ns/m (Eq. 19 needs the contact damping well above it)",
+        sci(r.contacts[0].rail_impedance_max_ns_per_m)
+    );
+    println!(
+        "leading low wheel lateral share: {:.3} with the flange's longitudinal friction {}, {:.3} with it {}",
+        share(&r),
+        if params.model.flange_longitudinal_friction { "on" } else { "off" },
+        share(&alt),
+        if other.model.flange_longitudinal_friction { "on" } else { "off" },
+    );
+    Ok(())
+}
+
 pub fn run(a: Args) -> Result<()> {
     if a.small_amplitude {
         return run_small_amplitude(&a);
+    }
+    if a.diagnose {
+        return run_diagnose(&a);
     }
     let setup = Setup::from_args(&a)?;
     if let Some(d) = &a.out {
@@ -809,7 +932,12 @@ pub fn run(a: Args) -> Result<()> {
     let passes = setup.mc.passes as f64;
     let wheelset_passes = passes * agg.wheelset_passes_per_bogie_pass;
     if a.output.json {
+        let steady = steady_state(
+            &setup.site,
+            &setup.params.with_wear_calibration(setup.mc.wear_calibration),
+        )?;
         return print_json(&json!({
+            "steady_state": steady,
             "growth_rate": agg.growth_rate,
             "growth_rate_ci95": agg.growth_rate_ci95,
             "set_growth_rates": agg.set_growth_rates,

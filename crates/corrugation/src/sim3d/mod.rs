@@ -5,6 +5,7 @@
 
 pub mod contact_law;
 pub mod curving;
+pub mod diagnose;
 pub mod geometry;
 pub mod integrate;
 pub mod lateral_coupling;

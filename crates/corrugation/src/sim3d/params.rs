@@ -151,6 +151,11 @@ pub struct RawModel3d {
     /// "receptance" (default), "mode_shape" or "term_by_term" (`track`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bay_interpolation: Option<String>,
+    /// Whether the flange contact carries longitudinal friction (default true). false:
+    /// the flange slides laterally only (a lubricated or lateral-only flange model),
+    /// which removes the braking creep its larger radius puts on both treads.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flange_longitudinal_friction: Option<bool>,
 }
 
 /// The curve in SI.
@@ -257,6 +262,7 @@ pub struct Model3d {
     pub wear_calibration: f64,
     pub creep_law: CreepLaw,
     pub bay_interpolation: super::track::BayInterpolation,
+    pub flange_longitudinal_friction: bool,
 }
 
 /// Everything the 3D model needs.
@@ -645,6 +651,7 @@ fn model_from_raw(m: &RawModel3d) -> Result<Model3d> {
     Ok(Model3d {
         creep_law,
         bay_interpolation,
+        flange_longitudinal_friction: m.flange_longitudinal_friction.unwrap_or(true),
         peak_friction: mu0,
         high_creep_friction: mu_inf,
         wear_coefficient: pos(

@@ -310,11 +310,18 @@ impl Vehicle {
                         nf = self.flange.normal_force(gap * gf.sin());
                         let vxf = vel - sg * b * (vel * inv_r + psid) + xd
                             - (vel / r0 + beta_d) * w_.flange_radius;
+                        // Without longitudinal flange friction the flange slides
+                        // laterally only (`model_3d.flange_longitudinal_friction`).
+                        let nu_xf = if self.p.model.flange_longitudinal_friction {
+                            vxf / vel
+                        } else {
+                            0.0
+                        };
                         let cf = creep_forces(
                             &self.flange,
                             &self.friction,
                             nf,
-                            vxf / vel,
+                            nu_xf,
                             vy * gf.cos() / vel,
                             vel,
                         );

@@ -1,0 +1,259 @@
+//! The steady curving state, wheel by wheel (issue 13): creepages, forces, lateral
+//! contact damping and the paper's Fig. 16 ratio, the frictional power split and the
+//! steady wear rate, with the checks of curving theory that can be done by hand.
+//!
+//! Curving theory for this bogie (R = 242 m, wheelbase 2a = 2.5 m, conicity λ,
+//! contact half-spacing b, rolling radius r₀):
+//! - pure rolling needs the lateral shift y₀ = b r₀/(λ R) (19.8 mm at λ = 0.05),
+//!   more than the flange clearance, so the leading wheelset runs in flange contact
+//!   and its treads carry the longitudinal creepage ν_x = ±(b/R − λ y/r₀) left over;
+//! - the primary yaw stiffness (k_x at the axleboxes) makes the bogie nearly rigid,
+//!   so the wheelsets' angles of attack differ by about the wheelbase over R,
+//!   α_lead − α_trail ≈ 2a/R (10.3 mrad); the position of the bogie's pivot between
+//!   the axles sets their sum;
+//! - in steady state the lateral creepage of each tread is −α (the wheelset does not
+//!   move laterally), so the leading low wheel's lateral creepage is its angle of
+//!   attack.
+//!
+//! The Fig. 16 ratio is the paper's: |Z_rail|/c with the lateral rail impedance
+//! Z_rail = 1/(jω R_rail) (bay average) and the lateral contact damping c = −∂F_y/∂ν_y/V
+//! of the creep law at the steady state, maximum over the corrugation band.
+
+use super::curving::{steady_curving, SteadyCurving, SETTLE_BAY_WEIGHT};
+use super::lateral_coupling::ContactLinearisation;
+use super::vehicle::{side_sign, Vehicle, LOW};
+use crate::error::Result;
+use serde::Serialize;
+
+/// One wheel's steady contact.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ContactState {
+    /// "leading" or "trailing".
+    pub wheelset: &'static str,
+    /// "low" or "high".
+    pub rail: &'static str,
+    pub normal_n: f64,
+    pub creep_long: f64,
+    pub creep_lat: f64,
+    /// Tread creep forces on the wheel (N).
+    pub force_long_n: f64,
+    pub force_lat_n: f64,
+    /// |F| / (μ_peak N): 1 is saturation at the peak friction.
+    pub friction_use: f64,
+    pub flange_normal_n: f64,
+    /// Lateral contact damping at the steady state and at zero creepage (Ns/m).
+    pub contact_damping_ns_per_m: f64,
+    pub contact_damping_initial_ns_per_m: f64,
+    /// max over the band of |Z_rail|/c (Fig. 16), and of |Z_rail| (Ns/m): the paper's
+    /// Eq. 19 needs c well above the latter.
+    pub fig16_ratio_max: f64,
+    pub rail_impedance_max_ns_per_m: f64,
+    /// Frictional power of the tread, longitudinal and lateral, and of the flange (W).
+    pub power_long_w: f64,
+    pub power_lat_w: f64,
+    pub flange_power_w: f64,
+    /// Lateral share of the tread's frictional power.
+    pub lateral_share: f64,
+    /// Steady tread wear (the running band, with the wear calibration): depth per
+    /// wheelset pass (m) and per year of the site's traffic (mm).
+    pub worn_depth_per_wheelset_pass_m: f64,
+    pub wear_mm_per_year: f64,
+}
+
+/// The bogie's steady state and the curving-theory references.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SteadyStateReport {
+    pub speed_m_s: f64,
+    pub curve_radius_m: f64,
+    /// Leading, trailing: angle of attack (rad, yaw relative to the radial position)
+    /// and lateral shift (m, + toward the low rail).
+    pub attack_angle_rad: [f64; 2],
+    pub lateral_shift_m: [f64; 2],
+    /// 2a/R: the difference of the angles of attack of a rigid bogie.
+    pub rigid_bogie_attack_difference_rad: f64,
+    /// b r₀/(λ R): the shift for pure rolling, and the flange clearance (m).
+    pub pure_rolling_shift_m: f64,
+    pub flange_clearance_m: f64,
+    pub wheelset_passes_per_year: f64,
+    pub contacts: Vec<ContactState>,
+}
+
+/// Corrugation band of the Fig. 16 ratio (m): the field band-pass.
+pub const BAND_M: (f64, f64) = (0.03, 0.3);
+
+/// The steady state of `veh` reported wheel by wheel; wear per year at
+/// `wheelset_passes_per_year`. The wear coefficient is multiplied by the
+/// calibration (`p.model.wear_calibration`).
+pub fn steady_state_report(veh: &Vehicle, wheelset_passes_per_year: f64) -> Result<SteadyStateReport> {
+    let mut v = veh.clone();
+    v.vertical.fixed_weight = Some(SETTLE_BAY_WEIGHT);
+    v.lateral.fixed_weight = Some(SETTLE_BAY_WEIGHT);
+    let st = steady_curving(&v, v.p.model.time_step)?;
+    Ok(report_of(&v, &st, wheelset_passes_per_year))
+}
+
+/// As `steady_state_report` for a solved steady state.
+pub fn report_of(v: &Vehicle, st: &SteadyCurving, passes_per_year: f64) -> SteadyStateReport {
+    let p = &v.p;
+    let m = &p.model;
+    let speed = v.speed;
+    let (f_lo, f_hi) = (speed / BAND_M.1, speed / BAND_M.0);
+    let band: Vec<f64> = (0..=200)
+        .map(|i| 2.0 * std::f64::consts::PI * (f_lo + (f_hi - f_lo) * i as f64 / 200.0))
+        .collect();
+    let rail_impedance_max = band
+        .iter()
+        .map(|&w| 1.0 / (w * v.lateral.receptance(w, SETTLE_BAY_WEIGHT).norm()))
+        .fold(0.0, f64::max);
+    let contacts = (0..4)
+        .map(|c| {
+            let o = &st.contacts[c];
+            let lin = ContactLinearisation::at(v, st, c);
+            let damping = lin.contact_damping_ns_per_m(speed);
+            let small = 1e-7;
+            let initial = -super::contact_law::creep_forces(
+                &v.tread, &v.friction, o.normal, 0.0, small, speed,
+            )
+            .fy
+                / small
+                / speed;
+            let t = &o.tread;
+            let tread_power = t.power_long + t.power_lat;
+            let depth = if t.b > 0.0 {
+                m.wear_coefficient * m.wear_calibration * tread_power
+                    / speed
+                    / (m.rail_density * 2.0 * t.b)
+            } else {
+                0.0
+            };
+            ContactState {
+                wheelset: if c / 2 == 0 { "leading" } else { "trailing" },
+                rail: if c % 2 == LOW { "low" } else { "high" },
+                normal_n: o.normal,
+                creep_long: o.creep_x,
+                creep_lat: o.creep_y,
+                force_long_n: t.fx,
+                force_lat_n: t.fy,
+                friction_use: t.fx.hypot(t.fy) / (m.peak_friction * o.normal).max(1e-30),
+                flange_normal_n: o.flange_normal,
+                contact_damping_ns_per_m: damping,
+                contact_damping_initial_ns_per_m: initial,
+                fig16_ratio_max: rail_impedance_max / damping,
+                rail_impedance_max_ns_per_m: rail_impedance_max,
+                power_long_w: t.power_long,
+                power_lat_w: t.power_lat,
+                flange_power_w: o.flange_power,
+                lateral_share: if tread_power > 0.0 {
+                    t.power_lat / tread_power
+                } else {
+                    f64::NAN
+                },
+                worn_depth_per_wheelset_pass_m: depth,
+                wear_mm_per_year: depth * passes_per_year * 1e3,
+            }
+        })
+        .collect();
+    let w = &p.wheelset;
+    let b = p.curve.contact_half_spacing;
+    SteadyStateReport {
+        speed_m_s: speed,
+        curve_radius_m: p.curve.radius,
+        attack_angle_rad: st.attack_angle,
+        lateral_shift_m: st.lateral,
+        rigid_bogie_attack_difference_rad: p.suspension.wheelbase / p.curve.radius,
+        pure_rolling_shift_m: if w.conicity > 0.0 {
+            b * w.rolling_radius / (w.conicity * p.curve.radius)
+        } else {
+            f64::INFINITY
+        },
+        flange_clearance_m: w.flange_clearance,
+        wheelset_passes_per_year: passes_per_year,
+        contacts,
+    }
+}
+
+/// The kinematic longitudinal creepage of tread `side` of a wheelset at lateral
+/// shift y (+ toward the low rail) rolling at the nominal spin:
+/// −σ(b/R + λ y/r₀), σ = +1 on the low rail (`vehicle`'s slip velocity in steady
+/// state without spin perturbation). Pure rolling at y = −b r₀/(λR).
+pub fn kinematic_long_creepage(v: &Vehicle, side: usize, y: f64) -> f64 {
+    let p = &v.p;
+    let sg = side_sign(side);
+    let (b, r0, lam) = (
+        p.curve.contact_half_spacing,
+        p.wheelset.rolling_radius,
+        p.wheelset.conicity,
+    );
+    -sg * (b / p.curve.radius + lam * y / r0)
+}
+
+/// Index helper for tests and callers: contact c of wheelset w on side s.
+pub fn contact_index(wheelset: usize, side: usize) -> usize {
+    2 * wheelset + side
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim3d::params::Sim3dParams;
+    use crate::sim3d::vehicle::HIGH;
+
+    fn report() -> (Vehicle, SteadyStateReport) {
+        let p = Sim3dParams::case_study();
+        let v = Vehicle::new(&p, 54.7 / 3.6).unwrap();
+        let r = steady_state_report(&v, 353_000.0).unwrap();
+        (v, r)
+    }
+
+    #[test]
+    fn steady_state_follows_curving_theory() {
+        let (v, r) = report();
+        eprintln!("{r:#?}");
+        // The leading wheelset is beyond pure rolling: in flange contact.
+        assert!(r.pure_rolling_shift_m > r.flange_clearance_m);
+        assert!(r.contacts[contact_index(0, HIGH)].flange_normal_n > 0.0);
+        // A nearly rigid bogie: |α_lead − α_trail| within 10 % of 2a/R (the primary
+        // yaw stiffness 2 k_x d² ≈ 33 MN m/rad against creep moments of ~10 kN m
+        // leaves a yaw flexibility of well under 1 mrad; measured 9.56 vs 10.33).
+        let diff = (r.attack_angle_rad[0] - r.attack_angle_rad[1]).abs();
+        let rigid = r.rigid_bogie_attack_difference_rad;
+        assert!((diff / rigid - 1.0).abs() < 0.1, "{diff} vs {rigid}");
+        for w in 0..2 {
+            for s in [LOW, HIGH] {
+                let c = &r.contacts[contact_index(w, s)];
+                // Steady: lateral creepage = −(angle of attack) (ν_y has −Vψ and no
+                // lateral velocity). Tolerance 1e-6: the settling's residual
+                // velocities are < 1 µm/s, i.e. < 1e-7 of creepage.
+                assert!(
+                    (c.creep_lat + r.attack_angle_rad[w]).abs() < 1e-6,
+                    "{w}{s}: {} vs {}",
+                    c.creep_lat,
+                    r.attack_angle_rad[w]
+                );
+            }
+            // Longitudinal: the spin offset is common to both wheels in steady state
+            // (no torsion rate), so the difference of the treads' creepages is the
+            // kinematic −2(b/R + λy/r₀) with y the wheelset's shift; the model's
+            // rolling radius uses the shift relative to the rail head, which the
+            // lateral rail deflection (≈ 0.4 mm under 20 kN) and the bending mode
+            // move: 5 % (measured 1.2 %).
+            let lo = &r.contacts[contact_index(w, LOW)];
+            let hi = &r.contacts[contact_index(w, HIGH)];
+            let kin = kinematic_long_creepage(&v, LOW, r.lateral_shift_m[w])
+                - kinematic_long_creepage(&v, HIGH, r.lateral_shift_m[w]);
+            let got = lo.creep_long - hi.creep_long;
+            assert!((got - kin).abs() < 0.05 * kin.abs() + 1e-6, "{w}: {got} vs {kin}");
+        }
+        // Power split and wear: positive, lateral share in [0, 1], the wear per year
+        // is the depth per pass times the traffic.
+        for c in &r.contacts {
+            assert!(c.power_lat_w >= 0.0 && c.power_long_w >= 0.0);
+            assert!((0.0..=1.0).contains(&c.lateral_share));
+            assert!(
+                (c.wear_mm_per_year - c.worn_depth_per_wheelset_pass_m * 353_000.0 * 1e3).abs()
+                    <= 1e-12 * c.wear_mm_per_year.abs()
+            );
+            assert!(c.fig16_ratio_max > 0.0);
+        }
+    }
+}
