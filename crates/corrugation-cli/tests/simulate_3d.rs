@@ -94,7 +94,9 @@ fn small_amplitude_json() {
         v["decoupled"]["peak_wavelength_2d_frozen_m"]
     );
     // At the site contact the constant-force Eq. 19 follows the 3D shape (issue 13).
-    let corr = v["site_contact"]["shape_correlation_3d_2d"].as_f64().unwrap();
+    let corr = v["site_contact"]["shape_correlation_3d_2d"]
+        .as_f64()
+        .unwrap();
     assert!(corr >= 0.8, "{corr}");
     // Speed-averaged rows of the three models: each reported rate is the maximum of
     // its reported spectrum, and the ratio is their quotient.
@@ -301,12 +303,20 @@ fn diagnose_reports_the_steady_state_per_wheel() {
     for (i, x) in c.iter().enumerate() {
         let attack = st["attack_angle_rad"][i / 2].as_f64().unwrap();
         assert!((x["creep_lat"].as_f64().unwrap() + attack).abs() < 1e-6);
-        for k in ["contact_damping_ns_per_m", "fig16_ratio_max", "wear_mm_per_year", "lateral_share"] {
+        for k in [
+            "contact_damping_ns_per_m",
+            "fig16_ratio_max",
+            "wear_mm_per_year",
+            "lateral_share",
+        ] {
             assert!(x[k].as_f64().is_some(), "{k}");
         }
     }
     assert_eq!(v["flange_longitudinal_friction"], true);
-    assert_eq!(v["alternative_flange_treatment"]["flange_longitudinal_friction"], false);
+    assert_eq!(
+        v["alternative_flange_treatment"]["flange_longitudinal_friction"],
+        false
+    );
     // Without the flange's longitudinal friction the leading low tread loses its
     // braking creep, so its lateral share rises (0.86 -> 0.99 measured).
     let share = |s: &serde_json::Value| s["contacts"][0]["lateral_share"].as_f64().unwrap();

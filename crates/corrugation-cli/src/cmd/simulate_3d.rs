@@ -551,7 +551,8 @@ pub fn speed_averaged_chart(r: &[SpeedAveraged; 3]) -> Chart {
         series.push(style(format!("{}, 2 x sd", m.name()), pts(&m.at_2sd)));
     }
     Chart {
-        title: "Speed-averaged small-amplitude growth, 3D, Eq. 19 and Eq. 18 (Fig. 14 top, linear)".into(),
+        title: "Speed-averaged small-amplitude growth, 3D, Eq. 19 and Eq. 18 (Fig. 14 top, linear)"
+            .into(),
         x_label: "wavelength (mm)".into(),
         y_label: "expected growth per wheelset pass (-)".into(),
         series,
@@ -841,7 +842,11 @@ fn run_diagnose(a: &Args) -> Result<()> {
         r.speed_m_s * 3.6,
         r.curve_radius_m,
         site.name,
-        if params.model.flange_longitudinal_friction { "on" } else { "off" }
+        if params.model.flange_longitudinal_friction {
+            "on"
+        } else {
+            "off"
+        }
     );
     println!(
         "angle of attack leading / trailing {:.2} / {:.2} mrad (rigid bogie: difference 2a/R = {:.2} mrad); lateral shift {:.2} / {:.2} mm (pure rolling needs {:.1} mm, flange clearance {:.1} mm)",
@@ -934,7 +939,9 @@ pub fn run(a: Args) -> Result<()> {
     if a.output.json {
         let steady = steady_state(
             &setup.site,
-            &setup.params.with_wear_calibration(setup.mc.wear_calibration),
+            &setup
+                .params
+                .with_wear_calibration(setup.mc.wear_calibration),
         )?;
         return print_json(&json!({
             "steady_state": steady,

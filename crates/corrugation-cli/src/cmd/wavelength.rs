@@ -13,10 +13,10 @@ use corrugation::dynamics::coupling::{
     ContactPoint, DominantFrequency, VerticalCoupling,
 };
 use corrugation::dynamics::{ModalReceptance, RailReceptance, SdofTerm};
+use corrugation::plot::{Chart, Series};
 use corrugation::sim3d::params::Sim3dParams;
 use corrugation::sim3d::track::ModalTrack;
 use corrugation::sim3d::vehicle::Vehicle;
-use corrugation::plot::{Chart, Series};
 use corrugation::units::ms_to_kmh;
 use serde_json::json;
 use std::path::{Path, PathBuf};

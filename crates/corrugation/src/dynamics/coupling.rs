@@ -185,7 +185,10 @@ mod tests {
             positions: vec![one.clone(); 5],
         };
         for f in [60.0, 138.0, 400.0] {
-            let (a, b) = (bay.force_per_profile_rms(f), one.force_per_profile(f).norm());
+            let (a, b) = (
+                bay.force_per_profile_rms(f),
+                one.force_per_profile(f).norm(),
+            );
             assert!((a - b).abs() < 1e-12 * b, "{f}");
         }
         let (a, b) = (

@@ -57,7 +57,9 @@ pub fn initial_guess(veh: &Vehicle) -> Vec<f64> {
     let wheel_load = veh.p.total_mass() * a_n / 4.0;
     let delta0 = veh.tread.penetration(wheel_load);
     let rail_defl = wheel_load * veh.vertical.static_compliance(SETTLE_BAY_WEIGHT);
-    let coords = veh.vertical.static_coordinates(SETTLE_BAY_WEIGHT, wheel_load);
+    let coords = veh
+        .vertical
+        .static_coordinates(SETTLE_BAY_WEIGHT, wheel_load);
     for c in 0..4 {
         let r = l.rail(c);
         y[r..r + l.n_vert].copy_from_slice(&coords);

@@ -84,7 +84,10 @@ pub const BAND_M: (f64, f64) = (0.03, 0.3);
 /// The steady state of `veh` reported wheel by wheel; wear per year at
 /// `wheelset_passes_per_year`. The wear coefficient is multiplied by the
 /// calibration (`p.model.wear_calibration`).
-pub fn steady_state_report(veh: &Vehicle, wheelset_passes_per_year: f64) -> Result<SteadyStateReport> {
+pub fn steady_state_report(
+    veh: &Vehicle,
+    wheelset_passes_per_year: f64,
+) -> Result<SteadyStateReport> {
     let mut v = veh.clone();
     v.vertical.fixed_weight = Some(SETTLE_BAY_WEIGHT);
     v.lateral.fixed_weight = Some(SETTLE_BAY_WEIGHT);
@@ -112,10 +115,14 @@ pub fn report_of(v: &Vehicle, st: &SteadyCurving, passes_per_year: f64) -> Stead
             let damping = lin.contact_damping_ns_per_m(speed);
             let small = 1e-7;
             let initial = -super::contact_law::creep_forces(
-                &v.tread, &v.friction, o.normal, 0.0, small, speed,
+                &v.tread,
+                &v.friction,
+                o.normal,
+                0.0,
+                small,
+                speed,
             )
-            .fy
-                / small
+            .fy / small
                 / speed;
             let t = &o.tread;
             let tread_power = t.power_long + t.power_lat;
@@ -242,7 +249,10 @@ mod tests {
             let kin = kinematic_long_creepage(&v, LOW, r.lateral_shift_m[w])
                 - kinematic_long_creepage(&v, HIGH, r.lateral_shift_m[w]);
             let got = lo.creep_long - hi.creep_long;
-            assert!((got - kin).abs() < 0.05 * kin.abs() + 1e-6, "{w}: {got} vs {kin}");
+            assert!(
+                (got - kin).abs() < 0.05 * kin.abs() + 1e-6,
+                "{w}: {got} vs {kin}"
+            );
         }
         // Power split and wear: positive, lateral share in [0, 1], the wear per year
         // is the depth per pass times the traffic.

@@ -261,7 +261,11 @@ impl ModalTrack {
             .bay_receptances(n)?
             .into_iter()
             .map(|r| {
-                crate::dynamics::coupling::VerticalCoupling::new(r, mass_kg, contact_stiffness_n_per_m)
+                crate::dynamics::coupling::VerticalCoupling::new(
+                    r,
+                    mass_kg,
+                    contact_stiffness_n_per_m,
+                )
             })
             .collect::<crate::Result<Vec<_>>>()?;
         Ok(crate::dynamics::coupling::BayCoupling { positions })
@@ -308,10 +312,14 @@ mod tests {
         interpolated(BayInterpolation::TermByTerm)
     }
 
-
     fn interpolated(kind: BayInterpolation) -> ModalTrack {
         let p = Sim3dParams::case_study();
-        ModalTrack::with_interpolation(p.rail.vertical_midspan, p.rail.vertical_sleeper, 0.685, kind)
+        ModalTrack::with_interpolation(
+            p.rail.vertical_midspan,
+            p.rail.vertical_sleeper,
+            0.685,
+            kind,
+        )
     }
 
     fn lateral(kind: BayInterpolation) -> ModalTrack {
@@ -387,14 +395,16 @@ mod tests {
                 let k_over_m = -acc[i];
                 accelerations(&t, w, &zero, &e, 0.0, &mut acc);
                 let c_over_m = -acc[i];
-                let u = force_gain[i]
-                    / Complex64::new(k_over_m - omega * omega, c_over_m * omega);
+                let u = force_gain[i] / Complex64::new(k_over_m - omega * omega, c_over_m * omega);
                 let mut out = zero.clone();
                 out[i] = 1.0;
                 disp += u * t.displacement(w, &out);
             }
             let r = t.receptance(omega, w);
-            assert!((disp - r).norm() < 1e-12 * r.norm(), "{kind:?}: {disp} vs {r}");
+            assert!(
+                (disp - r).norm() < 1e-12 * r.norm(),
+                "{kind:?}: {disp} vs {r}"
+            );
         }
     }
 
@@ -414,7 +424,10 @@ mod tests {
                     .iter()
                     .enumerate()
                     .map(|(j, x)| {
-                        x * Complex64::from_polar(1.0, -2.0 * std::f64::consts::PI * (n * j) as f64 / m as f64)
+                        x * Complex64::from_polar(
+                            1.0,
+                            -2.0 * std::f64::consts::PI * (n * j) as f64 / m as f64,
+                        )
                     })
                     .sum::<Complex64>()
                     / m as f64;
