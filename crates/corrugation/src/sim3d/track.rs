@@ -223,11 +223,15 @@ impl ModalTrack {
             .filter_map(|i| {
                 let (t, a, b) = self.coordinate(i, w, &g);
                 let s = a * b;
-                (s > 0.0).then(|| ModalTerm {
-                    mass: t.mass / s,
-                    stiffness: t.stiffness / s,
-                    damping: t.damping / s,
-                })
+                if s > 0.0 {
+                    Some(ModalTerm {
+                        mass: t.mass / s,
+                        stiffness: t.stiffness / s,
+                        damping: t.damping / s,
+                    })
+                } else {
+                    None
+                }
             })
             .collect()
     }
