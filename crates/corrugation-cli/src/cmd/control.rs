@@ -1,13 +1,12 @@
 //! `control`: growth under a changed speed distribution (Section 5): grind interval,
 //! cost saving, time to the limiting amplitude.
 
-use super::growth::RangeArg;
-use crate::common::{print_json, print_table, sci, OutputArg, SiteArg};
+use super::growth::{warn_if_on_range_edge, RangeArg};
+use crate::common::{count, print_json, print_table, sci, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::control::{
     compliance_mixture, control_study, spread_scaled, ControlStudy, GrindAmplitudes,
 };
-use corrugation::site::Site;
 use corrugation::speed::SpeedDistribution;
 use std::path::PathBuf;
 
@@ -28,7 +27,7 @@ impl TargetArg {
     pub fn controlled(&self, baseline: &SpeedDistribution) -> Result<SpeedDistribution> {
         match &self.target_site {
             Some(p) => {
-                let s = Site::from_file(p)
+                let s = crate::common::load_site(p)
                     .with_context(|| format!("cannot load target site {}", p.display()))?;
                 Ok(s.speed()
                     .with_context(|| format!("target site {}", p.display()))?
@@ -61,6 +60,14 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<()> {
+    corrugation::error::require_positive("--initial-amplitude-um", args.initial_amplitude_um)?;
+    corrugation::error::require_positive("--limit-amplitude-um", args.limit_amplitude_um)?;
+    anyhow::ensure!(
+        args.limit_amplitude_um > args.initial_amplitude_um,
+        "--limit-amplitude-um {} must exceed --initial-amplitude-um {}: a grind interval is the time to grow from the one to the other",
+        corrugation::error::short(args.limit_amplitude_um),
+        corrugation::error::short(args.initial_amplitude_um)
+    );
     let site = args.site.load()?;
     let model = site.model()?;
     let baseline = site.speed()?;
@@ -71,16 +78,22 @@ pub fn run(args: Args) -> Result<()> {
         initial: args.initial_amplitude_um * 1e-6,
         limit: args.limit_amplitude_um * 1e-6,
     };
+    let range = args.range.range()?;
     let study = control_study(
         model,
         baseline,
         &controlled,
-        args.range.range()?,
+        range,
         amplitudes,
         site.wheelset_passes_per_year,
     )?;
+    warn_if_on_range_edge("baseline: ", &study.baseline.rate, range);
+    warn_if_on_range_edge("controlled: ", &study.controlled.rate, range);
     if args.output.json {
         let mut v = serde_json::to_value(study)?;
+        v["peak_at_range_edge"] = (study.baseline.rate.peak_at_range_edge
+            || study.controlled.rate.peak_at_range_edge)
+            .into();
         v["site"] = site.name.clone().into();
         v["compliance"] = args.compliance.into();
         return print_json(&v);
@@ -114,8 +127,8 @@ fn rows(s: &ControlStudy) -> Vec<Vec<String>> {
         ],
         vec![
             "passes to limit".into(),
-            sci(s.baseline.passes_to_limit),
-            sci(s.controlled.passes_to_limit),
+            count(s.baseline.passes_to_limit),
+            count(s.controlled.passes_to_limit),
         ],
         vec![
             "years to limit".into(),

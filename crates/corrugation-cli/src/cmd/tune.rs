@@ -7,13 +7,10 @@
 use crate::common::{print_json, print_table, sci, write_text, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::field::analysis::FieldAnalysis;
-use corrugation::field::{analyse_campaign, examples, load_campaign, FieldOptions};
 use corrugation::fit::tune::{Estimate, FieldData, Tuning};
 use corrugation::growth::WavelengthRange;
-use corrugation::io::Campaign;
-use corrugation::site::{RawMode, RawModel, Site};
-use serde_json::json;
-use std::path::PathBuf;
+use corrugation::site::Site;
+use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -34,75 +31,43 @@ pub struct Args {
     /// Relative standard deviation of the damping prior.
     #[arg(long, default_value_t = 0.1)]
     pub damping_ratio_rel_sd: f64,
-    /// Write the tuned site file.
+    /// Write the tuned site file (relative data paths are rewritten for its folder).
     #[arg(long, value_name = "FILE")]
     pub write_site: Option<PathBuf>,
+    /// Accept a poor fit (a normalised residual beyond 1, or an optimiser that did
+    /// not stop regularly): exit 0 and write the site anyway.
+    #[arg(long)]
+    pub accept_poor_fit: bool,
     #[command(flatten)]
     pub output: OutputArg,
 }
 
-/// The field data of a campaign analysis: FFT growth rate with its standard error
-/// (sd of ln(1 + Gr) from the log-linear fit, times 1 + Gr), and the dominant
-/// wavelength with sd = Δλ/√12, Δλ = λ²Δk the FFT bin width at λ (a peak known to
-/// within one bin, uniformly).
+/// The field data of a campaign analysis (`corrugation::fit::workflow::field_data`).
 pub fn field_data(analysis: &FieldAnalysis, modes: usize) -> Result<FieldData> {
-    let fit = &analysis.fft.fit;
-    let se = fit
-        .log_slope_se
-        .context("the campaign needs at least three measurements for a growth-rate uncertainty")?;
-    let last = analysis.measurements.last().context("empty campaign")?;
-    let l = analysis.dominant_wavelength_m;
-    Ok(FieldData {
-        growth_rate: fit.growth_rate,
-        growth_rate_sd: (1.0 + fit.growth_rate) * se,
-        dominant_wavelength_m: l,
-        dominant_wavelength_sd_m: l * l * last.processed.fft.dk_per_m / 12f64.sqrt(),
-        spectrum: vec![],
-        damping_prior: vec![None; modes],
-    })
+    Ok(corrugation::fit::workflow::field_data(analysis, modes)?)
 }
 
 /// Analyses the campaign (`None`: embedded examples).
 pub fn analyse(campaign: &Option<PathBuf>, site: &Site) -> Result<FieldAnalysis> {
-    let measurements = match campaign {
-        Some(p) => {
-            let c = Campaign::from_file(p)
-                .with_context(|| format!("cannot read campaign {}", p.display()))?;
-            load_campaign(&c)?
-        }
-        None => examples::measurements().context("embedded example campaign")?,
-    };
-    let options = FieldOptions {
-        passes_per_year: site.wheelset_passes_per_year,
-        ..FieldOptions::default()
-    };
-    Ok(analyse_campaign(&measurements, options)?)
+    corrugation::fit::workflow::analyse_in(campaign.as_deref(), site, crate::common::data_root())
+        .with_context(|| match campaign {
+            Some(p) => format!("cannot read campaign {}", p.display()),
+            None => "embedded example campaign".to_string(),
+        })
 }
 
-/// The site with its [model] replaced by the tuned one.
-pub fn tuned_site(site: &Site, t: &Tuning) -> Result<Site> {
-    let mut raw = site.raw.clone();
-    raw.model = Some(RawModel {
-        kb: t.model.kb,
-        modes: t
-            .model
-            .modes
-            .iter()
-            .map(|m| RawMode {
-                kc: m.kc,
-                natural_frequency_rad_s: m.omega,
-                damping_ratio: m.zeta,
-            })
-            .collect(),
-    });
-    if !raw.name.contains("tuned") {
-        raw.name = format!("{} (tuned)", raw.name);
+/// The site with its [model] replaced by the tuned one
+/// (`corrugation::fit::workflow::tuned_site`); `base` resolves its relative paths.
+pub fn tuned_site(site: &Site, t: &Tuning, base: &Path) -> Result<Site> {
+    Ok(corrugation::fit::workflow::tuned_site(site, t, base)?)
+}
+
+/// Folder of a file path (`.` for a bare name).
+fn folder(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
     }
-    Ok(Site::from_raw(
-        raw,
-        &site.source,
-        std::path::Path::new("."),
-    )?)
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -114,6 +79,7 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(p) = &args.receptance {
         let r = corrugation::io::read_receptance(p)
             .with_context(|| format!("cannot read receptance {}", p.display()))?;
+        corrugation::io::require_rows(&r, p, None)?;
         let fit = corrugation::fit::fit_receptance(&r, 5.min(r.len() / 3).max(1))?;
         for (i, m) in start.modes.iter().enumerate() {
             let nearest = fit
@@ -135,13 +101,49 @@ pub fn run(args: Args) -> Result<()> {
         data.damping_prior[0] = Some((z, args.damping_ratio_rel_sd));
     }
     let t = corrugation::fit::tune(start, dist, &data, WavelengthRange::default())?;
-    let tuned = tuned_site(&site, &t)?;
-    if let Some(path) = &args.write_site {
-        write_text(path, &tuned.to_toml()?)?;
+    let site_dir = args
+        .site
+        .site
+        .as_deref()
+        .map(folder)
+        .unwrap_or(Path::new("."));
+    let tuned = tuned_site(&site, &t, site_dir)?;
+    let accepted = t.quality.acceptable || args.accept_poor_fit;
+    if let Some(path) = args.write_site.as_ref().filter(|_| accepted) {
+        let relocated = Site {
+            raw: tuned.raw.relocated(site_dir, folder(path)),
+            ..tuned.clone()
+        };
+        write_text(path, &relocated.to_toml()?)?;
     }
     if args.output.json {
-        return print_json(&tune_json(&t, &data));
+        print_json(&tune_json(&t, &data))?;
+    } else {
+        print_tuning(&t, &data);
     }
+    if !accepted {
+        anyhow::bail!(
+            "poor fit: the tuned model misses the field data by up to {} standard \
+             deviations ({}){}; --accept-poor-fit to accept it",
+            sci(t.quality.max_abs_normalised_residual),
+            t.termination,
+            if args.write_site.is_some() {
+                "; the site was not written"
+            } else {
+                ""
+            }
+        );
+    }
+    if !t.quality.acceptable {
+        eprintln!(
+            "warning: poor fit accepted (largest normalised residual {})",
+            sci(t.quality.max_abs_normalised_residual)
+        );
+    }
+    Ok(())
+}
+
+fn print_tuning(t: &Tuning, data: &FieldData) {
     let row = |name: &str, e: &Estimate| {
         vec![
             name.to_string(),
@@ -165,64 +167,28 @@ pub fn run(args: Args) -> Result<()> {
     }
     print_table(&["parameter", "value", "sd", "identified"], &rows);
     println!(
-        "field Gr {} ± {}, λ {} mm; tuned Gr {}, λ {} mm ({})",
+        "field Gr {} ± {}, λ {} mm; tuned Gr {}, λ {} mm",
         sci(data.growth_rate),
         sci(data.growth_rate_sd),
         sci(data.dominant_wavelength_m * 1e3),
         sci(t.growth_rate),
         sci(t.dominant_wavelength_m * 1e3),
+    );
+    let residuals: Vec<String> = t
+        .residuals
+        .iter()
+        .map(|(name, r)| format!("{name} {}", sci(*r)))
+        .collect();
+    println!(
+        "fit quality: {} (normalised residuals, model − field in standard deviations: {}); optimiser {}",
+        if t.quality.acceptable {
+            "good, every observation met within its standard deviation"
+        } else {
+            "POOR"
+        },
+        residuals.join(", "),
         t.termination
     );
-    Ok(())
 }
 
-pub fn tune_json(t: &Tuning, data: &FieldData) -> serde_json::Value {
-    let sd = |e: &Estimate| e.sd;
-    json!({
-        "kb": t.kb.value,
-        "kb_sd": t.kb.sd,
-        "kb_identified": t.kb.identified,
-        "modes": t.modes.iter().map(|m| json!({
-            "kc": m.kc.value,
-            "natural_frequency_rad_s": m.natural_frequency_rad_s.value,
-            "damping_ratio": m.damping_ratio.value,
-            "kc_sd": sd(&m.kc),
-            "natural_frequency_rad_s_sd": sd(&m.natural_frequency_rad_s),
-            "damping_ratio_sd": sd(&m.damping_ratio),
-            "kc_identified": m.kc.identified,
-            "natural_frequency_identified": m.natural_frequency_rad_s.identified,
-            "damping_ratio_identified": m.damping_ratio.identified,
-        })).collect::<Vec<_>>(),
-        "not_identified": not_identified(t),
-        "residuals": t.residuals.iter().map(|(n, r)| json!({"observation": n, "normalised_residual": r})).collect::<Vec<_>>(),
-        "growth_rate": t.growth_rate,
-        "dominant_wavelength_m": t.dominant_wavelength_m,
-        "field": {
-            "growth_rate": data.growth_rate,
-            "growth_rate_sd": data.growth_rate_sd,
-            "dominant_wavelength_m": data.dominant_wavelength_m,
-            "dominant_wavelength_sd_m": data.dominant_wavelength_sd_m,
-        },
-        "termination": t.termination,
-    })
-}
-
-/// Names of the parameters the data cannot identify.
-pub fn not_identified(t: &Tuning) -> Vec<String> {
-    let mut v = Vec::new();
-    if !t.kb.identified {
-        v.push("kb".to_string());
-    }
-    for (i, m) in t.modes.iter().enumerate() {
-        for (name, e) in [
-            ("kc", &m.kc),
-            ("natural_frequency_rad_s", &m.natural_frequency_rad_s),
-            ("damping_ratio", &m.damping_ratio),
-        ] {
-            if !e.identified {
-                v.push(format!("modes[{i}].{name}"));
-            }
-        }
-    }
-    v
-}
+pub use corrugation::output::tune_json;

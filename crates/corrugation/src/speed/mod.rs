@@ -15,6 +15,11 @@ use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 use statrs::function::erf::erfc;
 
+/// Deepest nesting of mixtures (a mixture of mixtures is depth 2). Real sites need
+/// two or three levels; the limit keeps recursion (moments, quadrature, sampling)
+/// far from the stack's end.
+pub const MAX_MIXTURE_DEPTH: usize = 16;
+
 /// A pass-speed distribution (speeds in m/s).
 #[derive(Debug, Clone, PartialEq)]
 pub enum SpeedDistribution {
@@ -79,9 +84,21 @@ impl SpeedDistribution {
             ));
         }
         let mut total = 0.0;
-        for (i, (w, _)) in components.iter().enumerate() {
+        for (i, (w, d)) in components.iter().enumerate() {
             crate::error::require_positive(&format!("components[{i}].weight"), *w)?;
+            if d.mixture_depth() >= MAX_MIXTURE_DEPTH {
+                return Err(Error::param(
+                    format!("components[{i}]"),
+                    format!("mixtures may nest at most {MAX_MIXTURE_DEPTH} levels"),
+                ));
+            }
             total += w;
+        }
+        if !total.is_finite() {
+            return Err(Error::param(
+                "components",
+                "the sum of the weights overflows",
+            ));
         }
         Ok(SpeedDistribution::Mixture(
             components
@@ -89,6 +106,16 @@ impl SpeedDistribution {
                 .map(|(w, d)| (w / total, d))
                 .collect(),
         ))
+    }
+
+    /// Levels of mixtures in this distribution (0 for a leaf).
+    pub fn mixture_depth(&self) -> usize {
+        match self {
+            SpeedDistribution::Mixture(c) => {
+                1 + c.iter().map(|(_, d)| d.mixture_depth()).max().unwrap_or(0)
+            }
+            _ => 0,
+        }
     }
 
     /// Mean speed (of the truncated distribution).
@@ -256,6 +283,44 @@ impl SpeedDistribution {
     }
 }
 
+impl SpeedDistribution {
+    /// The distribution in the site file's words and units (km/h):
+    /// `normal (mean 54.7 km/h, sd 4.6 km/h)`,
+    /// `mixture of 0.6 × normal (…) + 0.4 × uniform (40 to 60 km/h)`.
+    pub fn describe_kmh(&self) -> String {
+        let kmh = |v: f64| crate::format::sig(crate::units::ms_to_kmh(v), 5);
+        match self {
+            SpeedDistribution::Normal { mean, sd } => {
+                format!("normal (mean {} km/h, sd {} km/h)", kmh(*mean), kmh(*sd))
+            }
+            SpeedDistribution::Uniform { min, max } => {
+                format!("uniform ({} to {} km/h)", kmh(*min), kmh(*max))
+            }
+            SpeedDistribution::Constant { speed } => format!("constant ({} km/h)", kmh(*speed)),
+            SpeedDistribution::Mixture(parts) => {
+                let total: f64 = parts.iter().map(|(w, _)| w).sum();
+                let terms: Vec<String> = parts
+                    .iter()
+                    .map(|(w, d)| {
+                        format!(
+                            "{} × {}",
+                            crate::format::sig(w / total, 4),
+                            d.describe_kmh()
+                        )
+                    })
+                    .collect();
+                format!("mixture of {}", terms.join(" + "))
+            }
+            SpeedDistribution::Empirical(e) => format!(
+                "empirical (speed-log KDE, mean {} km/h, sd {} km/h, bandwidth {} km/h)",
+                kmh(self.mean()),
+                kmh(self.sd()),
+                kmh(e.bandwidth())
+            ),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -307,9 +372,29 @@ mod tests {
         assert!(SpeedDistribution::uniform(5.0, 5.0).is_err());
         assert!(SpeedDistribution::constant(-1.0).is_err());
         assert!(SpeedDistribution::mixture(vec![]).is_err());
+        let mut d = SpeedDistribution::constant(10.0).unwrap();
+        for _ in 0..MAX_MIXTURE_DEPTH {
+            d = SpeedDistribution::mixture(vec![(1.0, d)]).unwrap();
+        }
+        assert_eq!(d.mixture_depth(), MAX_MIXTURE_DEPTH);
+        let e = SpeedDistribution::mixture(vec![(1.0, d)]).unwrap_err();
+        assert!(e.to_string().contains("at most 16"), "{e}");
         assert!(
             SpeedDistribution::mixture(vec![(0.0, SpeedDistribution::constant(1.0).unwrap())])
                 .is_err()
+        );
+    }
+
+    /// The user's words and units, not the internal representation (m/s, `Normal {`).
+    #[test]
+    fn described_in_kmh() {
+        use crate::units::kmh_to_ms;
+        let n = SpeedDistribution::normal(kmh_to_ms(38.0), kmh_to_ms(3.3)).unwrap();
+        let u = SpeedDistribution::uniform(kmh_to_ms(40.0), kmh_to_ms(60.0)).unwrap();
+        let mix = SpeedDistribution::mixture(vec![(0.6, n), (0.4, u)]).unwrap();
+        assert_eq!(
+            mix.describe_kmh(),
+            "mixture of 0.6 × normal (mean 38 km/h, sd 3.3 km/h) + 0.4 × uniform (40 to 60 km/h)"
         );
     }
 }
