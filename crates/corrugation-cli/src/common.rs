@@ -114,6 +114,14 @@ const OPTIONAL_KEYS: &[&str] = &[
     "p75",
     "p95",
     "dof",
+    // `wavelength`: measured or single-position rail sets (no bay interpolation);
+    // `simulate-3d` steady state: no traffic given, an unloaded wheel, λ = 0.
+    "bay_interpolation",
+    "bay_positions",
+    "wheelset_passes_per_year",
+    "wear_mm_per_year",
+    "lateral_share",
+    "pure_rolling_shift_m",
 ];
 
 /// Path (`a.b[2].c`) of the first `null` outside [`OPTIONAL_KEYS`].

@@ -360,3 +360,22 @@ fn diagnose_reports_the_steady_state_per_wheel() {
     let share = |s: &serde_json::Value| s["contacts"][0]["lateral_share"].as_f64().unwrap();
     assert!(share(&v["alternative_flange_treatment"]["steady_state"]) > share(st));
 }
+
+#[test]
+fn diagnose_without_traffic_reports_no_wear_per_year() {
+    // A site without `traffic.wheelset_passes_per_year`: the steady state is still
+    // reported, its wear per year is null (not a NaN refused by the JSON guard),
+    // and the depth per pass is there.
+    let d = dir("no-traffic");
+    let site = site_with(&d, "[traffic]\nwheelset_passes_per_year = 353000\n", "");
+    let v = json(&run(&[
+        "--diagnose",
+        "--json",
+        "--site",
+        site.to_str().unwrap(),
+    ]));
+    let c = &v["steady_state"]["contacts"][0];
+    assert!(c["wear_mm_per_year"].is_null(), "{c}");
+    assert!(c["worn_depth_per_wheelset_pass_m"].as_f64().unwrap() > 0.0);
+    assert!(v["steady_state"]["wheelset_passes_per_year"].is_null());
+}

@@ -40,3 +40,15 @@ fn the_force_of_the_averaged_receptance_is_not_the_averaged_force() {
     let f = light["dominant_frequency_hz"].as_f64().unwrap();
     assert!(f > 165.0, "{f}");
 }
+
+#[test]
+fn single_positions_print_without_a_bay_interpolation() {
+    // mid-span and on-sleeper sets are single positions: no bay rms and (for the
+    // measured-like single sets) no interpolation, printed as JSON null, not refused.
+    for position in ["midspan", "sleeper"] {
+        let v = json(&["wavelength", "--json", "--position", position]);
+        assert!(v["bay_positions"].is_null(), "{position}: {v}");
+        assert!(v["bay_interpolation"].is_null(), "{position}: {v}");
+        assert!(v["dominant_frequency_hz"].as_f64().unwrap() > 0.0);
+    }
+}

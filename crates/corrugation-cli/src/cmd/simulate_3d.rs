@@ -15,20 +15,23 @@ use crate::common::{
 };
 use anyhow::{bail, Context, Result};
 use corrugation::control::spread_scaled;
-use corrugation::growth::WavelengthRange;
 use corrugation::io::read_transverse_profile;
 use corrugation::io::{read_profile, read_profile_from};
-use corrugation::plot::{Chart, Series};
+use corrugation::report::sim3d::{
+    analytic_rate, growth_chart, impedance_ratio_chart, power_chart, small_amplitude_chart,
+    spectrum_chart, speed_averaged_chart,
+};
 use corrugation::sim3d::diagnose::{steady_state_report, SteadyStateReport};
 use corrugation::sim3d::geometry::{profile_geometry, ProfileGeometry};
 use corrugation::sim3d::integrate::RailProfiles;
-use corrugation::sim3d::linear::{small_amplitude_growth, SmallAmplitudeGrowth};
+use corrugation::sim3d::linear::SmallAmplitudeGrowth;
 use corrugation::sim3d::montecarlo::{
-    aggregate_with, band_bins, run_monte_carlo_resumable, validate_resume, windowed_spectrum,
-    Estimator, MonteCarlo, MonteCarloResult, SetResult, SetState, DOMINANT_BAND_M,
+    aggregate_with, band_bins, run_monte_carlo_resumable, validate_resume, Estimator, MonteCarlo,
+    MonteCarloResult, SetResult, SetState, DOMINANT_BAND_M,
 };
-use corrugation::sim3d::speed_average::{speed_grid, AveragedGrowth, SpeedGrid, Transfer};
-use corrugation::sim3d::test_profile::{prepare_section, seeded_profile};
+use corrugation::sim3d::study::{
+    rails_from_profile, seeded_rails, small_amplitude, speed_averaged, TEST_PROFILE_SEED,
+};
 use corrugation::sim3d::vehicle::Vehicle;
 use corrugation::sim3d::Sim3dParams;
 use corrugation::site::Site;
@@ -38,11 +41,6 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-/// Seed and rms of the seeded test profile used when no `--profile` is given.
-pub const TEST_PROFILE_SEED: u64 = 3;
-pub const TEST_PROFILE_RMS_M: f64 = 2e-6;
-/// Band kept of a measured profile (m), see `prepare_section`.
-pub const PROFILE_BAND_M: (f64, f64) = (0.02, 0.5);
 /// The example 3-month profile (synthetic, examples/README.md), embedded in the
 /// library: the default does not depend on the folder the tool runs in.
 pub const EXAMPLE_PROFILE: &str = "profile_03_months.csv";
@@ -274,13 +272,14 @@ pub struct Setup {
 }
 
 /// The initial rails: the profile's first `length` metres on the low rail and the same
-/// section shifted by half its length on the high rail (no high-rail measurement).
+/// section shifted by half its length on the high rail (no high-rail measurement;
+/// `corrugation::sim3d::study`).
 pub fn initial_rails(profile: Option<&Path>, length: f64) -> Result<(RailProfiles, String)> {
     let chosen = match profile {
         Some(p) => Some((p, None)),
         None => default_profile(),
     };
-    let (spacing, low, source) = match chosen {
+    let (rails, source) = match chosen {
         Some((p, embedded)) => {
             let prof = match embedded {
                 Some(text) => read_profile_from(text.as_bytes(), p),
@@ -291,10 +290,8 @@ pub fn initial_rails(profile: Option<&Path>, length: f64) -> Result<(RailProfile
             if (n as f64) * prof.spacing_m < 1.0 {
                 bail!("{}: profile shorter than 1 m", p.display());
             }
-            let section = prepare_section(&prof.heights_m[..n], prof.spacing_m, PROFILE_BAND_M);
             (
-                prof.spacing_m,
-                section,
+                rails_from_profile(&prof, length, &p.display().to_string())?,
                 format!(
                     "{} (first {:.1} m, detrended, 20-500 mm)",
                     p.display(),
@@ -302,33 +299,21 @@ pub fn initial_rails(profile: Option<&Path>, length: f64) -> Result<(RailProfile
                 ),
             )
         }
-        None => {
-            let n = (length / 1e-3).round() as usize;
-            let prof = seeded_profile(n, 1e-3, TEST_PROFILE_RMS_M, TEST_PROFILE_SEED);
-            (
-                1e-3,
-                prof.heights_m,
-                format!("seeded test profile (seed {TEST_PROFILE_SEED}, rms 2 um)"),
-            )
-        }
+        None => (
+            seeded_rails(length),
+            format!("seeded test profile (seed {TEST_PROFILE_SEED}, rms 2 um)"),
+        ),
     };
-    if band_bins(low.len(), spacing, DOMINANT_BAND_M).is_empty() {
+    if band_bins(rails.len(), rails.spacing, DOMINANT_BAND_M).is_empty() {
         bail!(
-            "{source}: no wavelength of the {:.0}-{:.0} mm growth band in {} samples at {spacing} m spacing",
+            "{source}: no wavelength of the {:.0}-{:.0} mm growth band in {} samples at {} m spacing",
             DOMINANT_BAND_M.0 * 1e3,
             DOMINANT_BAND_M.1 * 1e3,
-            low.len()
+            rails.len(),
+            rails.spacing
         );
     }
-    let mut high = low.clone();
-    high.rotate_left(low.len() / 2);
-    Ok((
-        RailProfiles {
-            spacing,
-            heights: [low, high],
-        },
-        source,
-    ))
+    Ok((rails, source))
 }
 
 /// The example 3-month profile embedded in the library: (name, text).
@@ -552,240 +537,6 @@ struct Saved {
     error: Option<anyhow::Error>,
 }
 
-/// Peak friction of the "decoupled" small-amplitude case: small enough that the
-/// saturated creep force μΔN no longer drives the lateral dynamics.
-pub const DECOUPLED_FRICTION: f64 = 0.002;
-
-/// Small-amplitude growth (3D and 2D from the same data) at the site's mean speed:
-/// with the site's contact, and decoupled (friction 0.002, zero conicity), on the
-/// test loop of `small_amplitude_loop`.
-pub fn small_amplitude(site: &Site, params: &Sim3dParams) -> Result<[SmallAmplitudeGrowth; 2]> {
-    let speed = site.speed()?.mean();
-    let (low, dx, bins) = small_amplitude_loop();
-    let run = |p: &Sim3dParams| -> Result<SmallAmplitudeGrowth> {
-        let p = p.calibrated();
-        let veh = Vehicle::new(&p, speed)?;
-        Ok(small_amplitude_growth(
-            &veh,
-            &low,
-            dx,
-            &bins,
-            p.model.time_step,
-            p.model.run_in,
-        )?)
-    };
-    let mut decoupled = params.clone();
-    decoupled.model.peak_friction = DECOUPLED_FRICTION;
-    decoupled.model.high_creep_friction = DECOUPLED_FRICTION / 2.0;
-    decoupled.wheelset.conicity = 0.0;
-    Ok([run(params)?, run(&decoupled)?])
-}
-
-/// The small-amplitude test loop: 6 m of 1 µm rms, 20-500 mm roughness at 1 mm
-/// (linear: the Hertz penetration is ≈ 70 µm), and its 50-300 mm bins.
-fn small_amplitude_loop() -> (Vec<f64>, f64, Vec<(usize, f64)>) {
-    let l = corrugation::sim3d::linear::small_amplitude_loop();
-    (l.heights_m, l.spacing_m, l.bins)
-}
-
-/// Speeds of the speed-averaged grid: over mean ± 4 sd of the doubled spread (the
-/// hold beyond carries 6e-5 of its mass), 0.5 sd of the measured spread apart.
-pub const SPEED_GRID_NODES: usize = 33;
-
-/// Speed-averaged small-amplitude growth of one model at the measured and at twice
-/// the measured spread.
-pub struct SpeedAveraged {
-    pub transfer: Transfer,
-    pub at_sd: AveragedGrowth,
-    pub at_2sd: AveragedGrowth,
-}
-
-impl SpeedAveraged {
-    pub fn name(&self) -> &'static str {
-        match self.transfer {
-            Transfer::ThreeD => "3D",
-            Transfer::Eq19 => "2D Eq. 19",
-            Transfer::Eq18 => "2D Eq. 18",
-        }
-    }
-
-    /// Gr(σ)/Gr(2σ): the paper's 1.63 (Section 5).
-    pub fn ratio(&self) -> f64 {
-        self.at_sd.growth_rate / self.at_2sd.growth_rate
-    }
-}
-
-/// Above this probability of the doubled spread beyond the grid, the held end values
-/// stand for enough of the distribution to be warned about.
-pub const MASS_OUTSIDE_WARNING: f64 = 1e-3;
-
-/// The three models' speed-averaged growth and the speed grid it came from.
-pub struct SpeedAveragedRun {
-    pub models: [SpeedAveraged; 3],
-    /// Speeds of the grid (m/s); beyond them g is held at the end values.
-    pub grid_m_s: (f64, f64),
-    /// Grid speeds dropped (m/s) and why: no steady curving state there, or beyond
-    /// such a speed.
-    pub dropped: Vec<(f64, String)>,
-    /// Probability of the doubled spread outside the grid.
-    pub mass_outside_2sd: f64,
-}
-
-impl SpeedAveragedRun {
-    /// The grid in one line: its speeds, what was dropped, the mass beyond it.
-    pub fn grid_summary(&self) -> String {
-        format!(
-            "speed grid {:.1}-{:.1} km/h ({} speeds dropped: no steady curving state there or beyond); the doubled spread has {:.1e} of its mass beyond it (g held at the end values)",
-            self.grid_m_s.0 * 3.6,
-            self.grid_m_s.1 * 3.6,
-            self.dropped.len(),
-            self.mass_outside_2sd
-        )
-    }
-
-    /// The summary as a warning when the grid was cut short enough to matter.
-    pub fn warning(&self) -> Option<String> {
-        (self.mass_outside_2sd > MASS_OUTSIDE_WARNING).then(|| self.grid_summary())
-    }
-}
-
-/// Gr(σ) and Gr(2σ) of the linearised 3D model, Eq. 19 and Eq. 18: the small-amplitude
-/// growth at each speed of a grid averaged over the site's distribution and over the
-/// doubled one (Eq. 2 with each model's own transfer, `sim3d::speed_average`). The
-/// deterministic counterpart of the Monte Carlo without sleeper passing.
-pub fn speed_averaged(site: &Site, params: &Sim3dParams) -> Result<SpeedAveragedRun> {
-    let existing = site.speed()?;
-    let doubled = spread_scaled(existing, 2.0)?;
-    let (mean, sd) = (doubled.mean(), doubled.sd().max(0.01 * doubled.mean()));
-    let lo = (mean - 4.0 * sd).max(0.25 * mean);
-    let speeds = speed_grid(lo, mean + 4.0 * sd, SPEED_GRID_NODES)?;
-    let (low, dx, bins) = small_amplitude_loop();
-    let p = params.calibrated();
-    let (dt, run_in) = (p.model.time_step, p.model.run_in);
-    let grid = SpeedGrid::compute(&p, &speeds, existing.mean(), &low, dx, &bins, dt, run_in)?;
-    let models = [Transfer::ThreeD, Transfer::Eq19, Transfer::Eq18].map(|transfer| SpeedAveraged {
-        transfer,
-        at_sd: grid.average(existing, transfer),
-        at_2sd: grid.average(&doubled, transfer),
-    });
-    let s = &grid.speeds_m_s;
-    Ok(SpeedAveragedRun {
-        models,
-        grid_m_s: (s[0], s[s.len() - 1]),
-        dropped: grid.dropped.clone(),
-        mass_outside_2sd: grid.mass_outside(&doubled),
-    })
-}
-
-/// Fig. 14 top from the linearised models: speed-averaged growth against wavelength
-/// at σ and 2σ.
-pub fn speed_averaged_chart(r: &[SpeedAveraged; 3]) -> Chart {
-    let pts = |a: &AveragedGrowth| -> Vec<(f64, f64)> {
-        a.wavelengths_m
-            .iter()
-            .zip(&a.growth)
-            .map(|(l, g)| (l * 1e3, *g))
-            .collect()
-    };
-    let mut series = Vec::new();
-    for m in r.iter() {
-        let style = |label: String, p| match m.transfer {
-            Transfer::ThreeD => Series::line(label, p),
-            _ => Series::dashed(label, p),
-        };
-        series.push(style(format!("{}, measured sd", m.name()), pts(&m.at_sd)));
-        series.push(style(format!("{}, 2 x sd", m.name()), pts(&m.at_2sd)));
-    }
-    Chart {
-        title: "Speed-averaged small-amplitude growth, 3D, Eq. 19 and Eq. 18 (Fig. 14 top, linear)"
-            .into(),
-        x_label: "wavelength (mm)".into(),
-        y_label: "expected growth per wheelset pass (-)".into(),
-        series,
-        x_log: true,
-        y_log: false,
-    }
-}
-
-/// Growth against wavelength of the small-amplitude comparison, each case divided by
-/// its 3D peak growth (the decoupled case wears ~300× less: low friction).
-pub fn small_amplitude_chart(r: &[SmallAmplitudeGrowth; 2]) -> Chart {
-    let pts = |g: &[f64], case: &SmallAmplitudeGrowth| -> Vec<(f64, f64)> {
-        let peak = case.growth_3d[SmallAmplitudeGrowth::peak(&case.growth_3d)].abs();
-        case.wavelengths_m
-            .iter()
-            .zip(g)
-            .map(|(l, g)| (l * 1e3, g / peak))
-            .collect()
-    };
-    let [full, dec] = r;
-    Chart {
-        title: format!(
-            "Small-amplitude growth at {:.1} km/h: 3D vs 2D from the same modal data",
-            full.speed_m_s * 3.6
-        ),
-        x_label: "wavelength (mm)".into(),
-        y_label: "growth per wheelset pass / 3D peak growth (-)".into(),
-        series: vec![
-            Series::line("3D, site contact", pts(&full.growth_3d, full)),
-            Series::dashed(
-                "2D Eq. 19 (constant lateral force), site contact",
-                pts(&full.growth_2d, full),
-            ),
-            Series::dashed(
-                "2D frozen creepage, site contact",
-                pts(&full.growth_2d_frozen, full),
-            ),
-            Series::dashed(
-                "2D Eq. 18 (lateral path kept), site contact",
-                pts(&full.growth_2d_lateral, full),
-            ),
-            Series::line(
-                "3D, decoupled (mu 0.002, no conicity)",
-                pts(&dec.growth_3d, dec),
-            ),
-            Series::dashed(
-                "2D frozen creepage, decoupled",
-                pts(&dec.growth_2d_frozen, dec),
-            ),
-        ],
-        x_log: true,
-        y_log: false,
-    }
-}
-
-/// Fig. 16 at the 3D model's own leading low contact: lateral impedance (rail and
-/// reduced wheelset, Eq. 16) over the contact damping, against frequency.
-pub fn impedance_ratio_chart(r: &SmallAmplitudeGrowth) -> Chart {
-    let pts: Vec<(f64, f64)> = r
-        .wavelengths_m
-        .iter()
-        .zip(&r.impedance_ratio)
-        .map(|(l, q)| (r.speed_m_s / l, *q))
-        .collect();
-    let (f0, f1) = pts.iter().fold((f64::INFINITY, 0.0_f64), |(a, b), p| {
-        (a.min(p.0), b.max(p.0))
-    });
-    Chart {
-        title: format!(
-            "Fig. 16 at the 3D leading low contact (c = {:.3e} Ns/m), {:.1} km/h",
-            r.contact_damping_ns_per_m,
-            r.speed_m_s * 3.6
-        ),
-        x_label: "frequency (Hz)".into(),
-        y_label: "|Z_l| / c (-)".into(),
-        series: vec![
-            Series::line("|Z_l|/c, Z_l = 1/(j w R_l)", pts),
-            Series::dashed(
-                "1 (the paper's Eq. 19 needs << 1)",
-                vec![(f0, 1.0), (f1, 1.0)],
-            ),
-        ],
-        x_log: false,
-        y_log: false,
-    }
-}
-
 fn run_small_amplitude(a: &Args) -> Result<()> {
     let site = a.site.load()?;
     let (mut params, geometry) = model_params(a, &site)?;
@@ -958,10 +709,7 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
 /// The steady state at the site's mean speed (wear with the run's calibration).
 pub fn steady_state(site: &Site, params: &Sim3dParams) -> Result<SteadyStateReport> {
     let veh = Vehicle::new(params, site.speed()?.mean())?;
-    Ok(steady_state_report(
-        &veh,
-        site.wheelset_passes_per_year.unwrap_or(f64::NAN),
-    )?)
+    Ok(steady_state_report(&veh, site.wheelset_passes_per_year)?)
 }
 
 fn run_diagnose(a: &Args) -> Result<()> {
@@ -977,7 +725,7 @@ fn run_diagnose(a: &Args) -> Result<()> {
     let mut other = params.clone();
     other.model.flange_longitudinal_friction = !params.model.flange_longitudinal_friction;
     let alt = steady_state(&site, &other)?;
-    let share = |r: &SteadyStateReport| r.contacts[0].lateral_share;
+    let share = |r: &SteadyStateReport| r.contacts[0].lateral_share.unwrap_or(f64::NAN);
     if a.output.json {
         return print_json(&json!({
             "steady_state": r,
@@ -1006,7 +754,7 @@ fn run_diagnose(a: &Args) -> Result<()> {
         r.rigid_bogie_attack_difference_rad * 1e3,
         r.lateral_shift_m[0] * 1e3,
         r.lateral_shift_m[1] * 1e3,
-        r.pure_rolling_shift_m * 1e3,
+        r.pure_rolling_shift_m.unwrap_or(f64::INFINITY) * 1e3,
         r.flange_clearance_m * 1e3
     );
     let rows: Vec<Vec<String>> = r
@@ -1027,8 +775,8 @@ fn run_diagnose(a: &Args) -> Result<()> {
                 format!("{:.0}", c.power_long_w),
                 format!("{:.0}", c.power_lat_w),
                 format!("{:.0}", c.flange_power_w),
-                format!("{:.3}", c.lateral_share),
-                sci(c.wear_mm_per_year),
+                c.lateral_share.map_or("-".into(), |x| format!("{x:.3}")),
+                c.wear_mm_per_year.map_or("-".into(), sci),
             ]
         })
         .collect();
@@ -1183,115 +931,6 @@ pub fn run(a: Args) -> Result<()> {
     Ok(())
 }
 
-/// The analytic (Eq. 23) growth rate of the site at the same speed distribution.
-pub fn analytic_rate(site: &Site, sd_scale: f64) -> Option<f64> {
-    let model = site.model().ok()?;
-    let dist = spread_scaled(site.speed().ok()?, sd_scale).ok()?;
-    model
-        .growth_rate(&dist, WavelengthRange::default())
-        .ok()
-        .map(|g| g.growth_rate)
-}
-
-/// Mean and CI half-width over sets of ln|Z| at the dominant bin, per bogie pass.
-pub fn growth_curve(sets: &[SetResult], bin: usize) -> Vec<(f64, f64)> {
-    let n = sets.len() as f64;
-    let passes = sets[0].log_amplitude.len();
-    let t = if sets.len() > 1 {
-        corrugation::sim3d::montecarlo::t975(sets.len() - 1)
-    } else {
-        0.0
-    };
-    (0..passes)
-        .map(|k| {
-            let v: Vec<f64> = sets
-                .iter()
-                .map(|s| (s.log_amplitude[k][bin] - s.log_amplitude[0][bin]).exp())
-                .collect();
-            let m = v.iter().sum::<f64>() / n;
-            let sd = if sets.len() > 1 {
-                (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-            } else {
-                0.0
-            };
-            (m, t * sd / n.sqrt())
-        })
-        .collect()
-}
-
-/// Fig. 11: growth of the dominant FFT peak (relative to its start) with CI, beside
-/// the analytic model and the field fit.
-pub fn growth_chart(
-    title: &str,
-    curves: &[(String, &[SetResult], &MonteCarloResult, Option<f64>)],
-    field: Option<f64>,
-) -> Chart {
-    let mut series = Vec::new();
-    let mut n_max: f64 = 0.0;
-    // One colour per curve (mean, CI edges) and one per analytic line; two legend
-    // entries per curve: the mean with its band, and the analytic rate.
-    for (c_index, (label, sets, agg, analytic)) in curves.iter().enumerate() {
-        let (mean_color, analytic_color) = (2 * c_index, 2 * c_index + 1);
-        let per = agg.wheelset_passes_per_bogie_pass;
-        let c = growth_curve(sets, agg.dominant_bin);
-        let pts = |f: f64| -> Vec<(f64, f64)> {
-            c.iter()
-                .enumerate()
-                .map(|(k, (m, ci))| (k as f64 * per, m + f * ci))
-                .collect()
-        };
-        n_max = n_max.max((c.len() - 1) as f64 * per);
-        let band = if sets.len() > 1 {
-            ", dashed: 95 % CI"
-        } else {
-            ""
-        };
-        series.push(
-            Series::line(
-                format!("3D {label}, mean of {} sets{band}", sets.len()),
-                pts(0.0),
-            )
-            .with_color(mean_color),
-        );
-        if sets.len() > 1 {
-            for side in [1.0, -1.0] {
-                series.push(Series::dashed("", pts(side)).with_color(mean_color));
-            }
-        }
-        if let Some(g) = analytic {
-            let pts: Vec<(f64, f64)> = (0..=50)
-                .map(|i| {
-                    let n = n_max * i as f64 / 50.0;
-                    (n, (1.0 + g).powf(n))
-                })
-                .collect();
-            series.push(
-                Series::line(format!("analytic (Eq. 23) {label}, Gr = {}", sci(*g)), pts)
-                    .with_color(analytic_color),
-            );
-        }
-    }
-    if let Some(g) = field {
-        let pts: Vec<(f64, f64)> = (0..=50)
-            .map(|i| {
-                let n = n_max * i as f64 / 50.0;
-                (n, (1.0 + g).powf(n))
-            })
-            .collect();
-        series.push(
-            Series::points(format!("field fit, Gr = {}", sci(g)), pts).with_color(2 * curves.len()),
-        );
-    }
-    Chart {
-        title: title.into(),
-        x_label: "wheelset passes".into(),
-        y_label: "dominant FFT peak / initial".into(),
-        series,
-        x_log: false,
-        y_log: false,
-    }
-}
-
 fn write_outputs(
     dir: &Path,
     setup: &Setup,
@@ -1326,66 +965,4 @@ fn write_outputs(
     .write(&dir.join("fig11_growth_3d"))?;
     power_chart(sets, dx).write(&dir.join("fig12_frictional_power"))?;
     Ok(())
-}
-
-/// Fig. 10: spectrum of the simulated low-rail profile (mean over sets) and the initial one.
-pub fn spectrum_chart(initial: &RailProfiles, sets: &[SetResult]) -> Chart {
-    let n = initial.len();
-    let length = initial.length();
-    let s0 = windowed_spectrum(&initial.heights[0]);
-    let mut mean = vec![0.0; s0.len()];
-    for s in sets {
-        for (m, v) in mean.iter_mut().zip(windowed_spectrum(&s.final_low)) {
-            *m += v / sets.len() as f64;
-        }
-    }
-    let pts = |s: &[f64]| -> Vec<(f64, f64)> {
-        (1..n / 2)
-            .map(|k| (length / k as f64 * 1e3, s[k] * 1e6))
-            .filter(|p| p.0 >= 30.0 && p.0 <= 300.0)
-            .collect()
-    };
-    Chart {
-        title: "Spectrum of the simulated low-rail profile (Fig. 10)".into(),
-        x_label: "wavelength (mm)".into(),
-        y_label: "windowed FFT amplitude (µm)".into(),
-        series: vec![
-            Series::line("after the simulated passes (mean of sets)", pts(&mean)),
-            Series::dashed("initial", pts(&s0)),
-        ],
-        x_log: true,
-        y_log: false,
-    }
-}
-
-/// Track length shown in Fig. 12: the last 4 m (about six sleeper bays), every
-/// sample, so the sleeper period and the corrugation are both resolved.
-const POWER_EXCERPT_M: f64 = 4.0;
-
-/// Fig. 12: lateral and longitudinal frictional power of the leading low wheel.
-pub fn power_chart(sets: &[SetResult], dx: f64) -> Chart {
-    let s = &sets[0];
-    let pts = |p: &[f64]| -> Vec<(f64, f64)> {
-        let from = p
-            .len()
-            .saturating_sub((POWER_EXCERPT_M / dx).round() as usize);
-        p.iter()
-            .enumerate()
-            .skip(from)
-            .map(|(i, v)| (i as f64 * dx, v / 1e3))
-            .collect()
-    };
-    Chart {
-        title: format!(
-            "Frictional power along the track, leading low wheel, last {POWER_EXCERPT_M} m (Fig. 12)"
-        ),
-        x_label: "track position (m)".into(),
-        y_label: "frictional power (kW)".into(),
-        series: vec![
-            Series::line("lateral", pts(&s.power_lat_trace)),
-            Series::line("longitudinal", pts(&s.power_long_trace)),
-        ],
-        x_log: false,
-        y_log: false,
-    }
 }

@@ -52,12 +52,14 @@ pub struct ContactState {
     pub power_long_w: f64,
     pub power_lat_w: f64,
     pub flange_power_w: f64,
-    /// Lateral share of the tread's frictional power.
-    pub lateral_share: f64,
+    /// Lateral share of the tread's frictional power (`None`: no tread power, e.g.
+    /// an unloaded wheel).
+    pub lateral_share: Option<f64>,
     /// Steady tread wear (the running band, with the wear calibration): depth per
-    /// wheelset pass (m) and per year of the site's traffic (mm).
+    /// wheelset pass (m) and per year of the site's traffic (mm; `None` without
+    /// `traffic.wheelset_passes_per_year`).
     pub worn_depth_per_wheelset_pass_m: f64,
-    pub wear_mm_per_year: f64,
+    pub wear_mm_per_year: Option<f64>,
 }
 
 /// The bogie's steady state and the curving-theory references.
@@ -71,10 +73,11 @@ pub struct SteadyStateReport {
     pub lateral_shift_m: [f64; 2],
     /// 2a/R: the difference of the angles of attack of a rigid bogie.
     pub rigid_bogie_attack_difference_rad: f64,
-    /// b r₀/(λ R): the shift for pure rolling, and the flange clearance (m).
-    pub pure_rolling_shift_m: f64,
+    /// b r₀/(λ R): the shift for pure rolling (`None` for a cylindrical tread, λ = 0),
+    /// and the flange clearance (m).
+    pub pure_rolling_shift_m: Option<f64>,
     pub flange_clearance_m: f64,
-    pub wheelset_passes_per_year: f64,
+    pub wheelset_passes_per_year: Option<f64>,
     pub contacts: Vec<ContactState>,
 }
 
@@ -86,7 +89,7 @@ pub const BAND_M: (f64, f64) = (0.03, 0.3);
 /// calibration (`p.model.wear_calibration`).
 pub fn steady_state_report(
     veh: &Vehicle,
-    wheelset_passes_per_year: f64,
+    wheelset_passes_per_year: Option<f64>,
 ) -> Result<SteadyStateReport> {
     let mut v = veh.clone();
     v.vertical.fixed_weight = Some(SETTLE_BAY_WEIGHT);
@@ -96,7 +99,11 @@ pub fn steady_state_report(
 }
 
 /// As `steady_state_report` for a solved steady state.
-pub fn report_of(v: &Vehicle, st: &SteadyCurving, passes_per_year: f64) -> SteadyStateReport {
+pub fn report_of(
+    v: &Vehicle,
+    st: &SteadyCurving,
+    passes_per_year: Option<f64>,
+) -> SteadyStateReport {
     let p = &v.p;
     let m = &p.model;
     let speed = v.speed;
@@ -150,13 +157,9 @@ pub fn report_of(v: &Vehicle, st: &SteadyCurving, passes_per_year: f64) -> Stead
                 power_long_w: t.power_long,
                 power_lat_w: t.power_lat,
                 flange_power_w: o.flange_power,
-                lateral_share: if tread_power > 0.0 {
-                    t.power_lat / tread_power
-                } else {
-                    f64::NAN
-                },
+                lateral_share: (tread_power > 0.0).then(|| t.power_lat / tread_power),
                 worn_depth_per_wheelset_pass_m: depth,
-                wear_mm_per_year: depth * passes_per_year * 1e3,
+                wear_mm_per_year: passes_per_year.map(|n| depth * n * 1e3),
             }
         })
         .collect();
@@ -168,11 +171,8 @@ pub fn report_of(v: &Vehicle, st: &SteadyCurving, passes_per_year: f64) -> Stead
         attack_angle_rad: st.attack_angle,
         lateral_shift_m: st.lateral,
         rigid_bogie_attack_difference_rad: p.suspension.wheelbase / p.curve.radius,
-        pure_rolling_shift_m: if w.conicity > 0.0 {
-            b * w.rolling_radius / (w.conicity * p.curve.radius)
-        } else {
-            f64::INFINITY
-        },
+        pure_rolling_shift_m: (w.conicity > 0.0)
+            .then(|| b * w.rolling_radius / (w.conicity * p.curve.radius)),
         flange_clearance_m: w.flange_clearance,
         wheelset_passes_per_year: passes_per_year,
         contacts,
@@ -208,7 +208,7 @@ mod tests {
     fn report() -> (Vehicle, SteadyStateReport) {
         let p = Sim3dParams::case_study();
         let v = Vehicle::new(&p, 54.7 / 3.6).unwrap();
-        let r = steady_state_report(&v, 353_000.0).unwrap();
+        let r = steady_state_report(&v, Some(353_000.0)).unwrap();
         (v, r)
     }
 
@@ -217,7 +217,7 @@ mod tests {
         let (v, r) = report();
         eprintln!("{r:#?}");
         // The leading wheelset is beyond pure rolling: in flange contact.
-        assert!(r.pure_rolling_shift_m > r.flange_clearance_m);
+        assert!(r.pure_rolling_shift_m.unwrap() > r.flange_clearance_m);
         assert!(r.contacts[contact_index(0, HIGH)].flange_normal_n > 0.0);
         // A nearly rigid bogie: |α_lead − α_trail| within 10 % of 2a/R (the primary
         // yaw stiffness 2 k_x d² ≈ 33 MN m/rad against creep moments of ~10 kN m
@@ -258,10 +258,11 @@ mod tests {
         // is the depth per pass times the traffic.
         for c in &r.contacts {
             assert!(c.power_lat_w >= 0.0 && c.power_long_w >= 0.0);
-            assert!((0.0..=1.0).contains(&c.lateral_share));
+            assert!((0.0..=1.0).contains(&c.lateral_share.unwrap()));
+            let per_year = c.wear_mm_per_year.unwrap();
             assert!(
-                (c.wear_mm_per_year - c.worn_depth_per_wheelset_pass_m * 353_000.0 * 1e3).abs()
-                    <= 1e-12 * c.wear_mm_per_year.abs()
+                (per_year - c.worn_depth_per_wheelset_pass_m * 353_000.0 * 1e3).abs()
+                    <= 1e-12 * per_year.abs()
             );
             assert!(c.fig16_ratio_max > 0.0);
         }
