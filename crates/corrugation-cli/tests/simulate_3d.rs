@@ -122,15 +122,22 @@ fn small_amplitude_json() {
             "peak_wavelength_2d_m",
             "growth_3d",
             "growth_2d",
+            "growth_2d_frozen",
         ] {
             assert!(!v[case][key].is_null(), "{case}.{key}");
         }
     }
-    // The decoupled 3D model is the 2D model (see sim3d::linear's test): same peak.
+    // The decoupled 3D model (full sliding: no contact damping, so the frozen-creepage
+    // limit of Eq. 18 applies) is the 2D model (see sim3d::linear's test): same peak.
     assert_eq!(
         v["decoupled"]["peak_wavelength_3d_m"],
-        v["decoupled"]["peak_wavelength_2d_m"]
+        v["decoupled"]["peak_wavelength_2d_frozen_m"]
     );
+    // At the site contact the constant-force Eq. 19 follows the 3D shape (issue 13).
+    let corr = v["site_contact"]["shape_correlation_3d_2d"]
+        .as_f64()
+        .unwrap();
+    assert!(corr >= 0.8, "{corr}");
     // Speed-averaged rows of the three models: each reported rate is the maximum of
     // its reported spectrum, and the ratio is their quotient.
     let models = v["speed_averaged"].as_array().expect("speed_averaged");
@@ -310,4 +317,65 @@ fn interrupted_mid_set_resumes_with_the_same_bits() {
         whole["lateral_frictional_power_fraction"],
         rest["lateral_frictional_power_fraction"]
     );
+}
+
+#[test]
+fn diagnose_reports_the_steady_state_per_wheel() {
+    // Issue 13: the steady curving state wheel by wheel. Checks by hand: the four
+    // wheel loads carry the bogie's weight (with the curve's normal acceleration: to
+    // 1e-3), the leading high wheel is in flange contact (pure rolling would need
+    // 19.8 mm > 8 mm clearance), the lateral creepage is minus the angle of attack,
+    // and the flange treatment switches sides in the alternative.
+    let v = json(&run(&["--diagnose", "--json"]));
+    let st = &v["steady_state"];
+    let c = st["contacts"].as_array().expect("contacts");
+    assert_eq!(c.len(), 4);
+    let treads: f64 = c.iter().map(|x| x["normal_n"].as_f64().unwrap()).sum();
+    // The treads and the flange's vertical part (contact angle 1.12 rad from the
+    // vertical) carry the 2 x 800 + 4000 + 20000 kg; the curve's normal acceleration
+    // g cos θ + V²/R sin θ is g to 0.5 % on the 56.2 mm cant: 2 %.
+    let load = treads + c[1]["flange_normal_n"].as_f64().unwrap() * 1.12_f64.cos();
+    let weight = 25_600.0 * 9.81;
+    assert!((load / weight - 1.0).abs() < 0.02, "{load} vs {weight}");
+    assert!(c[1]["flange_normal_n"].as_f64().unwrap() > 0.0);
+    for (i, x) in c.iter().enumerate() {
+        let attack = st["attack_angle_rad"][i / 2].as_f64().unwrap();
+        assert!((x["creep_lat"].as_f64().unwrap() + attack).abs() < 1e-6);
+        for k in [
+            "contact_damping_ns_per_m",
+            "fig16_ratio_max",
+            "wear_mm_per_year",
+            "lateral_share",
+        ] {
+            assert!(x[k].as_f64().is_some(), "{k}");
+        }
+    }
+    assert_eq!(v["flange_longitudinal_friction"], true);
+    assert_eq!(
+        v["alternative_flange_treatment"]["flange_longitudinal_friction"],
+        false
+    );
+    // Without the flange's longitudinal friction the leading low tread loses its
+    // braking creep, so its lateral share rises (0.86 -> 0.99 measured).
+    let share = |s: &serde_json::Value| s["contacts"][0]["lateral_share"].as_f64().unwrap();
+    assert!(share(&v["alternative_flange_treatment"]["steady_state"]) > share(st));
+}
+
+#[test]
+fn diagnose_without_traffic_reports_no_wear_per_year() {
+    // A site without `traffic.wheelset_passes_per_year`: the steady state is still
+    // reported, its wear per year is null (not a NaN refused by the JSON guard),
+    // and the depth per pass is there.
+    let d = dir("no-traffic");
+    let site = site_with(&d, "[traffic]\nwheelset_passes_per_year = 353000\n", "");
+    let v = json(&run(&[
+        "--diagnose",
+        "--json",
+        "--site",
+        site.to_str().unwrap(),
+    ]));
+    let c = &v["steady_state"]["contacts"][0];
+    assert!(c["wear_mm_per_year"].is_null(), "{c}");
+    assert!(c["worn_depth_per_wheelset_pass_m"].as_f64().unwrap() > 0.0);
+    assert!(v["steady_state"]["wheelset_passes_per_year"].is_null());
 }

@@ -376,6 +376,7 @@ pub fn simulate_3d_small_amplitude(
             "growth_3d": r.growth_3d,
             "growth_2d": r.growth_2d,
             "growth_2d_lateral": r.growth_2d_lateral,
+            "growth_2d_frozen": r.growth_2d_frozen,
             "impedance_ratio": r.impedance_ratio,
             "contact_damping_ns_per_m": r.contact_damping_ns_per_m,
         })

@@ -298,13 +298,17 @@ def test_simulate_2d_equals_cli(tmp_path):
 
 
 def test_simulate_3d_small_amplitude_decoupled_reduces_to_2d():
-    # Friction 0.002 and no conicity: the 3D transfer reduces to Eq. 19 (the
-    # CLI's 'decoupled' check); their spectra have the same shape.
+    # Friction 0.002 and no conicity (full sliding, no contact damping): the 3D
+    # transfer reduces to the frozen-creepage limit of Eq. 18 (the CLI's 'decoupled'
+    # check); their spectra have the same shape.
     r = c.simulate_3d_small_amplitude()
     d = r.decoupled
-    corr = np.corrcoef(d.growth_3d, d.growth_2d)[0, 1]
+    corr = np.corrcoef(d.growth_3d, d.growth_2d_frozen)[0, 1]
     assert corr > 0.99
     assert r.full.wavelengths_m.shape == r.full.growth_3d.shape
+    # At the site contact the constant-force Eq. 19 follows the 3D shape (issue 13,
+    # as the CLI's small_amplitude_json test).
+    assert np.corrcoef(r.full.growth_3d, r.full.growth_2d)[0, 1] >= 0.8
 
 
 def test_simulate_3d_small_run_is_seeded():

@@ -1,13 +1,17 @@
 //! `wavelength`: dominant corrugation frequency and wavelength from the vertical rail
 //! receptance coupled with the unsprung mass and the Hertz contact stiffness
 //! (Appendix A, Eq. 12, Fig. 17), and the ratio of the lateral rail impedance to the
-//! lateral contact damping (Fig. 16). Without arguments: the case-study site
-//! (Appendix B modes, bay average of mid-span and on-sleeper receptances).
+//! lateral contact damping (Fig. 16). Without arguments: the case-study site's 3D
+//! rail modes with the 3D model's own sleeper-bay interpolation (`model_3d.
+//! bay_interpolation`) and unsprung mass per contact (`wheelset.
+//! unsprung_mass_per_contact_kg`), the force spectrum as the rms over the bay.
+//! The workflow is `corrugation::dynamics::wavelength`.
 
 use crate::common::{print_json, print_table, sci, OutputArg, SiteArg};
 use anyhow::{Context, Result};
-use corrugation::dynamics::wavelength::WavelengthOptions;
+use corrugation::dynamics::wavelength::{WavelengthOptions, POSITIONS};
 use corrugation::dynamics::RailReceptance;
+use corrugation::sim3d::params::Sim3dParams;
 use corrugation::units::ms_to_kmh;
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -16,18 +20,22 @@ use std::path::{Path, PathBuf};
 pub struct Args {
     #[command(flatten)]
     pub site: SiteArg,
-    /// Measured vertical rail receptance CSV (default: Appendix B modal set).
+    /// Measured vertical rail receptance CSV (default: the site's 3D modal set).
     #[arg(long, value_name = "FILE")]
     pub vertical_receptance: Option<PathBuf>,
-    /// Measured lateral rail receptance CSV (default: Appendix B modal set).
+    /// Measured lateral rail receptance CSV (default: the site's 3D modal set).
     #[arg(long, value_name = "FILE")]
     pub lateral_receptance: Option<PathBuf>,
-    /// Position of the Appendix B sets: midspan | sleeper | average (bay average).
+    /// Rail position: average (rms of the force over the sleeper bay, the 3D model's
+    /// interpolation) | mid-bay (the interpolated set halfway between sleeper and
+    /// mid-span) | midspan | sleeper.
     #[arg(long, default_value = "average")]
     pub position: String,
-    /// Unsprung mass per wheel (kg); default the Appendix B wheelset mass.
-    #[arg(long, default_value_t = 800.0)]
-    pub unsprung_mass_kg: f64,
+    /// Unsprung mass per wheel (kg); default the site's 3D model: its
+    /// `wheelset.unsprung_mass_per_contact_kg`, or the rigid wheelset's point mass
+    /// 1/(1/M + b²/I) at one contact; Appendix B's 800 kg without 3D sections.
+    #[arg(long)]
+    pub unsprung_mass_kg: Option<f64>,
     /// Contact stiffness (N/m); default Hertz at the case-study contact.
     #[arg(long)]
     pub contact_stiffness_n_per_m: Option<f64>,
@@ -53,36 +61,30 @@ pub struct Args {
 
 pub use corrugation::dynamics::wavelength::Prediction;
 
-/// The Appendix B receptance at `position` (midspan | sleeper | average).
-pub fn modal_set(vertical: bool, position: &str) -> Result<RailReceptance> {
-    if !["midspan", "sleeper", "average"].contains(&position) {
-        anyhow::bail!("invalid `--position`: \"{position}\" (midspan | sleeper | average)");
-    }
-    Ok(corrugation::dynamics::wavelength::modal_set(
-        vertical, position,
-    )?)
-}
-
-fn load(
-    path: &Option<PathBuf>,
-    vertical: bool,
-    position: &str,
-    band_hz: (f64, f64),
-) -> Result<RailReceptance> {
-    match path {
-        Some(p) => {
+fn load(path: &Option<PathBuf>, band_hz: (f64, f64)) -> Result<Option<RailReceptance>> {
+    path.as_ref()
+        .map(|p| {
             let data = corrugation::io::read_receptance(p)
                 .with_context(|| format!("cannot read receptance {}", p.display()))?;
             corrugation::io::require_rows(&data, p, Some(band_hz))?;
             Ok(RailReceptance::Measured(data))
-        }
-        None => modal_set(vertical, position),
-    }
+        })
+        .transpose()
 }
 
-/// Runs the prediction for `args` and the site's mean speed
+/// Runs the prediction for `args`, the loaded site and its mean speed
 /// (`corrugation::dynamics::wavelength::predict`).
-pub fn predict(args: &Args, mean_speed_m_s: f64) -> Result<Prediction> {
+pub fn predict_for(
+    args: &Args,
+    site: &corrugation::site::Site,
+    mean_speed_m_s: f64,
+) -> Result<Prediction> {
+    if !POSITIONS.contains(&args.position.as_str()) {
+        anyhow::bail!(
+            "invalid `--position`: \"{}\" (average | mid-bay | midspan | sleeper)",
+            args.position
+        );
+    }
     if !(args.min_wavelength_mm > 0.0
         && args.max_wavelength_mm > args.min_wavelength_mm
         && args.max_wavelength_mm.is_finite())
@@ -96,20 +98,12 @@ pub fn predict(args: &Args, mean_speed_m_s: f64) -> Result<Prediction> {
         mean_speed_m_s / (args.min_wavelength_mm * 1e-3),
     );
     let options = WavelengthOptions {
-        vertical: Some(load(
-            &args.vertical_receptance,
-            true,
-            &args.position,
-            band_hz,
-        )?),
-        lateral: Some(load(
-            &args.lateral_receptance,
-            false,
-            &args.position,
-            band_hz,
-        )?),
+        vertical: load(&args.vertical_receptance, band_hz)?,
+        lateral: load(&args.lateral_receptance, band_hz)?,
         position: args.position.clone(),
         unsprung_mass_kg: args.unsprung_mass_kg,
+        // A site without (valid) 3D sections: the embedded Appendix B sets.
+        model_3d: Sim3dParams::from_raw(&site.raw).ok(),
         contact_stiffness_n_per_m: args.contact_stiffness_n_per_m,
         lateral_creepage: args.lateral_creepage,
         friction: args.friction,
@@ -133,7 +127,7 @@ pub fn write_figures(p: &Prediction, stem: &Path) -> Result<()> {
 pub fn run(args: Args) -> Result<()> {
     let site = args.site.load()?;
     let mean = site.speed()?.mean();
-    let p = predict(&args, mean)?;
+    let p = predict_for(&args, &site, mean)?;
     if let Some(stem) = &args.plot {
         write_figures(&p, stem)?;
     }
@@ -146,6 +140,9 @@ pub fn run(args: Args) -> Result<()> {
             "peak_at_band_edge": p.dominant.at_band_edge,
             "mean_speed_kmh": ms_to_kmh(mean),
             "unsprung_mass_kg": p.coupling.unsprung_mass_kg,
+            "position": args.position,
+            "bay_interpolation": p.interpolation,
+            "bay_positions": p.bay.as_ref().map(|b| b.positions.len()),
             "contact_stiffness_n_per_m": p.coupling.contact_stiffness_n_per_m,
             "band_hz": [p.band_hz.0, p.band_hz.1],
             "lateral_contact_damping_linear_ns_per_m": p.damping_linear_ns_per_m,
@@ -166,6 +163,18 @@ pub fn run(args: Args) -> Result<()> {
                 sci(p.dominant_wavelength_m * 1e3),
             ],
             vec!["mean speed (km/h)".into(), sci(ms_to_kmh(mean))],
+            vec![
+                "unsprung mass per wheel (kg)".into(),
+                sci(p.coupling.unsprung_mass_kg),
+            ],
+            vec![
+                "rail position".into(),
+                match (&p.bay, p.interpolation) {
+                    (Some(_), Some(i)) => format!("rms over the sleeper bay ({i} interpolation)"),
+                    (_, Some(i)) => format!("{} ({i} interpolation)", args.position),
+                    _ => args.position.clone(),
+                },
+            ],
             vec![
                 "contact stiffness (N/m)".into(),
                 sci(p.coupling.contact_stiffness_n_per_m),

@@ -324,14 +324,16 @@ class MonteCarlo3D(_Result):
 
 @dataclass(frozen=True)
 class SmallAmplitudeCase(_Result):
-    """Small-amplitude growth per wheelset pass against wavelength (m): 3D, 2D Eq. 19,
-    2D Eq. 18; Fig. 16 ratio; contact damping (N s/m); speed (m/s)."""
+    """Small-amplitude growth per wheelset pass against wavelength (m): 3D, 2D Eq. 19
+    (constant lateral force), 2D Eq. 18, 2D frozen creepage; Fig. 16 ratio; contact
+    damping (N s/m); speed (m/s)."""
 
     speed_m_s: float
     wavelengths_m: np.ndarray
     growth_3d: np.ndarray
     growth_2d: np.ndarray
     growth_2d_lateral: np.ndarray
+    growth_2d_frozen: np.ndarray
     impedance_ratio: np.ndarray
     contact_damping_ns_per_m: float
 
@@ -933,7 +935,8 @@ def simulate_3d_small_amplitude(site: Optional[Site] = None, wear_calibration: O
     model from the same modal data (Eq. 19, Eq. 18), with the site's contact and
     decoupled (friction 0.002, no conicity)."""
     d = json.loads(_core.simulate_3d_small_amplitude(_inner(site), wear_calibration))
-    arrays = ("wavelengths_m", "growth_3d", "growth_2d", "growth_2d_lateral", "impedance_ratio")
+    arrays = ("wavelengths_m", "growth_3d", "growth_2d", "growth_2d_lateral", "growth_2d_frozen",
+              "impedance_ratio")
     return SmallAmplitude3D(full=_build(SmallAmplitudeCase, d["full"], arrays),
                             decoupled=_build(SmallAmplitudeCase, d["decoupled"], arrays))
 

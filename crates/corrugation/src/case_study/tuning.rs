@@ -130,14 +130,14 @@ fn wavelength_rows(ctx: &Context, out: &mut CaseStudy) -> Result<Vec<Row>> {
     ] {
         let options = WavelengthOptions {
             position: position.into(),
-            unsprung_mass_kg: mass,
+            unsprung_mass_kg: Some(mass),
             ..WavelengthOptions::default()
         };
         let p = predict(&options, mean)?;
         if position == "average" && mass == 800.0 {
             for (suffix, chart) in p.charts() {
                 let caption = if suffix.contains("fig17") {
-                    format!("Dynamic normal contact force per unit profile of the coupled vertical receptance (Fig. 17), Appendix B bay average, 800 kg: peak at {:.1} Hz, i.e. {:.1} mm at the mean speed.", p.dominant.frequency_hz, p.dominant_wavelength_m * 1e3)
+                    format!("Dynamic normal contact force per unit profile of the coupled vertical receptance (Fig. 17), Appendix B sets, rms over the sleeper bay ({} interpolation), 800 kg: peak at {:.1} Hz, i.e. {:.1} mm at the mean speed.", p.interpolation.unwrap_or("no"), p.dominant.frequency_hz, p.dominant_wavelength_m * 1e3)
                 } else {
                     format!("Lateral rail impedance over the lateral contact damping (Fig. 16): largest {:.3} with linear Kalker damping, {:.3} with Vermeulen-Johnson at the steady creepage.", p.max_ratio(p.damping_linear_ns_per_m), p.max_ratio(p.damping_saturated_ns_per_m))
                 };
@@ -163,8 +163,12 @@ fn wavelength_rows(ctx: &Context, out: &mut CaseStudy) -> Result<Vec<Row>> {
                 "creepage = wheelbase/(2R) (assumed; the paper does not give it), mu = 0.3: near saturation the contact damping falls and the ratio exceeds 1",
             ));
         }
+        let set = match p.interpolation.filter(|_| p.bay.is_some()) {
+            Some(i) => format!("{position} ({i} interpolation, rms over the bay)"),
+            None => position.to_string(),
+        };
         let note = format!(
-            "Appendix B vertical {position} receptance, unsprung mass {mass:.0} kg, Hertz k_c {:.3e} N/m, peak of |P/z| in 30-300 mm at 54.7 km/h; the paper used the measured receptance (Fig. 9a)",
+            "Appendix B vertical {set} receptance, unsprung mass {mass:.0} kg, Hertz k_c {:.3e} N/m, peak of |P/z| in 30-300 mm at 54.7 km/h; the paper used the measured receptance (Fig. 9a)",
             p.coupling.contact_stiffness_n_per_m
         );
         rows.push(Row::new(

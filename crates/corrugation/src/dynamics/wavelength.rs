@@ -1,27 +1,47 @@
 //! Dominant corrugation frequency and wavelength from the vertical rail receptance
 //! coupled with the unsprung mass and the Hertz contact stiffness (Appendix A,
 //! Eq. 12, Fig. 17), and the ratio of the lateral rail impedance to the lateral
-//! contact damping (Fig. 16): the workflow of the `wavelength` command.
+//! contact damping (Fig. 16): the workflow of the `wavelength` command. The default
+//! rail is the 3D model's: its mid-span and on-sleeper modal sets blended along the
+//! sleeper bay with the model's interpolation (`model_3d.bay_interpolation`), its
+//! unsprung mass per contact, and the force spectrum taken as the rms over the bay.
 
 use crate::dynamics::coupling::{
-    lateral_contact_damping, lateral_impedance_ratio, vermeulen_johnson_gradient, ContactPoint,
-    DominantFrequency, VerticalCoupling,
+    lateral_contact_damping, lateral_impedance_ratio, vermeulen_johnson_gradient, BayCoupling,
+    ContactPoint, DominantFrequency, VerticalCoupling,
 };
-use crate::dynamics::{appendix_b, ModalReceptance, RailReceptance, RailSet, SdofTerm};
+use crate::dynamics::{ModalReceptance, RailReceptance, SdofTerm};
 use crate::error::{Error, Result};
 use crate::plot::{Chart, Series};
+use crate::sim3d::params::Sim3dParams;
+use crate::sim3d::track::ModalTrack;
+use crate::sim3d::vehicle::Vehicle;
 
-/// Inputs of the prediction; [`Default`] is the case study (Appendix B bay average,
-/// 800 kg, Hertz stiffness, creepage wheelbase/(2R), μ = 0.3, 30–300 mm).
+/// Rail positions `position` accepts.
+pub const POSITIONS: [&str; 4] = ["average", "mid-bay", "midspan", "sleeper"];
+
+/// Positions along one bay for the `average` spectrum (the bay weight sin²(πξ) is
+/// smooth: 64 positions resolve its rms to round-off for 5-mode sets).
+pub const BAY_POSITIONS: usize = 64;
+
+/// Inputs of the prediction; [`Default`] is the case study (Appendix B sets with the
+/// 3D model's default receptance interpolation, rms over the bay, 800 kg, Hertz
+/// stiffness, creepage wheelbase/(2R), μ = 0.3, 30–300 mm).
 #[derive(Debug, Clone)]
 pub struct WavelengthOptions {
-    /// Vertical rail receptance; `None`: the Appendix B set at `position`.
+    /// Vertical rail receptance; `None`: the 3D model's set at `position`.
     pub vertical: Option<RailReceptance>,
-    /// Lateral rail receptance; `None`: the Appendix B set at `position`.
+    /// Lateral rail receptance; `None`: the 3D model's set at `position`.
     pub lateral: Option<RailReceptance>,
-    /// Position of the Appendix B sets: midspan | sleeper | average (bay average).
+    /// Rail position: average (rms of the force over the sleeper bay) | mid-bay (the
+    /// interpolated set halfway between sleeper and mid-span) | midspan | sleeper.
     pub position: String,
-    pub unsprung_mass_kg: f64,
+    /// Unsprung mass per wheel (kg); `None`: the 3D model's (see [`site_rail`]).
+    pub unsprung_mass_kg: Option<f64>,
+    /// The site's 3D model (rail modes, bay interpolation, unsprung mass); `None`:
+    /// a site without 3D sections, i.e. the embedded Appendix B sets with the default
+    /// interpolation and Appendix B's wheelset mass as the mass per wheel.
+    pub model_3d: Option<Sim3dParams>,
     /// Contact stiffness (N/m); `None`: Hertz at the case-study contact.
     pub contact_stiffness_n_per_m: Option<f64>,
     pub lateral_creepage: f64,
@@ -36,7 +56,8 @@ impl Default for WavelengthOptions {
             vertical: None,
             lateral: None,
             position: "average".into(),
-            unsprung_mass_kg: 800.0,
+            unsprung_mass_kg: None,
+            model_3d: None,
             contact_stiffness_n_per_m: None,
             lateral_creepage: 2.5 / (2.0 * 242.0),
             friction: 0.3,
@@ -48,68 +69,98 @@ impl Default for WavelengthOptions {
 
 /// Everything the prediction computes.
 pub struct Prediction {
+    /// The one-wheel system at the chosen position (for `average`: at mid-bay).
     pub coupling: VerticalCoupling,
+    /// For `average`: the system at positions along the bay (the spectrum is their rms).
+    pub bay: Option<BayCoupling>,
     pub lateral: RailReceptance,
     pub band_hz: (f64, f64),
     pub dominant: DominantFrequency,
     pub dominant_wavelength_m: f64,
+    /// The sleeper-bay interpolation used (none for measured or single-position sets).
+    pub interpolation: Option<&'static str>,
     /// Contact damping from Kalker's linear coefficient (small creep) and from
     /// Vermeulen–Johnson at the steady creepage (Ns/m).
     pub damping_linear_ns_per_m: f64,
     pub damping_saturated_ns_per_m: f64,
 }
 
-/// The Appendix B receptance at `position` (midspan | sleeper | average).
-pub fn modal_set(vertical: bool, position: &str) -> Result<RailReceptance> {
-    let (mid, sl) = if vertical {
-        (RailSet::VerticalMidspan, RailSet::VerticalSleeper)
-    } else {
-        (RailSet::LateralMidspan, RailSet::LateralSleeper)
+/// The vertical and lateral rail tracks of the 3D model and its unsprung mass per
+/// contact (kg). `model_3d` `None` (no 3D sections): the embedded Appendix B sets with
+/// the default interpolation and Appendix B's wheelset mass as the mass per wheel.
+pub fn site_rail(model_3d: Option<&Sim3dParams>) -> (ModalTrack, ModalTrack, f64) {
+    let p = model_3d.cloned().unwrap_or_else(Sim3dParams::case_study);
+    let mass = match model_3d {
+        None => p.wheelset.mass,
+        Some(q) => q.wheelset.unsprung_mass_per_contact.unwrap_or_else(|| {
+            // The rigid wheelset's point mass at one contact, as the 3D model has it.
+            let b = q.curve.contact_half_spacing;
+            Vehicle::new(q, 15.0)
+                .map(|v| 1.0 / (1.0 / v.heave_mass + b * b / v.roll_inertia))
+                .unwrap_or(q.wheelset.mass / 2.0)
+        }),
     };
-    let halve = |r: ModalReceptance| {
-        ModalReceptance::new(
-            r.terms
-                .iter()
-                .map(|t| SdofTerm {
-                    mass_kg: 2.0 * t.mass_kg,
-                    stiffness_n_per_m: 2.0 * t.stiffness_n_per_m,
-                    damping_ns_per_m: 2.0 * t.damping_ns_per_m,
-                })
-                .collect(),
+    let track = |mid: &[crate::sim3d::params::ModalTerm],
+                 sl: &[crate::sim3d::params::ModalTerm]| {
+        ModalTrack::with_interpolation(
+            mid.to_vec(),
+            sl.to_vec(),
+            p.curve.sleeper_spacing,
+            p.model.bay_interpolation,
         )
     };
-    Ok(RailReceptance::Modal(match position {
-        "midspan" => appendix_b(mid),
-        "sleeper" => appendix_b(sl),
-        // ½(R_mid + R_sleeper): each term scaled by ½, i.e. m, k, c doubled.
-        "average" => {
-            let mut terms = halve(appendix_b(mid)).terms;
-            terms.extend(halve(appendix_b(sl)).terms);
-            ModalReceptance::new(terms)
-        }
-        other => {
-            return Err(Error::param(
-                "position",
-                format!("\"{other}\" (midspan | sleeper | average)"),
-            ))
-        }
-    }))
+    (
+        track(&p.rail.vertical_midspan, &p.rail.vertical_sleeper),
+        track(&p.rail.lateral_midspan, &p.rail.lateral_sleeper),
+        mass,
+    )
+}
+
+/// Bay weight w of `position` (sleeper 0, mid-span 1; average and mid-bay ½).
+fn position_weight(position: &str) -> Result<f64> {
+    match position {
+        "midspan" => Ok(1.0),
+        "sleeper" => Ok(0.0),
+        "mid-bay" | "average" => Ok(0.5),
+        other => Err(Error::param(
+            "position",
+            format!("\"{other}\" (average | mid-bay | midspan | sleeper)"),
+        )),
+    }
+}
+
+/// The rail receptance of `track` at `position` (midspan | sleeper | mid-bay, or
+/// average: the mid-bay set, the spectrum then being the bay rms).
+pub fn modal_set(track: &ModalTrack, position: &str) -> Result<RailReceptance> {
+    let w = position_weight(position)?;
+    let terms = track
+        .equivalent_terms(w)
+        .iter()
+        .map(|t| SdofTerm::new(t.mass, t.stiffness, t.damping))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(RailReceptance::Modal(ModalReceptance::new(terms)))
 }
 
 /// Runs the prediction at the mean speed `mean_speed_m_s`.
 pub fn predict(o: &WavelengthOptions, mean_speed_m_s: f64) -> Result<Prediction> {
+    position_weight(&o.position)?;
     let contact = ContactPoint::case_study();
     let stiffness = match o.contact_stiffness_n_per_m {
         Some(k) => k,
         None => contact.hertz()?.stiffness_n_per_m,
     };
-    let receptance = |given: &Option<RailReceptance>, vertical: bool| match given {
+    let (vertical_track, lateral_track, site_mass) = site_rail(o.model_3d.as_ref());
+    let mass = o.unsprung_mass_kg.unwrap_or(site_mass);
+    let receptance = |given: &Option<RailReceptance>, track: &ModalTrack| match given {
         Some(r) => Ok(r.clone()),
-        None => modal_set(vertical, &o.position),
+        None => modal_set(track, &o.position),
     };
-    let vertical = receptance(&o.vertical, true)?;
-    let lateral = receptance(&o.lateral, false)?;
-    let coupling = VerticalCoupling::new(vertical, o.unsprung_mass_kg, stiffness)?;
+    let vertical = receptance(&o.vertical, &vertical_track)?;
+    let lateral = receptance(&o.lateral, &lateral_track)?;
+    let coupling = VerticalCoupling::new(vertical, mass, stiffness)?;
+    let bay = (o.position == "average" && o.vertical.is_none())
+        .then(|| vertical_track.bay_coupling(mass, stiffness, BAY_POSITIONS))
+        .transpose()?;
     if !(o.min_wavelength_m > 0.0 && o.max_wavelength_m > o.min_wavelength_m) {
         return Err(Error::param(
             "min_wavelength_mm",
@@ -120,13 +171,21 @@ pub fn predict(o: &WavelengthOptions, mean_speed_m_s: f64) -> Result<Prediction>
         mean_speed_m_s / o.max_wavelength_m,
         mean_speed_m_s / o.min_wavelength_m,
     );
-    let dominant = coupling.dominant_frequency(band_hz.0, band_hz.1)?;
+    let dominant = match &bay {
+        Some(b) => b.dominant_frequency(band_hz.0, band_hz.1)?,
+        None => coupling.dominant_frequency(band_hz.0, band_hz.1)?,
+    };
+    let interpolation = (o.vertical.is_none()
+        && matches!(o.position.as_str(), "average" | "mid-bay"))
+    .then(|| vertical_track.interpolation.name());
     let k0 = contact.lateral_creep_coefficient_n()?;
     let saturated =
         vermeulen_johnson_gradient(k0, o.friction, contact.normal_force_n, o.lateral_creepage)?;
     Ok(Prediction {
         dominant_wavelength_m: mean_speed_m_s / dominant.frequency_hz,
         coupling,
+        bay,
+        interpolation,
         lateral,
         band_hz,
         dominant,
@@ -145,8 +204,16 @@ impl Prediction {
         let (lo, hi) = (self.band_hz.0 * 0.5, self.band_hz.1 * 1.5);
         (0..n)
             .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
-            .map(|f| (f, self.coupling.force_per_profile(f).norm()))
+            .map(|f| (f, self.force_per_profile(f)))
             .collect()
+    }
+
+    /// |P/z| (N/m) at f: the bay rms for `average`, else the one position's.
+    pub fn force_per_profile(&self, f: f64) -> f64 {
+        match &self.bay {
+            Some(b) => b.force_per_profile_rms(f),
+            None => self.coupling.force_per_profile(f).norm(),
+        }
     }
 
     /// (f, |Z_l|/c) over the band for contact damping `c` (Fig. 16).

@@ -1,8 +1,5 @@
 //! Charts of the 3D model (Figs. 10-12, 14 top, 16 and the small-amplitude
 //! comparison), built from its typed results.
-//!
-//! The same charts are still built in the CLI's `simulate-3d` (its file is being
-//! edited in parallel this session; it is to call these once merged).
 
 use crate::control::spread_scaled;
 use crate::growth::WavelengthRange;
@@ -25,7 +22,7 @@ pub fn speed_averaged_chart(r: &[SpeedAveraged; 3]) -> Chart {
             .collect()
     };
     let mut series = Vec::new();
-    for m in r.iter().filter(|m| m.transfer != Transfer::Eq19) {
+    for m in r.iter() {
         let style = |label: String, p| match m.transfer {
             Transfer::ThreeD => Series::line(label, p),
             _ => Series::dashed(label, p),
@@ -34,7 +31,8 @@ pub fn speed_averaged_chart(r: &[SpeedAveraged; 3]) -> Chart {
         series.push(style(format!("{}, 2 x sd", m.name()), pts(&m.at_2sd)));
     }
     Chart {
-        title: "Speed-averaged small-amplitude growth, 3D and Eq. 18 (Fig. 14 top, linear)".into(),
+        title: "Speed-averaged small-amplitude growth, 3D, Eq. 19 and Eq. 18 (Fig. 14 top, linear)"
+            .into(),
         x_label: "wavelength (mm)".into(),
         y_label: "expected growth per wheelset pass (-)".into(),
         series,
@@ -44,10 +42,10 @@ pub fn speed_averaged_chart(r: &[SpeedAveraged; 3]) -> Chart {
 }
 
 /// Growth against wavelength of the small-amplitude comparison, each case divided by
-/// its 2D peak growth (the decoupled case wears ~300× less: low friction).
+/// its 3D peak growth (the decoupled case wears ~300× less: low friction).
 pub fn small_amplitude_chart(r: &[SmallAmplitudeGrowth; 2]) -> Chart {
     let pts = |g: &[f64], case: &SmallAmplitudeGrowth| -> Vec<(f64, f64)> {
-        let peak = case.growth_2d[SmallAmplitudeGrowth::peak(&case.growth_2d)];
+        let peak = case.growth_3d[SmallAmplitudeGrowth::peak(&case.growth_3d)].abs();
         case.wavelengths_m
             .iter()
             .zip(g)
@@ -61,12 +59,16 @@ pub fn small_amplitude_chart(r: &[SmallAmplitudeGrowth; 2]) -> Chart {
             full.speed_m_s * 3.6
         ),
         x_label: "wavelength (mm)".into(),
-        y_label: "growth per wheelset pass / 2D peak growth (-)".into(),
+        y_label: "growth per wheelset pass / 3D peak growth (-)".into(),
         series: vec![
             Series::line("3D, site contact", pts(&full.growth_3d, full)),
             Series::dashed(
-                "2D Eq. 19 (either case: normalised, the same curve)",
+                "2D Eq. 19 (constant lateral force), site contact",
                 pts(&full.growth_2d, full),
+            ),
+            Series::dashed(
+                "2D frozen creepage, site contact",
+                pts(&full.growth_2d_frozen, full),
             ),
             Series::dashed(
                 "2D Eq. 18 (lateral path kept), site contact",
@@ -75,6 +77,10 @@ pub fn small_amplitude_chart(r: &[SmallAmplitudeGrowth; 2]) -> Chart {
             Series::line(
                 "3D, decoupled (mu 0.002, no conicity)",
                 pts(&dec.growth_3d, dec),
+            ),
+            Series::dashed(
+                "2D frozen creepage, decoupled",
+                pts(&dec.growth_2d_frozen, dec),
             ),
         ],
         x_log: true,
