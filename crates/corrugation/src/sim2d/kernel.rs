@@ -196,6 +196,50 @@ impl ModeStep {
     }
 }
 
+/// One pass of an M-mode model fused with the wear update, in place: the modes'
+/// recursions (each [`ModeStep::respond`]'s, operation for operation) run side by
+/// side in one sweep, so their latency chains overlap and no response vector is
+/// written, and z ← z + gain·(z + Σ uᵢ) with the sum in mode order. Bit for bit the
+/// result of `respond` per mode followed by that update (test
+/// `fused_modes_equal_respond_then_update`).
+pub fn pass_in_place_modes<const M: usize>(steps: &[ModeStep; M], z: &mut [f64], gain: f64) {
+    let n = z.len();
+    if n < 2 {
+        let zero = [0.0; M];
+        for zk in z.iter_mut() {
+            *zk += gain * (*zk + zero.iter().sum::<f64>());
+        }
+        return;
+    }
+    let (z0, z1) = (z[0], z[1]);
+    let mut u1 = [0.0; M];
+    for (u, s) in u1.iter_mut().zip(steps) {
+        *u = s.g_a * z0 + s.g_b * z1;
+    }
+    let mut u2 = [0.0; M];
+    z[0] += gain * (z0 + u2.iter().sum::<f64>());
+    z[1] += gain * (z1 + u1.iter().sum::<f64>());
+    let n0: [f64; M] = std::array::from_fn(|i| steps[i].n[0]);
+    let n1: [f64; M] = std::array::from_fn(|i| steps[i].n[1]);
+    let n2: [f64; M] = std::array::from_fn(|i| steps[i].n[2]);
+    let a1: [f64; M] = std::array::from_fn(|i| steps[i].a1);
+    let a2: [f64; M] = std::array::from_fn(|i| steps[i].a2);
+    let (mut zm1, mut zm2) = (z1, z0);
+    for zk in z.iter_mut().skip(2) {
+        let zc = *zk;
+        let mut uk = [0.0; M];
+        for i in 0..M {
+            let f = n0[i] * zc + n1[i] * zm1 + n2[i] * zm2 - a2[i] * u2[i];
+            uk[i] = f + a1[i] * u1[i];
+        }
+        *zk += gain * (zc + uk.iter().sum::<f64>());
+        zm2 = zm1;
+        zm1 = zc;
+        u2 = u1;
+        u1 = uk;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -300,6 +344,48 @@ mod tests {
         for k in 0..z.len() {
             let expected = z[k] + 2.4e-6 * (z[k] + u[k]);
             assert_eq!(fused[k], expected, "k={k}");
+        }
+    }
+
+    #[test]
+    fn fused_modes_equal_respond_then_update() {
+        // The fused M-mode sweep against the two-step route the run used before it
+        // (respond per mode, then the summed update), bit for bit, for 1-4 modes
+        // and a two-sample profile.
+        let modes = [
+            ModeStep::new(KC, OMEGA, ZETA, 6.6e-5, Hold::FirstOrder),
+            ModeStep::new(0.4, 2900.0, 0.05, 6.6e-5, Hold::FirstOrder),
+            ModeStep::new(0.2, 5200.0, 0.3, 6.6e-5, Hold::FirstOrder),
+            ModeStep::new(0.1, 400.0, 1.5, 6.6e-5, Hold::FirstOrder),
+        ];
+        let gain = 2.4e-6;
+        let reference = |steps: &[ModeStep], z: &[f64]| -> Vec<f64> {
+            let responses: Vec<Vec<f64>> = steps
+                .iter()
+                .map(|s| {
+                    let mut u = vec![0.0; z.len()];
+                    s.respond(z, &mut u);
+                    u
+                })
+                .collect();
+            let mut out = z.to_vec();
+            for (k, zk) in out.iter_mut().enumerate() {
+                let sum: f64 = responses.iter().map(|u| u[k]).sum();
+                *zk += gain * (*zk + sum);
+            }
+            out
+        };
+        for len in [2, 3, 777] {
+            let z: Vec<f64> = (0..len).map(|k| (k as f64 * 0.37).sin() * 1e-6).collect();
+            let mut two = z.clone();
+            pass_in_place_modes::<2>(&[modes[0], modes[1]], &mut two, gain);
+            assert_eq!(two, reference(&modes[..2], &z), "2 modes, {len}");
+            let mut three = z.clone();
+            pass_in_place_modes::<3>(&[modes[0], modes[1], modes[2]], &mut three, gain);
+            assert_eq!(three, reference(&modes[..3], &z), "3 modes, {len}");
+            let mut four = z.clone();
+            pass_in_place_modes::<4>(&modes, &mut four, gain);
+            assert_eq!(four, reference(&modes, &z), "4 modes, {len}");
         }
     }
 }

@@ -4,7 +4,7 @@
 //! so that an interrupted run finishes with exactly the bits of an uninterrupted one.
 
 use super::fast::PeriodicSpectrum;
-use super::kernel::{Hold, ModeStep};
+use super::kernel::{pass_in_place_modes, Hold, ModeStep};
 use super::nonlinear::HertzContact;
 use super::peak::{fitted_growth_rate, BandSpectrum};
 use super::speeds::{fnv, SpeedSource};
@@ -277,8 +277,18 @@ impl Simulation {
                     .iter()
                     .map(|m| ModeStep::new(m.kc, m.omega, m.zeta, h, Hold::FirstOrder))
                     .collect();
-                if steps.len() == 1 {
-                    steps[0].pass_in_place(z, gain);
+                // Up to 4 modes: one fused sweep (their recursions interleaved, no
+                // response vectors); more: modes in parallel. Both sum the responses
+                // in mode order, so the bits are the same either way and do not
+                // depend on the thread count.
+                if let [s] = steps[..] {
+                    s.pass_in_place(z, gain);
+                } else if let Ok(s) = <&[ModeStep; 2]>::try_from(&steps[..]) {
+                    pass_in_place_modes(s, z, gain);
+                } else if let Ok(s) = <&[ModeStep; 3]>::try_from(&steps[..]) {
+                    pass_in_place_modes(s, z, gain);
+                } else if let Ok(s) = <&[ModeStep; 4]>::try_from(&steps[..]) {
+                    pass_in_place_modes(s, z, gain);
                 } else {
                     // Modes in parallel; their responses summed in mode order so the
                     // bits do not depend on the thread count.

@@ -64,6 +64,9 @@ pub struct Hertz {
     /// a = a_coef N^{1/3} (rolling direction), b = b_coef N^{1/3}.
     pub a_coef: f64,
     pub b_coef: f64,
+    /// c_h^{1/3}: N^{1/3} = c_h^{1/3} √δ, so the time-stepping loop gets the
+    /// semi-axes from the √δ of the normal force instead of a cube root (`contact`).
+    pub c_h_cbrt: f64,
     /// Kalker coefficients for this ellipse.
     pub kalker: KalkerCoefficients,
 }
@@ -77,8 +80,10 @@ impl Hertz {
         let c = HERTZ_REFERENCE_LOAD_N.cbrt();
         let kalker =
             crate::contact::kalker::kalker_coefficients(exact.a_m, exact.b_m, KALKER_POISSON)?;
+        let c_h = HERTZ_REFERENCE_LOAD_N / exact.approach_m.powf(1.5);
         Ok(Hertz {
-            c_h: HERTZ_REFERENCE_LOAD_N / exact.approach_m.powf(1.5),
+            c_h,
+            c_h_cbrt: c_h.cbrt(),
             a_coef: exact.a_m / c,
             b_coef: exact.b_m / c,
             kalker,
@@ -92,6 +97,20 @@ impl Hertz {
             self.c_h * delta * delta.sqrt()
         } else {
             0.0
+        }
+    }
+
+    /// Normal force N (N) and N^{1/3} for penetration δ (m), both zero without
+    /// contact: N = c_h δ √δ, N^{1/3} = c_h^{1/3} √δ (one square root, no cube root;
+    /// equal to `normal_force` and `n.cbrt()` to rounding, test
+    /// `contact_gives_the_cube_root_of_the_normal_force`).
+    #[inline]
+    pub fn contact(&self, delta: f64) -> (f64, f64) {
+        if delta > 0.0 {
+            let r = delta.sqrt();
+            (self.c_h * delta * r, self.c_h_cbrt * r)
+        } else {
+            (0.0, 0.0)
         }
     }
 
@@ -179,10 +198,24 @@ pub struct CreepForces {
 /// from Hertz, μ from the validated site).
 #[inline]
 pub fn creep_forces(h: &Hertz, fr: &Friction, n: f64, nu_x: f64, nu_y: f64, v: f64) -> CreepForces {
+    creep_forces_at(h, fr, (n, n.max(0.0).cbrt()), nu_x, nu_y, v)
+}
+
+/// As [`creep_forces`] with the normal force given as (N, N^{1/3}) (see
+/// [`Hertz::contact`]): the semi-axes without a cube root.
+#[inline]
+pub fn creep_forces_at(
+    h: &Hertz,
+    fr: &Friction,
+    (n, n_cbrt): (f64, f64),
+    nu_x: f64,
+    nu_y: f64,
+    v: f64,
+) -> CreepForces {
     if n <= 0.0 {
         return CreepForces::default();
     }
-    let (a, b) = h.semi_axes(n);
+    let (a, b) = (h.a_coef * n_cbrt, h.b_coef * n_cbrt);
     let s = (nu_x * nu_x + nu_y * nu_y).sqrt();
     if s < 1e-14 {
         return CreepForces {
@@ -284,6 +317,36 @@ mod tests {
                     exact.approach_m
                 );
             }
+        }
+    }
+
+    #[test]
+    fn contact_gives_the_cube_root_of_the_normal_force() {
+        // N^{1/3} = c_h^{1/3} √δ against the cube root of N = c_h δ^{3/2}: the same
+        // number up to a few ulp of rounding (4 ulp allowed: one cube root, one
+        // square root and two products), and both zero without contact.
+        let h = hertz();
+        for delta in [1e-7, 3.3e-5, 7.1e-5, 2e-4] {
+            let (n, c) = h.contact(delta);
+            assert_eq!(n, h.normal_force(delta));
+            assert!(
+                (c - n.cbrt()).abs() <= 4.0 * f64::EPSILON * n.cbrt(),
+                "{delta}"
+            );
+            let (a, b) = h.semi_axes(n);
+            let f = creep_forces_at(&h, &friction_she(), (n, c), 1e-3, 2e-3, 15.0);
+            assert!((f.a - a).abs() <= 4.0 * f64::EPSILON * a);
+            assert!((f.b - b).abs() <= 4.0 * f64::EPSILON * b);
+        }
+        assert_eq!(h.contact(-1e-6), (0.0, 0.0));
+    }
+
+    fn friction_she() -> Friction {
+        Friction {
+            peak: 0.6,
+            high_creep: 0.3,
+            decay: 0.6,
+            law: CreepLaw::SheFallingFriction,
         }
     }
 

@@ -124,10 +124,12 @@ pub fn excitation(
         } else {
             x
         };
+        // Both wheels of a wheelset are at the same track position: one bay weight.
+        let weight = veh.vertical.weight(xp);
         for s in 0..2 {
             let c = 2 * w + s;
             ex.height[c] = rails.map(|r| r.height(s, xp)).unwrap_or(0.0);
-            ex.bay_weight[c] = veh.vertical.weight(xp);
+            ex.bay_weight[c] = weight;
         }
     }
     ex

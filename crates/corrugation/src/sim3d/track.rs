@@ -300,10 +300,27 @@ pub fn receptance_term(t: &ModalTerm, omega: f64) -> Complex64 {
 /// velocities; writes accelerations into `acc`.
 #[inline]
 pub fn accelerations(track: &ModalTrack, w: f64, u: &[f64], v: &[f64], f: f64, acc: &mut [f64]) {
-    let g = track.gains(w);
-    for i in 0..track.len() {
-        let (t, a, _) = track.coordinate(i, w, &g);
-        acc[i] = (a * f - t.damping * v[i] - t.stiffness * u[i]) / t.mass;
+    // The same arithmetic as `coordinate` term by term, with the set's loop hoisted
+    // out of the per-coordinate match (the time-stepping loop's hottest lines).
+    let one =
+        |t: &ModalTerm, a: f64, u: f64, v: f64| (a * f - t.damping * v - t.stiffness * u) / t.mass;
+    let n = track.midspan.len();
+    match track.interpolation {
+        BayInterpolation::TermByTerm => {
+            for i in 0..n {
+                acc[i] = one(&track.term(i, w), 1.0, u[i], v[i]);
+            }
+        }
+        _ => {
+            let g = track.gains(w);
+            let (acc_mid, acc_sleeper) = acc[..track.len()].split_at_mut(n);
+            for (i, (a, t)) in acc_mid.iter_mut().zip(&track.midspan).enumerate() {
+                *a = one(t, g.mid_in, u[i], v[i]);
+            }
+            for (i, (a, t)) in acc_sleeper.iter_mut().zip(&track.sleeper).enumerate() {
+                *a = one(t, g.sleeper_in, u[n + i], v[n + i]);
+            }
+        }
     }
 }
 

@@ -32,7 +32,7 @@
 //! its tangential force is the longitudinal and the lateral in-plane part, the latter
 //! projected on the track plane).
 
-use super::contact_law::{creep_forces, ContactGeometry, CreepForces, Friction, Hertz};
+use super::contact_law::{creep_forces_at, ContactGeometry, CreepForces, Friction, Hertz};
 use super::params::{axle_torsional_stiffness, Sim3dParams, WHEELSET_MODE_DAMPING};
 use super::track::{self, ModalTrack};
 
@@ -290,14 +290,15 @@ impl Vehicle {
                 let y_rel = y + fl - ul;
                 let dr = sg * lam * y_rel;
                 let delta = z + sg * b * phi + fv + dr - uv + ex.height[c];
-                let normal = self.tread.normal_force(delta);
+                let contact = self.tread.contact(delta);
+                let normal = contact.0;
                 let beta_d = v[o + 5 + s];
                 // Slip velocities (Section "Contact" of the module docs).
                 let vx = vel - sg * b * (vel * inv_r + psid) + xd - (vel / r0 + beta_d) * (r0 + dr);
                 let vy = yd + fld - r0 * phid - uld - vel * psi;
                 let nu_x = vx / vel;
                 let nu_y = vy / vel;
-                let tread = creep_forces(&self.tread, &self.friction, normal, nu_x, nu_y, vel);
+                let tread = creep_forces_at(&self.tread, &self.friction, contact, nu_x, nu_y, vel);
                 let mut fx = tread.fx;
                 let mut fy = tread.fy - sg * lam * normal;
                 let mut fz = -normal;
@@ -307,7 +308,8 @@ impl Vehicle {
                     let gap = -y_rel - w_.flange_clearance;
                     if gap > 0.0 {
                         let gf = w_.flange_angle;
-                        nf = self.flange.normal_force(gap * gf.sin());
+                        let flange = self.flange.contact(gap * gf.sin());
+                        nf = flange.0;
                         let vxf = vel - sg * b * (vel * inv_r + psid) + xd
                             - (vel / r0 + beta_d) * w_.flange_radius;
                         // Without longitudinal flange friction the flange slides
@@ -317,10 +319,10 @@ impl Vehicle {
                         } else {
                             0.0
                         };
-                        let cf = creep_forces(
+                        let cf = creep_forces_at(
                             &self.flange,
                             &self.friction,
-                            nf,
+                            flange,
                             nu_xf,
                             vy * gf.cos() / vel,
                             vel,
@@ -478,8 +480,9 @@ impl Vehicle {
         f[ob + 2] /= s.bogie_inertia[0];
         f[ob + 3] /= s.bogie_inertia[1];
         f[ob + 4] /= s.bogie_inertia[2];
-        let mut acc = [0.0; 2 * super::params::MAX_RAIL_MODES];
         for c in 0..4 {
+            // Each set's accelerations overwrite its force entries in place (the
+            // force, the same on every coordinate of the set, is read first).
             let r = l.rail(c);
             let wv = ex.bay_weight[c];
             let nv = l.n_vert;
@@ -490,9 +493,8 @@ impl Vehicle {
                 &q[r..r + nv],
                 &v[r..r + nv],
                 force_v,
-                &mut acc,
+                &mut f[r..r + nv],
             );
-            f[r..r + nv].copy_from_slice(&acc[..nv]);
             let rl = r + nv;
             let nl = l.n_lat;
             let force_l = f[rl];
@@ -502,9 +504,8 @@ impl Vehicle {
                 &q[rl..rl + nl],
                 &v[rl..rl + nl],
                 force_l,
-                &mut acc,
+                &mut f[rl..rl + nl],
             );
-            f[rl..rl + nl].copy_from_slice(&acc[..nl]);
         }
     }
 }
