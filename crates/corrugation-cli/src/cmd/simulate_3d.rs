@@ -19,12 +19,12 @@ use corrugation::io::read_transverse_profile;
 use corrugation::io::{read_profile, read_profile_from};
 use corrugation::report::sim3d::{
     analytic_rate, growth_chart, impedance_ratio_chart, power_chart, small_amplitude_chart,
-    spectrum_chart, speed_averaged_chart,
+    small_amplitude_json, spectrum_chart, speed_averaged_chart,
 };
+use corrugation::sim3d::checkpoint::{checkpoint_text, fingerprint, parse_checkpoint};
 use corrugation::sim3d::diagnose::{steady_state_report, SteadyStateReport};
 use corrugation::sim3d::geometry::{profile_geometry, ProfileGeometry};
 use corrugation::sim3d::integrate::RailProfiles;
-use corrugation::sim3d::linear::SmallAmplitudeGrowth;
 use corrugation::sim3d::montecarlo::{
     aggregate_with, band_bins, run_monte_carlo_resumable, validate_resume, Estimator, MonteCarlo,
     MonteCarloResult, SetResult, SetState, DOMINANT_BAND_M,
@@ -154,13 +154,6 @@ pub fn model_params(a: &Args, site: &Site) -> Result<(Sim3dParams, Option<Profil
     Ok((params, Some(g)))
 }
 
-/// 64-bit FNV-1a hash.
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
-}
-
 /// The files `simulate-3d` writes in `--out DIR` (Monte Carlo and small-amplitude).
 fn outputs(dir: &Path) -> OwnedOutputs {
     OwnedOutputs {
@@ -187,25 +180,6 @@ fn outputs(dir: &Path) -> OwnedOutputs {
 /// Checkpoint file name in `--out DIR`.
 const CHECKPOINT: &str = "checkpoint_3d.json";
 
-/// Version of the checkpoint layout.
-const CHECKPOINT_FORMAT: u64 = 2;
-
-/// The checkpoint text: `{"checksum":"<FNV-1a of the payload text, 16 hex>","payload":P}`,
-/// P = {format, fingerprint, sets, in_progress}. The sum is over P's exact bytes, so
-/// the check does not depend on how a JSON parser reads numbers back.
-fn checkpoint_text(fingerprint: &str, sets: &[SetResult], states: &[&SetState]) -> Result<String> {
-    let payload = serde_json::to_string(&json!({
-        "format": CHECKPOINT_FORMAT,
-        "fingerprint": fingerprint,
-        "sets": sets,
-        "in_progress": states,
-    }))?;
-    Ok(format!(
-        "{{\"checksum\":\"{:016x}\",\"payload\":{payload}}}",
-        fnv1a(payload.as_bytes())
-    ))
-}
-
 /// Finished sets and unfinished set states of a checkpoint; refused if it is
 /// damaged (checksum), of another run (fingerprint) or does not fit this run
 /// (`validate_resume`).
@@ -217,36 +191,8 @@ fn read_checkpoint(
 ) -> Result<(Vec<SetResult>, Vec<SetState>)> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let corrupt = || {
-        anyhow::anyhow!(
-            "{}: checkpoint is corrupt (checksum mismatch or truncated); rerun with --overwrite",
-            path.display()
-        )
-    };
-    let rest = text.strip_prefix("{\"checksum\":\"").ok_or_else(corrupt)?;
-    let (sum, rest) = rest.split_at_checked(16).ok_or_else(corrupt)?;
-    let payload = rest
-        .strip_prefix("\",\"payload\":")
-        .and_then(|p| p.strip_suffix('}'))
-        .ok_or_else(corrupt)?;
-    if format!("{:016x}", fnv1a(payload.as_bytes())) != sum {
-        return Err(corrupt());
-    }
-    let v: serde_json::Value = serde_json::from_str(payload)
-        .with_context(|| format!("{}: invalid checkpoint", path.display()))?;
-    if v["format"] != json!(CHECKPOINT_FORMAT) {
-        bail!("{}: checkpoint of another format version", path.display());
-    }
-    if v["fingerprint"] != json!(fingerprint) {
-        bail!(
-            "{}: checkpoint is of a different run (other options); resume with the same options or start afresh with --overwrite",
-            path.display()
-        );
-    }
-    let done: Vec<SetResult> = serde_json::from_value(v["sets"].clone())
-        .with_context(|| format!("{}: invalid checkpoint sets", path.display()))?;
-    let partial: Vec<SetState> = serde_json::from_value(v["in_progress"].clone())
-        .with_context(|| format!("{}: invalid checkpoint set states", path.display()))?;
+    let (done, partial) = parse_checkpoint(&text, fingerprint)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     validate_resume(
         &setup.params,
         dist,
@@ -427,10 +373,12 @@ impl Setup {
         let write = |s: &mut Saved| {
             let Some(path) = &checkpoint else { return };
             let states: Vec<&SetState> = s.partial.values().collect();
-            let result = checkpoint_text(&fingerprint, &s.sets, &states).and_then(|text| {
-                corrugation::io::atomic_write(path, text.as_bytes())
-                    .with_context(|| format!("cannot write {}", path.display()))
-            });
+            let result = checkpoint_text(&fingerprint, &s.sets, &states)
+                .map_err(anyhow::Error::from)
+                .and_then(|text| {
+                    corrugation::io::atomic_write(path, text.as_bytes())
+                        .with_context(|| format!("cannot write {}", path.display()))
+                });
             if let Err(e) = result {
                 s.error.get_or_insert(e);
                 failed.store(true, Ordering::SeqCst);
@@ -502,29 +450,12 @@ impl Setup {
     }
 
     fn fingerprint(&self) -> String {
-        let h: f64 = self.initial.heights[0]
-            .iter()
-            .enumerate()
-            .map(|(i, v)| v * (1.0 + (i % 97) as f64))
-            .sum();
-        // Every model parameter (a changed site file under the same path must not
-        // resume): a fixed hash (FNV-1a, not std's, whose algorithm may change) of
-        // their debug form.
-        let params = fnv1a(format!("{:?}", self.params).as_bytes());
-        format!(
-            "sets={} passes={} accel={} seed={} dt={} cal={} sleepers={} sd_scale={} n={} dx={} h={:e} site={} params={params:x}",
-            self.mc.sets,
-            self.mc.passes,
-            self.mc.accel,
-            self.mc.seed,
-            self.mc.dt,
-            self.mc.wear_calibration,
-            self.mc.sleeper_passing,
+        fingerprint(
+            &self.params,
+            &self.mc,
             self.sd_scale,
-            self.initial.len(),
-            self.initial.spacing,
-            h,
-            self.site.source
+            &self.initial,
+            &self.site.source,
         )
     }
 }
@@ -565,59 +496,7 @@ fn run_small_amplitude(a: &Args) -> Result<()> {
         impedance_ratio_chart(&r[0]).write(&dir.join("fig16_3d_contact_impedance_ratio"))?;
         speed_averaged_chart(&averaged.models).write(&dir.join("fig14_linear_growth_sd_2sd"))?;
     }
-    let summary = |g: &SmallAmplitudeGrowth| {
-        let (i3, i2, i18, i_fr) = (
-            SmallAmplitudeGrowth::peak(&g.growth_3d),
-            SmallAmplitudeGrowth::peak(&g.growth_2d),
-            SmallAmplitudeGrowth::peak(&g.growth_2d_lateral),
-            SmallAmplitudeGrowth::peak(&g.growth_2d_frozen),
-        );
-        let corr = SmallAmplitudeGrowth::shape_correlation;
-        json!({
-            "peak_wavelength_3d_m": g.wavelengths_m[i3],
-            "peak_growth_3d": g.growth_3d[i3],
-            "peak_wavelength_2d_m": g.wavelengths_m[i2],
-            "peak_growth_2d": g.growth_2d[i2],
-            "peak_wavelength_2d_lateral_m": g.wavelengths_m[i18],
-            "peak_growth_2d_lateral": g.growth_2d_lateral[i18],
-            "shape_correlation_3d_2d": corr(&g.growth_3d, &g.growth_2d),
-            "shape_correlation_3d_2d_lateral": corr(&g.growth_3d, &g.growth_2d_lateral),
-            "peak_wavelength_2d_frozen_m": g.wavelengths_m[i_fr],
-            "peak_growth_2d_frozen": g.growth_2d_frozen[i_fr],
-            "shape_correlation_3d_2d_frozen": corr(&g.growth_3d, &g.growth_2d_frozen),
-            "contact_damping_ns_per_m": g.contact_damping_ns_per_m,
-            "wavelengths_m": g.wavelengths_m,
-            "growth_3d": g.growth_3d,
-            "growth_2d": g.growth_2d,
-            "growth_2d_lateral": g.growth_2d_lateral,
-            "growth_2d_frozen": g.growth_2d_frozen,
-            "impedance_ratio": g.impedance_ratio,
-            "load_sensitivity": g.load_sensitivity,
-            "frozen_sensitivity": g.frozen_sensitivity,
-            "steady_depth_m": g.steady_depth_m,
-        })
-    };
-    let out = json!({
-        "contact_geometry": geometry,
-        "speed_m_s": r[0].speed_m_s,
-        "site_contact": summary(&r[0]),
-        "decoupled": summary(&r[1]),
-        "speed_grid_kmh": [averaged.grid_m_s.0 * 3.6, averaged.grid_m_s.1 * 3.6],
-        "speed_grid_dropped_kmh": averaged.dropped.iter().map(|d| d.0 * 3.6).collect::<Vec<_>>(),
-        "speed_grid_dropped_reasons": averaged.dropped.iter().map(|d| d.1.clone()).collect::<Vec<_>>(),
-        "speed_grid_mass_outside_2sd": averaged.mass_outside_2sd,
-        "speed_averaged": averaged.models.iter().map(|m| json!({
-            "model": m.name(),
-            "growth_rate_sd": m.at_sd.growth_rate,
-            "dominant_wavelength_sd_m": m.at_sd.dominant_wavelength_m,
-            "growth_rate_2sd": m.at_2sd.growth_rate,
-            "dominant_wavelength_2sd_m": m.at_2sd.dominant_wavelength_m,
-            "ratio_sd_2sd": m.ratio(),
-            "wavelengths_m": m.at_sd.wavelengths_m,
-            "growth_sd": m.at_sd.growth,
-            "growth_2sd": m.at_2sd.growth,
-        })).collect::<Vec<_>>(),
-    });
+    let out = small_amplitude_json(geometry.as_ref(), &r, &averaged);
     if let Some(w) = averaged.warning() {
         eprintln!("warning: {w}");
     }

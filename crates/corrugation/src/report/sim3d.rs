@@ -4,12 +4,14 @@
 use crate::control::spread_scaled;
 use crate::growth::WavelengthRange;
 use crate::plot::{Chart, Series};
+use crate::sim3d::geometry::ProfileGeometry;
 use crate::sim3d::integrate::RailProfiles;
 use crate::sim3d::linear::SmallAmplitudeGrowth;
 use crate::sim3d::montecarlo::{windowed_spectrum, MonteCarloResult, SetResult};
 use crate::sim3d::speed_average::{AveragedGrowth, Transfer};
-use crate::sim3d::study::SpeedAveraged;
+use crate::sim3d::study::{SpeedAveraged, SpeedAveragedRun};
 use crate::site::Site;
+use serde_json::{json, Value};
 
 /// Fig. 14 top from the linearised models: speed-averaged growth against wavelength
 /// at σ and 2σ.
@@ -296,4 +298,67 @@ pub fn power_chart(sets: &[SetResult], dx: f64) -> Chart {
         x_log: false,
         y_log: false,
     }
+}
+
+/// The JSON of `simulate-3d --small-amplitude` (docs/json.md): per contact case the
+/// peaks and shape correlations of the 3D, Eq. 19, Eq. 18 and frozen-creepage
+/// spectra with the spectra themselves, and the speed-averaged rows.
+pub fn small_amplitude_json(
+    geometry: Option<&ProfileGeometry>,
+    r: &[SmallAmplitudeGrowth; 2],
+    averaged: &SpeedAveragedRun,
+) -> Value {
+    let summary = |g: &SmallAmplitudeGrowth| {
+        let (i3, i2, i18, i_fr) = (
+            SmallAmplitudeGrowth::peak(&g.growth_3d),
+            SmallAmplitudeGrowth::peak(&g.growth_2d),
+            SmallAmplitudeGrowth::peak(&g.growth_2d_lateral),
+            SmallAmplitudeGrowth::peak(&g.growth_2d_frozen),
+        );
+        let corr = SmallAmplitudeGrowth::shape_correlation;
+        json!({
+            "peak_wavelength_3d_m": g.wavelengths_m[i3],
+            "peak_growth_3d": g.growth_3d[i3],
+            "peak_wavelength_2d_m": g.wavelengths_m[i2],
+            "peak_growth_2d": g.growth_2d[i2],
+            "peak_wavelength_2d_lateral_m": g.wavelengths_m[i18],
+            "peak_growth_2d_lateral": g.growth_2d_lateral[i18],
+            "shape_correlation_3d_2d": corr(&g.growth_3d, &g.growth_2d),
+            "shape_correlation_3d_2d_lateral": corr(&g.growth_3d, &g.growth_2d_lateral),
+            "peak_wavelength_2d_frozen_m": g.wavelengths_m[i_fr],
+            "peak_growth_2d_frozen": g.growth_2d_frozen[i_fr],
+            "shape_correlation_3d_2d_frozen": corr(&g.growth_3d, &g.growth_2d_frozen),
+            "contact_damping_ns_per_m": g.contact_damping_ns_per_m,
+            "wavelengths_m": g.wavelengths_m,
+            "growth_3d": g.growth_3d,
+            "growth_2d": g.growth_2d,
+            "growth_2d_lateral": g.growth_2d_lateral,
+            "growth_2d_frozen": g.growth_2d_frozen,
+            "impedance_ratio": g.impedance_ratio,
+            "load_sensitivity": g.load_sensitivity,
+            "frozen_sensitivity": g.frozen_sensitivity,
+            "steady_depth_m": g.steady_depth_m,
+        })
+    };
+    json!({
+        "contact_geometry": geometry,
+        "speed_m_s": r[0].speed_m_s,
+        "site_contact": summary(&r[0]),
+        "decoupled": summary(&r[1]),
+        "speed_grid_kmh": [averaged.grid_m_s.0 * 3.6, averaged.grid_m_s.1 * 3.6],
+        "speed_grid_dropped_kmh": averaged.dropped.iter().map(|d| d.0 * 3.6).collect::<Vec<_>>(),
+        "speed_grid_dropped_reasons": averaged.dropped.iter().map(|d| d.1.clone()).collect::<Vec<_>>(),
+        "speed_grid_mass_outside_2sd": averaged.mass_outside_2sd,
+        "speed_averaged": averaged.models.iter().map(|m| json!({
+            "model": m.name(),
+            "growth_rate_sd": m.at_sd.growth_rate,
+            "dominant_wavelength_sd_m": m.at_sd.dominant_wavelength_m,
+            "growth_rate_2sd": m.at_2sd.growth_rate,
+            "dominant_wavelength_2sd_m": m.at_2sd.dominant_wavelength_m,
+            "ratio_sd_2sd": m.ratio(),
+            "wavelengths_m": m.at_sd.wavelengths_m,
+            "growth_sd": m.at_sd.growth,
+            "growth_2sd": m.at_2sd.growth,
+        })).collect::<Vec<_>>(),
+    })
 }
