@@ -219,7 +219,7 @@ pub fn run(ctx: &Context, out: &mut CaseStudy) -> Result<()> {
         Row::new("3D linear speed-averaged Gr at measured sd", three_d.at_sd.growth_rate, None, "per wheelset pass", &format!("at {:.1} mm; {grid_note}", three_d.at_sd.dominant_wavelength_m * 1e3)),
         Row::new("3D linear speed-averaged Gr at 2 x sd", three_d.at_2sd.growth_rate, None, "per wheelset pass", &format!("at {:.1} mm", three_d.at_2sd.dominant_wavelength_m * 1e3)),
         Row::new("3D linear Gr(sd) / Gr(2 sd) (prediction)", three_d.ratio(), Some(8.8 / 5.4), "-", "deterministic: no sampling noise, no accelerated-wear error, no max-of-noisy-bins bias; paper 1.63 (with sleeper passing)"),
-        Row::new("2D Eq. 19 (same data) Gr(sd) / Gr(2 sd)", eq19.ratio(), Some(8.8 / 5.4), "-", &format!("peaks {:.1} / {:.1} mm: the mirrored spectrum of the frozen-creepage model", eq19.at_sd.dominant_wavelength_m * 1e3, eq19.at_2sd.dominant_wavelength_m * 1e3)),
+        Row::new("2D Eq. 19 (same data) Gr(sd) / Gr(2 sd)", eq19.ratio(), Some(8.8 / 5.4), "-", &format!("peaks {:.1} / {:.1} mm: Eq. 19 as the constant-lateral-force limit of Eq. 18", eq19.at_sd.dominant_wavelength_m * 1e3, eq19.at_2sd.dominant_wavelength_m * 1e3)),
         Row::new("2D Eq. 18 (lateral path) Gr(sd) / Gr(2 sd)", eq18.ratio(), Some(8.8 / 5.4), "-", &format!("peaks {:.1} / {:.1} mm", eq18.at_sd.dominant_wavelength_m * 1e3, eq18.at_2sd.dominant_wavelength_m * 1e3)),
     ];
     let small_rows = vec![
@@ -232,7 +232,7 @@ pub fn run(ctx: &Context, out: &mut CaseStudy) -> Result<()> {
         Row::new("3D / Eq. 18 small-amplitude peak growth", full.growth_3d[SmallAmplitudeGrowth::peak(&full.growth_3d)] / full.growth_2d_lateral[SmallAmplitudeGrowth::peak(&full.growth_2d_lateral)], None, "-", "peak growth of the two models"),
         Row::new("Fig. 16 ratio |Z_l|/c at the 3D leading low wheel, min", full.impedance_ratio.iter().cloned().fold(f64::INFINITY, f64::min), None, "-", &format!("over 50-300 mm at the mean speed; contact damping {:.3e} Ns/m; the paper's Eq. 19 needs << 1", full.contact_damping_ns_per_m)),
         Row::new("Fig. 16 ratio |Z_l|/c at the 3D leading low wheel, max", full.impedance_ratio.iter().cloned().fold(0.0, f64::max), None, "-", "same band"),
-        Row::new("3D decoupled peak wavelength", peak(&decoupled.growth_3d, &decoupled.wavelengths_m), Some(peak(&decoupled.growth_2d, &decoupled.wavelengths_m)), "m", "friction 0.002, zero conicity: 3D reduces to the 2D model (reference column = 2D, not the paper)"),
+        Row::new("3D decoupled peak wavelength", peak(&decoupled.growth_3d, &decoupled.wavelengths_m), Some(peak(&decoupled.growth_2d_frozen, &decoupled.wavelengths_m)), "m", "friction 0.002, zero conicity (full sliding, no contact damping): 3D reduces to the frozen-creepage limit of Eq. 18 (reference column = 2D, not the paper)"),
     ];
     let note = format!("{SETS} sets x {PASSES} bogie passes at A = {:.0} (= 110,400 wheelset passes, 2 per bogie pass x A), {source}", tuned.accel);
     let mut rows = vec![
