@@ -28,12 +28,27 @@ use std::path::{Path, PathBuf};
 /// rename, so that readers never see a half-written file. Missing parent folders are
 /// created (`--spectrum-csv out/g.csv` works on a fresh clone).
 pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_through_temporary(path, bytes, true)
+}
+
+/// [`atomic_write`] without the flush to disk before the rename. A killed process
+/// still leaves the old file or the whole new one; only a power cut can leave a
+/// short file. For files whose reader validates them and recomputes what fails
+/// (the screening store), where one `fsync` per site was more than half of the time
+/// of an analytic network screen.
+pub fn atomic_write_unsynced(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_through_temporary(path, bytes, false)
+}
+
+fn write_through_temporary(path: &Path, bytes: &[u8], sync: bool) -> Result<()> {
     create_parent(path)?;
     let tmp = temporary_sibling(path);
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
-        f.sync_all()?;
+        if sync {
+            f.sync_all()?;
+        }
         std::fs::rename(&tmp, path)
     })();
     result.map_err(|e| {

@@ -68,7 +68,9 @@ impl ResultStore for FolderStore {
 
     fn save(&self, result: &SiteResult) -> Result<()> {
         let text = serde_json::to_string(result).map_err(|e| Error::Numerical(e.to_string()))?;
-        crate::io::atomic_write(&self.path(&result.site_id), text.as_bytes())
+        // The reader checks the JSON and the fingerprint and recomputes a site whose
+        // file fails, so the store needs atomicity, not a flush to disk.
+        crate::io::atomic_write_unsynced(&self.path(&result.site_id), text.as_bytes())
     }
 }
 
@@ -107,8 +109,12 @@ mod tests {
         assert_eq!(s.load("curve 7/a", "other inputs"), None);
         assert_eq!(s.load("curve 7_a", "abc"), None);
         assert_ne!(s.path("curve 7/a"), s.path("curve 7_a"));
+        // What a power cut can leave of an unsynced write: a short or empty file,
+        // which is not a result (the site is recomputed).
         std::fs::write(s.path("x"), "{trunc").unwrap();
         assert_eq!(s.load("x", "abc"), None);
+        std::fs::write(s.path("y"), "").unwrap();
+        assert_eq!(s.load("y", "abc"), None);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
