@@ -1,4 +1,4 @@
-//! The paper's published values (shared/reference/data/case_study.toml, embedded),
+//! The paper's published values (`data/paper_case_study.toml`, embedded),
 //! for the "paper" column of the case study. Nothing here feeds a model.
 
 use std::sync::OnceLock;

@@ -310,7 +310,7 @@ mod tests {
 
     #[test]
     fn appendix_b_matches_transcription() {
-        // Independent transcription: shared/reference/data/case_study.toml (embedded).
+        // Independent transcription: data/paper_case_study.toml (embedded).
         let table: toml::Table = crate::reference::PAPER_CASE_STUDY_TOML.parse().unwrap();
         for set in RailSet::ALL {
             let rows = table["rail_modes"][set.name()].as_array().unwrap();

@@ -1,5 +1,5 @@
 //! Third-octave roughness spectrum in dB re 1 µm (EN 15610 / ISO 3095 conventions,
-//! shared/reference/data/roughness_bands.md; Section 3, Fig. 4b).
+//! band conventions in docs/models.md; Section 3, Fig. 4b).
 //!
 //! Bands are base-ten third octaves in wavenumber: centre k_c = 10^(j/10) m⁻¹,
 //! edges k_c·10^(±1/20); the nominal centre wavelengths are the R10 series
