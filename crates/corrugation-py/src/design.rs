@@ -5,10 +5,11 @@
 use crate::convert::{interruptible, json_text, value_error, OrPy};
 use crate::models::Site;
 use corrugation::control::StationSpeeds;
+use corrugation::design::report::{budget_rows, json as design_json};
 use corrugation::design::strategy::absolute_files;
 use corrugation::design::{
-    design as run_design, design_for_budgets, Baseline, DesignOptions, DesignProblem, Evaluation,
-    Family, Limits, SearchOptions, Strategy, TractionSetup,
+    design as run_design, Baseline, DesignOptions, DesignProblem, Family, Limits, SearchOptions,
+    TractionSetup,
 };
 use corrugation::field::{analyse_campaign, load_campaign, FieldOptions};
 use corrugation::growth::WavelengthRange;
@@ -17,7 +18,7 @@ use corrugation::plan::{
     model_rate, plan as run_plan, strategy_effect, FieldRate, ModelUncertainty, PlanInputs,
     StrategyEffect,
 };
-use corrugation::units::{kmh_to_ms, ms_to_kmh};
+use corrugation::units::kmh_to_ms;
 use pyo3::prelude::*;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -33,69 +34,6 @@ fn base_dir(site: &corrugation::site::Site) -> PathBuf {
         Some(d) if p.is_file() => d.to_path_buf(),
         _ => PathBuf::from("."),
     }
-}
-
-fn family_name(f: Family) -> String {
-    match f {
-        Family::Spread => "spread".into(),
-        Family::Classes(k) => format!("{k} classes"),
-        Family::Band => "band".into(),
-    }
-}
-
-/// An evaluated strategy with the keys of `design --json`'s `best`.
-fn evaluation_json(e: &Evaluation) -> PyResult<Value> {
-    Ok(json!({
-        "growth_rate": e.growth.growth_rate,
-        "dominant_wavelength_m": e.growth.dominant_wavelength_m,
-        "dominant_frequency_hz": e.growth.dominant_frequency_hz,
-        "journey_time_penalty_s": e.journey_time_penalty_s,
-        "traction_relative_increase": e.traction_relative_increase,
-        "grind_interval_factor": e.grind_interval_factor,
-        "grinding_cost_saving_fraction": e.grinding_cost_saving_fraction,
-        "compliance": e.compliance,
-        "within_limits": e.feasible,
-        "strategy": e.strategy.to_json(),
-        "speed": to_value(&e.speed)?,
-    }))
-}
-
-/// A row of the budget table: label, budget (s) and the best strategy or why none.
-type BudgetRow = (String, Option<f64>, Result<Evaluation, String>);
-
-/// The rows of `design --budgets-s`: the best strategy per budget, then the paper's
-/// sd x2 scenarios at full and at 50 % compliance.
-fn budgets_json(
-    problem: &DesignProblem<'_>,
-    budgets: &[f64],
-    search: SearchOptions,
-) -> corrugation::Result<Vec<BudgetRow>> {
-    if budgets.is_empty() {
-        return Ok(Vec::new());
-    }
-    let mut rows: Vec<_> = design_for_budgets(problem, budgets, search)?
-        .into_iter()
-        .map(|(b, e)| {
-            (
-                format!("budget {b} s"),
-                Some(b),
-                e.map_err(|e| e.to_string()),
-            )
-        })
-        .collect();
-    for (label, c) in [
-        ("paper: sd ×2 (Section 5)", 1.0),
-        ("paper: sd ×2, 50 % compliance (Section 6.2)", 0.5),
-    ] {
-        rows.push((
-            label.to_string(),
-            None,
-            problem
-                .evaluate_at_compliance(&Strategy::Spread { sd_scale: 2.0 }, c)
-                .map_err(|e| e.to_string()),
-        ));
-    }
-    Ok(rows)
 }
 
 /// The speed strategy that slows corrugation most within the limits (the `design`
@@ -195,43 +133,14 @@ pub fn design(
                 pareto_points: pareto_points.min(50),
             },
         )?;
-        Ok((r, budgets_json(&problem, &budgets_s, search)?))
+        Ok((r, budget_rows(&problem, &budgets_s, search)?))
     })?;
     let mut best_site = s.clone();
     best_site.raw.speed = Some(result.best.speed.clone());
-    let budgets = budgets
-        .iter()
-        .map(|(label, b, e)| {
-            Ok(json!({
-                "label": label,
-                "journey_time_budget_s": b,
-                "result": match e { Ok(e) => evaluation_json(e)?, Err(m) => json!({"error": m}) },
-            }))
-        })
-        .collect::<PyResult<Vec<_>>>()?;
-    json_text(&json!({
-        "site": s.name,
-        "family": family_name(family),
-        "limits": {
-            "line_speed_kmh": ms_to_kmh(limits.line_speed),
-            "min_speed_kmh": ms_to_kmh(limits.min_speed),
-            "site_length_m": limits.site_length,
-            "journey_time_budget_s": limits.journey_time_budget,
-            "max_traction_increase": limits.max_traction_increase,
-            "compliance": limits.compliance,
-        },
-        "baseline": {
-            "growth_rate": result.baseline.growth_rate,
-            "dominant_wavelength_m": result.baseline.dominant_wavelength_m,
-            "journey_time_s": result.baseline_journey_time_s,
-            "mean_abs_accel_m_s2": result.baseline_mean_abs_accel_m_s2,
-        },
-        "best": evaluation_json(&result.best)?,
-        "pareto": to_value(&result.pareto)?,
-        "budgets": budgets,
-        "evaluations": result.evaluations,
-        "best_site_toml": best_site.to_toml().py()?,
-    }))
+    // The JSON of `design --json`, built where the CLI builds it.
+    let mut out = design_json(&s.name, &problem, &result, &budgets).py()?;
+    out["best_site_toml"] = Value::String(best_site.to_toml().py()?);
+    json_text(&out)
 }
 
 /// Where `plan`'s measured rate comes from (its arguments).
