@@ -14,8 +14,10 @@ import sys
 import time
 
 import numpy as np
-from scipy.linalg import expm
 from scipy.signal import lfilter
+
+# The same FOH step of one mode as the replay script (both mirror kernel.rs).
+from sim2d_replay_lfilter import coefficients as mode_coefficients
 
 KB, KC, OMEGA, ZETA = 2.4e-6, 0.785, 850.0, 0.014
 DX, N = 0.001, 24_000
@@ -23,24 +25,8 @@ NINE_MONTHS = 265_000
 
 
 def coefficients(h):
-    """Direct-form b, a and the first-step gains of the FOH step (as kernel.rs)."""
-    th = OMEGA * h
-    m = np.zeros((4, 4))
-    m[0, 1] = th
-    m[1, 0] = -th
-    m[1, 1] = -2 * ZETA * th
-    m[1, 2] = -KC * th
-    m[2, 3] = 1.0
-    e = expm(m)
-    phi = e[:2, :2]
-    ga = e[:2, 2] - e[:2, 3]
-    gb = e[:2, 3]
-    n0 = gb[0]
-    n1 = ga[0] - phi[1, 1] * gb[0] + phi[0, 1] * gb[1]
-    n2 = phi[0, 1] * ga[1] - phi[1, 1] * ga[0]
-    a1 = phi[0, 0] + phi[1, 1]
-    a2 = phi[0, 0] * phi[1, 1] - phi[0, 1] * phi[1, 0]
-    return np.array([n0, n1, n2]), np.array([1.0, -a1, a2]), ga[0]
+    """Direct-form b, a and the first-step gain of the FOH step (as kernel.rs)."""
+    return mode_coefficients(KC, OMEGA, ZETA, h)
 
 
 def main():
