@@ -3,6 +3,7 @@
 
 mod campaign;
 mod data_root;
+pub mod fixed;
 pub mod outputs;
 mod profile;
 mod receptance;

@@ -4,7 +4,7 @@
 //! encoders quantise position; a larger jitter means a dropped or duplicated sample,
 //! which would smear the spectrum). Streaming: one pass, values only.
 
-use super::{column_index, csv_reader, csv_reader_from, line_of_record, parse_field_in};
+use super::{column_index, csv_reader, csv_reader_from, fixed, line_of_record, parse_field_in};
 use crate::error::{short, Error, Result};
 use std::path::Path;
 
@@ -60,7 +60,10 @@ impl Profile {
         let mut s = String::with_capacity(self.heights_m.len() * 24 + 32);
         s.push_str("distance_m,height_um\n");
         for (i, h) in self.heights_m.iter().enumerate() {
-            s.push_str(&format!("{:.6},{:.6}\n", self.distance_m(i), h * 1e6));
+            fixed::push_fixed(&mut s, self.distance_m(i), 6);
+            s.push(',');
+            fixed::push_fixed(&mut s, h * 1e6, 6);
+            s.push('\n');
         }
         s
     }
