@@ -464,3 +464,30 @@ fn a_failed_3d_run_names_its_site_and_profile() {
         &["site3d.toml", "profile_03_months.csv"],
     );
 }
+
+/// A bad row after comment and blank lines is named by the file's own line (before
+/// the fix, the csv crate's count: line 3 for the speed log below, line 7 for the
+/// profile).
+#[test]
+fn errors_after_comment_lines_name_the_files_line() {
+    let d = dir("comment-lines");
+    let speeds = write(&d, "speeds.csv", "speed_kmh\n50\n# c\n\n# c2\nabc\n");
+    fails_with(&["speeds", &speeds], &["speeds.csv:6:", "abc"]);
+    let profile = write(
+        &d,
+        "profile.csv",
+        "# one\n# two\ndistance_m,height_um\n0.000,1\n\n0.001,2\n# mid\n0.002,abc\n",
+    );
+    fails_with(
+        &[
+            "simulate-2d",
+            "--profile",
+            &profile,
+            "--passes",
+            "1",
+            "--out",
+            &d.join("out").display().to_string(),
+        ],
+        &["profile.csv:8:", "height_um"],
+    );
+}

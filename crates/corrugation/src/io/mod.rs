@@ -121,31 +121,95 @@ pub fn csv_reader_from<R: std::io::Read>(reader: R) -> csv::Reader<R> {
         .from_reader(reader)
 }
 
-/// Index of `column` in the header of `path`, or an error naming the file.
+/// CSV text being read and the name it has in messages. Errors name the line as
+/// the file counts it: the csv crate's own line count leaves out the comment and
+/// blank lines before a record (and miscounts `\r\n` files), so the line is found
+/// from the record's byte offset, on the error path only: a file is read again, text
+/// in memory is scanned.
+#[derive(Debug, Clone, Copy)]
+pub struct Source<'a> {
+    pub path: &'a Path,
+    bytes: Option<&'a [u8]>,
+}
+
+impl<'a> Source<'a> {
+    /// The file at `path` (streamed by the reader; re-read only for a message).
+    pub fn file(path: &'a Path) -> Self {
+        Source { path, bytes: None }
+    }
+
+    /// Text in memory, named `path` in messages.
+    pub fn bytes(path: &'a Path, bytes: &'a [u8]) -> Self {
+        Source {
+            path,
+            bytes: Some(bytes),
+        }
+    }
+
+    /// Line (1-based) of the record that the csv crate placed at `position`.
+    pub fn line_at(&self, position: Option<&csv::Position>) -> u64 {
+        let byte = position.map_or(0, |p| p.byte());
+        let exact = match self.bytes {
+            Some(bytes) => record_line(bytes, byte),
+            None => std::fs::File::open(self.path)
+                .ok()
+                .and_then(|f| record_line(std::io::BufReader::new(f), byte)),
+        };
+        exact.unwrap_or_else(|| position.map_or(1, |p| p.line()))
+    }
+
+    /// Line (1-based) of `record`.
+    pub fn line_of(&self, record: &csv::StringRecord) -> u64 {
+        self.line_at(record.position())
+    }
+
+    /// A data error at `record`'s line.
+    pub fn error_at(&self, record: &csv::StringRecord, message: impl Into<String>) -> Error {
+        Error::data(self.path, self.line_of(record), message)
+    }
+
+    /// A data error at the header's line (the first line that is not a comment).
+    pub fn header_error(&self, message: impl Into<String>) -> Error {
+        Error::data(self.path, self.line_at(None), message)
+    }
+}
+
+/// The line of the first record at or after byte `byte`: the csv crate's position
+/// of a record is where the previous one ended, so the lines the reader skips in
+/// between (empty, `\r` only, starting with `#`) are passed over.
+fn record_line<B: std::io::BufRead>(text: B, byte: u64) -> Option<u64> {
+    let mut start = 0u64;
+    for (i, line) in text.split(b'\n').enumerate() {
+        let line = line.ok()?;
+        let content = line.strip_suffix(b"\r").unwrap_or(&line);
+        let skipped = content.is_empty() || content.starts_with(b"#");
+        if start >= byte && !skipped {
+            return Some(i as u64 + 1);
+        }
+        start += line.len() as u64 + 1;
+    }
+    None
+}
+
+/// Index of `column` in the header, or an error naming the file.
 pub fn column_index<R: std::io::Read>(
     rdr: &mut csv::Reader<R>,
-    path: &Path,
+    src: &Source,
     column: &str,
 ) -> Result<usize> {
     let headers = rdr
         .headers()
-        .map_err(|e| Error::data(path, 1, format!("cannot read header: {e}")))?;
+        .map_err(|e| src.header_error(format!("cannot read header: {e}")))?;
     if headers.is_empty() {
-        return Err(Error::data(
-            path,
-            1,
-            format!("empty file: no header row, missing column `{column}`"),
-        ));
+        return Err(src.header_error(format!(
+            "empty file: no header row, missing column `{column}`"
+        )));
     }
     headers.iter().position(|h| h == column).ok_or_else(|| {
-        Error::data(
-            path,
-            1,
-            format!(
-                "missing column `{column}` (header starts `{}`)",
-                excerpt(&headers.iter().collect::<Vec<_>>().join(","))
-            ),
-        )
+        src.header_error(format!(
+            "missing column `{column}` (header starts `{}`)",
+            excerpt(&headers.iter().collect::<Vec<_>>().join(","))
+        ))
     })
 }
 
@@ -154,10 +218,9 @@ pub fn column_index<R: std::io::Read>(
 pub fn next_record<R: std::io::Read>(
     rdr: &mut csv::Reader<R>,
     record: &mut csv::StringRecord,
-    path: &Path,
+    src: &Source,
 ) -> Result<bool> {
     rdr.read_record(record).map_err(|e| {
-        let line = e.position().map(|p| p.line()).unwrap_or(1);
         let message = match e.kind() {
             csv::ErrorKind::UnequalLengths {
                 expected_len, len, ..
@@ -165,32 +228,29 @@ pub fn next_record<R: std::io::Read>(
             csv::ErrorKind::Utf8 { .. } => "not valid UTF-8 text".to_string(),
             _ => excerpt(&e.to_string()),
         };
-        Error::data(path, line, message)
+        Error::data(src.path, src.line_at(e.position()), message)
     })
 }
 
-/// Line of a record (1-based), for messages.
-pub fn line_of_record(record: &csv::StringRecord) -> u64 {
-    record.position().map(|p| p.line()).unwrap_or(1)
-}
-
 /// Parses a finite number in column `col` of a record, naming file and line on error.
-pub fn parse_field(record: &csv::StringRecord, col: usize, name: &str, path: &Path) -> Result<f64> {
-    let line = line_of_record(record);
+pub fn parse_field(
+    record: &csv::StringRecord,
+    col: usize,
+    name: &str,
+    src: &Source,
+) -> Result<f64> {
     let text = record
         .get(col)
-        .ok_or_else(|| Error::data(path, line, format!("missing value of `{name}`")))?;
+        .ok_or_else(|| src.error_at(record, format!("missing value of `{name}`")))?;
     let v: f64 = text.parse().map_err(|_| {
-        Error::data(
-            path,
-            line,
+        src.error_at(
+            record,
             format!("`{name}` is not a number: \"{}\"", excerpt(text)),
         )
     })?;
     if !v.is_finite() {
-        return Err(Error::data(
-            path,
-            line,
+        return Err(src.error_at(
+            record,
             format!("`{name}` is not finite: \"{}\"", excerpt(text)),
         ));
     }
@@ -204,14 +264,13 @@ pub fn parse_field_in(
     record: &csv::StringRecord,
     col: usize,
     name: &str,
-    path: &Path,
+    src: &Source,
     (lo, hi): (f64, f64),
 ) -> Result<f64> {
-    let v = parse_field(record, col, name, path)?;
+    let v = parse_field(record, col, name, src)?;
     if !(lo..=hi).contains(&v) {
-        return Err(Error::data(
-            path,
-            line_of_record(record),
+        return Err(src.error_at(
+            record,
             format!(
                 "`{name}` = {} is outside the plausible range [{}, {}]",
                 short(v),
@@ -267,6 +326,50 @@ pub(crate) fn test_file(tag: &str, name: &str, text: &str) -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The line named in an error is the file's own line (counted by hand in each
+    /// text below) when comment and blank lines come before the bad row, with `\n`
+    /// and `\r\n` line ends, from a file and from text in memory.
+    #[test]
+    fn lines_after_comments_and_blank_lines_are_the_files_own() {
+        let cases: [(&str, &str, u64); 6] = [
+            (
+                "profile",
+                "# one\n# two\ndistance_m,height_um\n0.000,1\n\n0.001,2\n# mid\n0.002,abc\n",
+                8,
+            ),
+            ("speeds", "speed_kmh\r\n50\r\n# c\r\n\r\n# c2\r\nabc\r\n", 6),
+            ("speeds", "# header follows\n\nspeed\n50\n", 3),
+            ("speeds", "speed_kmh\n# only a comment\n\n", 1),
+            (
+                "profile",
+                "distance_m,height_um\n0,1\n# gap\n\n0.001,2,3\n",
+                5,
+            ),
+            ("transverse", "y_mm,z_mm\n-2,0\n# note\n-3,0\n", 4),
+        ];
+        for (i, (reader, text, line)) in cases.into_iter().enumerate() {
+            let path = test_file("io", &format!("lines{i}.csv"), text);
+            let (from_file, from_bytes) = match reader {
+                "profile" => (
+                    read_profile(&path).map(|_| ()),
+                    read_profile_from(text.as_bytes(), &path).map(|_| ()),
+                ),
+                "speeds" => (
+                    read_speed_log(&path).map(|_| ()),
+                    read_speed_log_from(text.as_bytes(), &path).map(|_| ()),
+                ),
+                _ => (
+                    read_transverse_profile(&path).map(|_| ()),
+                    read_transverse_profile_from(text.as_bytes(), &path).map(|_| ()),
+                ),
+            };
+            let expected = format!("lines{i}.csv:{line}:");
+            for e in [from_file.unwrap_err(), from_bytes.unwrap_err()] {
+                assert!(e.to_string().contains(&expected), "case {i}: {e}");
+            }
+        }
+    }
 
     #[test]
     fn ragged_rows_are_errors_naming_file_and_line() {

@@ -4,7 +4,7 @@
 //! encoders quantise position; a larger jitter means a dropped or duplicated sample,
 //! which would smear the spectrum). Streaming: one pass, values only.
 
-use super::{column_index, csv_reader, csv_reader_from, fixed, line_of_record, parse_field_in};
+use super::{column_index, csv_reader, csv_reader_from, fixed, parse_field_in, Source};
 use crate::error::{short, Error, Result};
 use std::path::Path;
 
@@ -71,36 +71,34 @@ impl Profile {
 
 /// Reads a profile CSV; errors name the file and line.
 pub fn read_profile(path: &Path) -> Result<Profile> {
-    read_rows(csv_reader(path)?, path)
+    read_rows(csv_reader(path)?, &Source::file(path))
 }
 
 /// Reads profile CSV text from any reader; `path` names it in errors.
-pub fn read_profile_from<R: std::io::Read>(reader: R, path: &Path) -> Result<Profile> {
-    read_rows(csv_reader_from(reader), path)
+pub fn read_profile_from(bytes: &[u8], path: &Path) -> Result<Profile> {
+    read_rows(csv_reader_from(bytes), &Source::bytes(path, bytes))
 }
 
 /// One streaming pass over the rows: values only, checks as they come.
-fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<Profile> {
-    let dcol = column_index(&mut rdr, path, "distance_m")?;
-    let hcol = column_index(&mut rdr, path, "height_um")?;
+fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, src: &Source) -> Result<Profile> {
+    let dcol = column_index(&mut rdr, src, "distance_m")?;
+    let hcol = column_index(&mut rdr, src, "height_um")?;
     let mut record = csv::StringRecord::new();
     let mut heights = Vec::new();
     let (mut first, mut prev) = (f64::NAN, f64::NAN);
     let mut first_step = f64::NAN;
     loop {
-        if !super::next_record(&mut rdr, &mut record, path)? {
+        if !super::next_record(&mut rdr, &mut record, src)? {
             break;
         }
-        let line = line_of_record(&record);
-        let d = parse_field_in(&record, dcol, "distance_m", path, DISTANCE_RANGE_M)?;
-        let h = parse_field_in(&record, hcol, "height_um", path, HEIGHT_RANGE_UM)?;
+        let d = parse_field_in(&record, dcol, "distance_m", src, DISTANCE_RANGE_M)?;
+        let h = parse_field_in(&record, hcol, "height_um", src, HEIGHT_RANGE_UM)?;
         if heights.is_empty() {
             first = d;
         } else {
             if d <= prev {
-                return Err(Error::data(
-                    path,
-                    line,
+                return Err(src.error_at(
+                    &record,
                     format!(
                         "distance_m must increase: {} after {}",
                         short(d),
@@ -118,9 +116,8 @@ fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<P
             if (step - mean_step).abs() > SPACING_TOLERANCE * mean_step
                 || (step - first_step).abs() > SPACING_TOLERANCE * first_step + 1e-9
             {
-                return Err(Error::data(
-                    path,
-                    line,
+                return Err(src.error_at(
+                    &record,
                     format!(
                         "non-uniform spacing: step {} m, expected {} m (±{} %)",
                         short(step),
@@ -134,11 +131,10 @@ fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<P
         heights.push(h * 1e-6);
     }
     if heights.len() < 2 {
-        return Err(Error::data(
-            path,
-            1,
-            format!("needs at least two samples, found {}", heights.len()),
-        ));
+        return Err(src.header_error(format!(
+            "needs at least two samples, found {}",
+            heights.len()
+        )));
     }
     let spacing = (prev - first) / (heights.len() - 1) as f64;
     Profile::new(first, spacing, heights)

@@ -1,9 +1,7 @@
 //! Receptance reader and writer: CSV `frequency_hz,real_m_per_n,imag_m_per_n`
 //! (DESIGN.md), strictly increasing positive frequencies, finite values.
 
-use super::{
-    column_index, csv_reader, csv_reader_from, line_of_record, parse_field, parse_field_in,
-};
+use super::{column_index, csv_reader, csv_reader_from, parse_field, parse_field_in, Source};
 use crate::dynamics::MeasuredReceptance;
 use crate::error::{short, Error, Result};
 
@@ -16,42 +14,39 @@ use std::path::Path;
 
 /// Reads a receptance CSV; errors name the file and line.
 pub fn read_receptance(path: &Path) -> Result<MeasuredReceptance> {
-    read_rows(csv_reader(path)?, path)
+    read_rows(csv_reader(path)?, &Source::file(path))
 }
 
 /// Reads receptance CSV text from any reader; `path` names it in errors.
-pub fn read_receptance_from<R: std::io::Read>(
-    reader: R,
-    path: &Path,
-) -> Result<MeasuredReceptance> {
-    read_rows(csv_reader_from(reader), path)
+pub fn read_receptance_from(bytes: &[u8], path: &Path) -> Result<MeasuredReceptance> {
+    read_rows(csv_reader_from(bytes), &Source::bytes(path, bytes))
 }
 
-fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<MeasuredReceptance> {
-    let cf = column_index(&mut rdr, path, "frequency_hz")?;
-    let cr = column_index(&mut rdr, path, "real_m_per_n")?;
-    let ci = column_index(&mut rdr, path, "imag_m_per_n")?;
+fn read_rows<R: std::io::Read>(
+    mut rdr: csv::Reader<R>,
+    src: &Source,
+) -> Result<MeasuredReceptance> {
+    let cf = column_index(&mut rdr, src, "frequency_hz")?;
+    let cr = column_index(&mut rdr, src, "real_m_per_n")?;
+    let ci = column_index(&mut rdr, src, "imag_m_per_n")?;
     let (mut freq, mut values) = (Vec::new(), Vec::new());
     let mut record = csv::StringRecord::new();
     loop {
-        if !super::next_record(&mut rdr, &mut record, path)? {
+        if !super::next_record(&mut rdr, &mut record, src)? {
             break;
         }
-        let line = line_of_record(&record);
-        let f = parse_field(&record, cf, "frequency_hz", path)?;
+        let f = parse_field(&record, cf, "frequency_hz", src)?;
         if f <= 0.0 {
-            return Err(Error::data(
-                path,
-                line,
+            return Err(src.error_at(
+                &record,
                 format!("frequency_hz must be > 0, got {}", short(f)),
             ));
         }
-        let f = parse_field_in(&record, cf, "frequency_hz", path, FREQUENCY_RANGE_HZ)?;
+        let f = parse_field_in(&record, cf, "frequency_hz", src, FREQUENCY_RANGE_HZ)?;
         if let Some(&prev) = freq.last() {
             if f <= prev {
-                return Err(Error::data(
-                    path,
-                    line,
+                return Err(src.error_at(
+                    &record,
                     format!(
                         "frequency_hz must increase strictly ({} then {})",
                         short(prev),
@@ -60,19 +55,15 @@ fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<M
                 ));
             }
         }
-        let re = parse_field_in(&record, cr, "real_m_per_n", path, RECEPTANCE_RANGE_M_PER_N)?;
-        let im = parse_field_in(&record, ci, "imag_m_per_n", path, RECEPTANCE_RANGE_M_PER_N)?;
+        let re = parse_field_in(&record, cr, "real_m_per_n", src, RECEPTANCE_RANGE_M_PER_N)?;
+        let im = parse_field_in(&record, ci, "imag_m_per_n", src, RECEPTANCE_RANGE_M_PER_N)?;
         freq.push(f);
         values.push(Complex64::new(re, im));
     }
     if freq.len() < 2 {
-        return Err(Error::data(
-            path,
-            1,
-            format!("needs at least two rows, found {}", freq.len()),
-        ));
+        return Err(src.header_error(format!("needs at least two rows, found {}", freq.len())));
     }
-    MeasuredReceptance::new(freq, values, &path.display().to_string())
+    MeasuredReceptance::new(freq, values, &src.path.display().to_string())
 }
 
 /// Fewest rows of a measured receptance for a modal fit (`tune`) or a dominant

@@ -1,43 +1,38 @@
 //! Speed-log reader: CSV with a `speed_kmh` column (one row per bogie pass; other
 //! columns ignored), streamed so that logs of 10^7 passes need only their values.
 
-use super::{column_index, csv_reader, csv_reader_from, line_of_record, parse_field};
-use crate::error::{short, Error, Result};
+use super::{column_index, csv_reader, csv_reader_from, parse_field, Source};
+use crate::error::{short, Result};
 use crate::site::SPEED_RANGE_KMH;
 use std::path::Path;
 
 /// Reads the `speed_kmh` column. Every speed must be finite and inside
 /// [`SPEED_RANGE_KMH`]; at least two rows.
 pub fn read_speed_log(path: &Path) -> Result<Vec<f64>> {
-    read_rows(csv_reader(path)?, path)
+    read_rows(csv_reader(path)?, &Source::file(path))
 }
 
 /// Reads a speed log from any reader; `path` names it in errors.
-pub fn read_speed_log_from<R: std::io::Read>(reader: R, path: &Path) -> Result<Vec<f64>> {
-    read_rows(csv_reader_from(reader), path)
+pub fn read_speed_log_from(bytes: &[u8], path: &Path) -> Result<Vec<f64>> {
+    read_rows(csv_reader_from(bytes), &Source::bytes(path, bytes))
 }
 
-fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<Vec<f64>> {
-    let col = column_index(&mut rdr, path, "speed_kmh")?;
+fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, src: &Source) -> Result<Vec<f64>> {
+    let col = column_index(&mut rdr, src, "speed_kmh")?;
     let mut speeds = Vec::new();
     let mut record = csv::StringRecord::new();
     loop {
-        if !super::next_record(&mut rdr, &mut record, path)? {
+        if !super::next_record(&mut rdr, &mut record, src)? {
             break;
         }
-        let v = parse_field(&record, col, "speed_kmh", path)?;
+        let v = parse_field(&record, col, "speed_kmh", src)?;
         if v <= 0.0 {
-            return Err(Error::data(
-                path,
-                line_of_record(&record),
-                format!("speed_kmh must be > 0, got {}", short(v)),
-            ));
+            return Err(src.error_at(&record, format!("speed_kmh must be > 0, got {}", short(v))));
         }
         let (lo, hi) = SPEED_RANGE_KMH;
         if !(lo..=hi).contains(&v) {
-            return Err(Error::data(
-                path,
-                line_of_record(&record),
+            return Err(src.error_at(
+                &record,
                 format!(
                     "speed_kmh = {} is outside the plausible range [{}, {}] km/h",
                     short(v),
@@ -49,11 +44,7 @@ fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<V
         speeds.push(v);
     }
     if speeds.len() < 2 {
-        return Err(Error::data(
-            path,
-            1,
-            format!("needs at least two speeds, found {}", speeds.len()),
-        ));
+        return Err(src.header_error(format!("needs at least two speeds, found {}", speeds.len())));
     }
     Ok(speeds)
 }

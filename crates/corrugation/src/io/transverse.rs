@@ -6,9 +6,7 @@
 //! - rail: y from the rail's centre line, z the height of the head (0 at the crown,
 //!   negative below).
 
-use super::{
-    column_index, csv_reader, csv_reader_from, line_of_record, next_record, parse_field_in,
-};
+use super::{column_index, csv_reader, csv_reader_from, next_record, parse_field_in, Source};
 use crate::error::{Error, Result};
 use std::path::Path;
 
@@ -65,29 +63,25 @@ pub const COORDINATE_RANGE_MM: (f64, f64) = (-1e3, 1e3);
 
 /// Reads a transverse profile; errors name the file and line.
 pub fn read_transverse_profile(path: &Path) -> Result<TransverseProfile> {
-    read_rows(csv_reader(path)?, path)
+    read_rows(csv_reader(path)?, &Source::file(path))
 }
 
 /// Reads transverse-profile CSV text from any reader; `path` names it in errors.
-pub fn read_transverse_profile_from<R: std::io::Read>(
-    reader: R,
-    path: &Path,
-) -> Result<TransverseProfile> {
-    read_rows(csv_reader_from(reader), path)
+pub fn read_transverse_profile_from(bytes: &[u8], path: &Path) -> Result<TransverseProfile> {
+    read_rows(csv_reader_from(bytes), &Source::bytes(path, bytes))
 }
 
-fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<TransverseProfile> {
-    let ycol = column_index(&mut rdr, path, "y_mm")?;
-    let zcol = column_index(&mut rdr, path, "z_mm")?;
+fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, src: &Source) -> Result<TransverseProfile> {
+    let ycol = column_index(&mut rdr, src, "y_mm")?;
+    let zcol = column_index(&mut rdr, src, "z_mm")?;
     let mut record = csv::StringRecord::new();
     let (mut y, mut z) = (Vec::new(), Vec::new());
-    while next_record(&mut rdr, &mut record, path)? {
-        let yv = parse_field_in(&record, ycol, "y_mm", path, COORDINATE_RANGE_MM)? * 1e-3;
-        let zv = parse_field_in(&record, zcol, "z_mm", path, COORDINATE_RANGE_MM)? * 1e-3;
+    while next_record(&mut rdr, &mut record, src)? {
+        let yv = parse_field_in(&record, ycol, "y_mm", src, COORDINATE_RANGE_MM)? * 1e-3;
+        let zv = parse_field_in(&record, zcol, "z_mm", src, COORDINATE_RANGE_MM)? * 1e-3;
         if let Some(&prev) = y.last() {
             if !(yv > prev) {
-                let line = line_of_record(&record);
-                return Err(Error::data(path, line, "`y_mm` must increase strictly"));
+                return Err(src.error_at(&record, "`y_mm` must increase strictly"));
             }
         }
         y.push(yv);
@@ -95,7 +89,7 @@ fn read_rows<R: std::io::Read>(mut rdr: csv::Reader<R>, path: &Path) -> Result<T
     }
     // A whole-file condition (too few points): no line to name.
     TransverseProfile::new(y, z).map_err(|e| Error::Parse {
-        file: path.display().to_string(),
+        file: src.path.display().to_string(),
         message: e.to_string(),
     })
 }

@@ -86,6 +86,7 @@ impl Network {
     /// Parses network CSV text; `path` names it and its folder resolves file columns.
     pub fn from_csv_str(text: &str, path: &Path) -> Result<Self> {
         let base = path.parent().unwrap_or(Path::new("."));
+        let src = crate::io::Source::bytes(path, text.as_bytes());
         // Flexible: a row with the wrong number of fields is that site's error (checked
         // below), not the file's.
         let mut rdr = csv::ReaderBuilder::new()
@@ -95,7 +96,7 @@ impl Network {
             .from_reader(text.as_bytes());
         let header: Vec<String> = rdr
             .headers()
-            .map_err(|e| Error::data(path, 1, format!("cannot read header: {e}")))?
+            .map_err(|e| src.header_error(format!("cannot read header: {e}")))?
             .iter()
             .map(str::to_string)
             .collect();
@@ -104,9 +105,8 @@ impl Network {
         let mut bad_rows = Vec::new();
         let mut seen = HashSet::new();
         let mut record = csv::StringRecord::new();
-        let lines: Vec<&str> = text.lines().collect();
-        while crate::io::next_record(&mut rdr, &mut record, path)? {
-            let line = record_line(&lines, record.position().map_or(1, |p| p.line()));
+        while crate::io::next_record(&mut rdr, &mut record, &src)? {
+            let line = src.line_of(&record);
             let site_id = record.get(cols.site_id).unwrap_or("").to_string();
             let row = if record.len() != header.len() {
                 Err(format!(
@@ -134,7 +134,7 @@ impl Network {
             }
         }
         if sites.is_empty() && bad_rows.is_empty() {
-            return Err(Error::data(path, 1, "no sites (only a header)"));
+            return Err(src.header_error("no sites (only a header)"));
         }
         Ok(Network {
             source: path.to_path_buf(),
@@ -142,21 +142,6 @@ impl Network {
             bad_rows,
         })
     }
-}
-
-/// The line of a record: the csv reader reports the line where it started reading,
-/// before the blank and comment lines it skipped; the record is on the first line
-/// from there that is neither.
-fn record_line(lines: &[&str], start: u64) -> u64 {
-    let mut line = start.max(1);
-    while let Some(t) = lines.get(line as usize - 1) {
-        let t = t.trim();
-        if !(t.is_empty() || t.starts_with('#')) {
-            break;
-        }
-        line += 1;
-    }
-    line
 }
 
 /// Column positions of a header.
