@@ -4,12 +4,12 @@
 //! Every function returns the JSON text of its result; the Python layer
 //! (`corrugation._screen`) turns it into rows.
 
-use crate::convert::{json_text, value_error, OrPy};
+use crate::convert::{interruptible, json_text, value_error, OrPy};
 use corrugation::control::GrindAmplitudes;
 use corrugation::screen::{
     batches, catalog::Catalog, merge_reports, network::Network, physical::NodeCache, report,
-    screen_network, screen_sites, sites_by_id, store, strategy, ScreenInputs, ScreenReport,
-    ScreenSettings, SiteFailure, SiteResult,
+    screen_network_until, screen_sites_until, sites_by_id, store, strategy, ScreenInputs,
+    ScreenReport, ScreenSettings, SiteFailure, SiteResult,
 };
 use pyo3::prelude::*;
 use serde_json::json;
@@ -72,22 +72,28 @@ fn catalog(network_csv: &Path, types: Option<&Path>) -> PyResult<Catalog> {
     }
 }
 
-/// Runs `work` in a rayon pool of `threads` threads (None: the global pool, every core).
-fn in_pool<T: Send>(threads: Option<usize>, work: impl FnOnce() -> T + Send) -> PyResult<T> {
-    match threads {
-        None => Ok(work()),
-        Some(n) => {
-            if !(1..=1024).contains(&n) {
-                return Err(value_error(format!(
-                    "invalid `threads`: must be in [1, 1024], got {n}"
-                )));
-            }
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
-                .build()
-                .map_err(|e| value_error(e.to_string()))?;
-            Ok(pool.install(work))
-        }
+/// A rayon pool of `threads` threads (None: the global pool, every core).
+fn pool(threads: Option<usize>) -> PyResult<Option<rayon::ThreadPool>> {
+    let Some(n) = threads else {
+        return Ok(None);
+    };
+    if !(1..=1024).contains(&n) {
+        return Err(value_error(format!(
+            "invalid `threads`: must be in [1, 1024], got {n}"
+        )));
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .map(Some)
+        .map_err(|e| value_error(e.to_string()))
+}
+
+/// Runs `work` in `pool` (None: the global pool).
+fn run_in<T: Send>(pool: &Option<rayon::ThreadPool>, work: impl FnOnce() -> T + Send) -> T {
+    match pool {
+        Some(p) => p.install(work),
+        None => work(),
     }
 }
 
@@ -203,13 +209,15 @@ pub fn screen_network_local(
         catalog: &catalog,
         settings: &settings,
     };
-    let rep = py.detach(|| {
-        in_pool(threads, || {
+    let pool = pool(threads)?;
+    // Ctrl-C stops the run; the sites finished so far stay in `out_dir`.
+    let rep = interruptible(py, |stop| {
+        run_in(&pool, || {
             let st: &dyn store::ResultStore = match &folder_store {
                 Some(s) => s,
                 None => &store::NoStore,
             };
-            screen_network(&network, &inputs, st, &cache, &|_| {})
+            screen_network_until(&network, &inputs, st, &cache, &|_| {}, stop)
         })
     })?;
     outputs(&rep, out_dir.as_deref())
@@ -287,9 +295,10 @@ pub fn screen_batch(
         catalog: &catalog,
         settings: &settings,
     };
-    let rep = py.detach(|| {
-        in_pool(threads, || {
-            screen_sites(&sites, &inputs, &store::NoStore, &cache, &|_| {})
+    let pool = pool(threads)?;
+    let rep = interruptible(py, |stop| {
+        run_in(&pool, || {
+            screen_sites_until(&sites, &inputs, &store::NoStore, &cache, &|_| {}, stop)
         })
     })?;
     json_text(&report_json(&rep))

@@ -104,6 +104,25 @@ def test_in_process_screen_equals_cli(network, tmp_path):
 
 
 @needs_cli
+def test_ctrl_c_stops_an_in_process_screen(network, tmp_path):
+    """At the default node step the two physical sites take some 20 s of CPU; a
+    SIGINT after 1 s stops the run at its next site or speed node."""
+    import threading
+    import time
+
+    net, strategies, _ = network
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        c.screen(net, strategies, out_dir=tmp_path / "out")
+    assert time.monotonic() - start < 8.0
+    # The analytic sites, finished before the stop, are kept for a rerun to reuse
+    # (the resume itself: screen::tests::a_stopped_run_is_cancelled_and_resumes).
+    assert len(list((tmp_path / "out" / "sites").iterdir())) >= 100
+
+
+@needs_cli
 def test_screen_without_strategies_is_the_baseline(network):
     net, _, cli_dir = network
     r = c.screen(net, node_step_kmh=float(NODE_STEP))

@@ -49,6 +49,7 @@ use physical::{NodeCache, NodeGrowth, PhysicalModel};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use store::ResultStore;
 use strategy::Strategy;
@@ -413,6 +414,25 @@ pub fn screen_sites(
     cache: &NodeCache,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> ScreenReport {
+    let never = AtomicBool::new(false);
+    match screen_sites_until(sites, inputs, store, cache, progress, &never) {
+        Ok(report) => report,
+        Err(_) => unreachable!("a run whose stop flag is never set is not cancelled"),
+    }
+}
+
+/// [`screen_sites`] that stops early when `stop` is set (Ctrl-C in a caller): the
+/// sites and speed nodes not yet started are skipped, what finished stays in
+/// `store` and `cache` (a rerun resumes), and the result is [`Error::Cancelled`].
+pub fn screen_sites_until(
+    sites: &[NetworkSite],
+    inputs: &ScreenInputs,
+    store: &dyn ResultStore,
+    cache: &NodeCache,
+    progress: &(dyn Fn(Progress) + Sync),
+    stop: &AtomicBool,
+) -> Result<ScreenReport> {
+    let stopped = || stop.load(Ordering::Relaxed);
     let prepared: Vec<std::result::Result<PreparedSite, SiteFailure>> = sites
         .par_iter()
         .map(|row| {
@@ -461,6 +481,9 @@ pub fn screen_sites(
         let site = prepared[i]
             .as_ref()
             .expect("only prepared sites are evaluated");
+        if stopped() {
+            return Err(fail(&site.row, Error::Cancelled));
+        }
         let r = evaluate(site, inputs.strategies, inputs.settings, nodes)
             .and_then(|r| store.save(&r).map(|_| r))
             .map_err(|e| fail(&site.row, e));
@@ -479,7 +502,10 @@ pub fn screen_sites(
         let SiteModel::Physical(model) = &site.model else {
             continue;
         };
-        match group_node_values(model, wanted, cache, progress) {
+        if stopped() {
+            break;
+        }
+        match group_node_values(model, wanted, cache, progress, stop) {
             Ok((nodes, computed)) => {
                 nodes_computed += computed;
                 let results: Vec<_> = members
@@ -515,7 +541,10 @@ pub fn screen_sites(
         }
     }
     report.computed = report.results.len() - reused;
-    report
+    if stopped() {
+        return Err(Error::Cancelled);
+    }
+    Ok(report)
 }
 
 /// Nodes a configuration group needs: for every member and strategy distribution.
@@ -547,6 +576,7 @@ fn group_node_values(
     wanted: &[i64],
     cache: &NodeCache,
     progress: &(dyn Fn(Progress) + Sync),
+    stop: &AtomicBool,
 ) -> Result<(HashMap<i64, Arc<NodeGrowth>>, usize)> {
     let test_loop = physical::test_loop();
     let values: Vec<Result<(i64, Arc<NodeGrowth>, bool)>> = wanted
@@ -554,6 +584,7 @@ fn group_node_values(
         .map(|&n| {
             let r = match cache.get(&model.key, n) {
                 Some(g) => Ok((n, g, false)),
+                None if stop.load(Ordering::Relaxed) => Err(Error::Cancelled),
                 None => model
                     .compute_node(n, test_loop)
                     .and_then(|g| cache.insert(&model.key, n, g))
@@ -581,7 +612,23 @@ pub fn screen_network(
     cache: &NodeCache,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> ScreenReport {
-    let mut report = screen_sites(&network.sites, inputs, store, cache, progress);
+    let never = AtomicBool::new(false);
+    match screen_network_until(network, inputs, store, cache, progress, &never) {
+        Ok(report) => report,
+        Err(_) => unreachable!("a run whose stop flag is never set is not cancelled"),
+    }
+}
+
+/// [`screen_network`] that stops early when `stop` is set (see [`screen_sites_until`]).
+pub fn screen_network_until(
+    network: &Network,
+    inputs: &ScreenInputs,
+    store: &dyn ResultStore,
+    cache: &NodeCache,
+    progress: &(dyn Fn(Progress) + Sync),
+    stop: &AtomicBool,
+) -> Result<ScreenReport> {
+    let mut report = screen_sites_until(&network.sites, inputs, store, cache, progress, stop)?;
     let mut failures: Vec<SiteFailure> = network
         .bad_rows
         .iter()
@@ -594,7 +641,7 @@ pub fn screen_network(
         .collect();
     failures.sort_by_key(|f| f.line);
     report.failures = failures;
-    report
+    Ok(report)
 }
 
 /// Batches of a network for distributed runs: the sites of one physical
@@ -697,6 +744,60 @@ pub fn merge_reports(network: &Network, parts: Vec<ScreenReport>) -> ScreenRepor
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A stop flag set part-way (as Ctrl-C does) ends the run with `Cancelled`;
+    /// the sites finished before it are in the store, and a rerun reuses them and
+    /// gives the uninterrupted run's results.
+    #[test]
+    fn a_stopped_run_is_cancelled_and_resumes() {
+        let dir = std::env::temp_dir().join(format!("corr-screen-stop-{}", std::process::id()));
+        let g = generate::generate(generate::GeneratorSettings {
+            sites: 200,
+            seed: 5,
+            physical_fraction: 0.0,
+        })
+        .unwrap();
+        for (name, text) in &g.files {
+            let path = dir.join(name);
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(path, text).unwrap();
+        }
+        let network = Network::from_file(&dir.join("network.csv")).unwrap();
+        let strategies = strategy::parse_strategies(
+            "[[strategy]]\nname = \"x2\"\nsd_scale = 2.0\n",
+            &dir.join("s.toml"),
+        )
+        .unwrap();
+        let (catalog, settings) = (Catalog::shipped(), ScreenSettings::default());
+        let inputs = ScreenInputs {
+            strategies: &strategies,
+            strategies_text: "",
+            catalog: &catalog,
+            settings: &settings,
+        };
+        let cache = NodeCache::in_memory();
+        let whole = screen_network(&network, &inputs, &store::NoStore, &cache, &|_| {});
+        assert_eq!(whole.results.len(), 200);
+
+        let folder = store::FolderStore::new(&dir.join("store")).unwrap();
+        let stop = AtomicBool::new(false);
+        let steps = std::sync::atomic::AtomicUsize::new(0);
+        let stop_after_50 = |p: Progress| {
+            if matches!(p, Progress::Step) && steps.fetch_add(1, Ordering::SeqCst) + 1 >= 50 {
+                stop.store(true, Ordering::SeqCst);
+            }
+        };
+        let r = screen_network_until(&network, &inputs, &folder, &cache, &stop_after_50, &stop);
+        assert!(matches!(r, Err(Error::Cancelled)), "{r:?}");
+        let stored = std::fs::read_dir(dir.join("store")).unwrap().count();
+        // At least the 50 steps before the stop, and not all: the stop skips the rest.
+        assert!((50..200).contains(&stored), "{stored} sites stored");
+
+        let rerun = screen_network(&network, &inputs, &folder, &cache, &|_| {});
+        assert_eq!(rerun.reused, stored);
+        assert_eq!(rerun.results, whole.results);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     /// Batches screened separately and merged give the whole network's report: the
     /// same results bit for bit (a distributed run's correctness rests on it).
