@@ -2,7 +2,6 @@
 
 use anyhow::{Context, Result};
 use corrugation::io::DataRoot;
-pub use corrugation::io::{is_figure_of, CheckpointClock, OwnedOutputs};
 pub use corrugation::report::text::sci;
 use corrugation::site::Site;
 use std::io::Write;
@@ -91,11 +90,6 @@ pub fn print_json(value: &serde_json::Value) -> Result<()> {
     emit(&(corrugation::output::checked_json(value)? + "\n"))
 }
 
-/// Prints a plain text table (`corrugation::report::text::table`).
-pub fn print_table(header: &[&str], rows: &[Vec<String>]) {
-    let _ = emit(&corrugation::report::text::table(header, rows));
-}
-
 /// [`corrugation::format::parse_count`] as an argument parser: a whole number in
 /// `[MIN, MAX]` (`--points 0`, `--points 1e9`, `--passes -5` get the tool's messages).
 pub fn count_u64<const MIN: u64, const MAX: u64>(text: &str) -> Result<u64, String> {
@@ -139,11 +133,6 @@ pub fn numeric_args_take_hyphens(cmd: clap::Command) -> clap::Command {
                 a
             }
         })
-}
-
-/// A count (passes, points): an integer.
-pub fn count(v: f64) -> String {
-    corrugation::format::count(v)
 }
 
 /// Writes text atomically, with context.

@@ -5,6 +5,7 @@
 //! rail is the 3D model's: its mid-span and on-sleeper modal sets blended along the
 //! sleeper bay with the model's interpolation (`model_3d.bay_interpolation`), its
 //! unsprung mass per contact, and the force spectrum taken as the rms over the bay.
+//! [`WavelengthRequest::run`] is the command: files read, the report as text and JSON.
 
 use crate::dynamics::coupling::{
     lateral_contact_damping, lateral_impedance_ratio, vermeulen_johnson_gradient, BayCoupling,
@@ -13,9 +14,13 @@ use crate::dynamics::coupling::{
 use crate::dynamics::{ModalReceptance, RailReceptance, SdofTerm};
 use crate::error::{Error, Result};
 use crate::plot::{Chart, Series};
+use crate::report::text::{sci, Text};
 use crate::sim3d::params::Sim3dParams;
 use crate::sim3d::track::ModalTrack;
 use crate::sim3d::vehicle::Vehicle;
+use crate::site::Site;
+use crate::units::ms_to_kmh;
+use std::path::{Path, PathBuf};
 
 /// Rail positions `position` accepts.
 pub const POSITIONS: [&str; 4] = ["average", "mid-bay", "midspan", "sleeper"];
@@ -279,5 +284,230 @@ impl Prediction {
             ("_fig17_normal_force", fig17),
             ("_fig16_impedance_ratio", fig16),
         ]
+    }
+}
+
+/// The `wavelength` command's request: receptance files and values as the user gave
+/// them (wavelengths in mm); `None` takes the site's 3D model (see
+/// [`WavelengthOptions`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WavelengthRequest {
+    pub vertical_receptance: Option<PathBuf>,
+    pub lateral_receptance: Option<PathBuf>,
+    pub position: String,
+    pub unsprung_mass_kg: Option<f64>,
+    pub contact_stiffness_n_per_m: Option<f64>,
+    pub lateral_creepage: f64,
+    pub friction: f64,
+    pub min_wavelength_mm: f64,
+    pub max_wavelength_mm: f64,
+}
+
+/// The prediction at a site's mean speed, for the printed and JSON reports.
+pub struct WavelengthReport {
+    pub prediction: Prediction,
+    pub mean_speed_m_s: f64,
+    pub position: String,
+}
+
+/// A measured receptance file with enough rows in the band.
+fn load_receptance(path: Option<&Path>, band_hz: (f64, f64)) -> Result<Option<RailReceptance>> {
+    let Some(p) = path else { return Ok(None) };
+    let data = crate::io::read_receptance(p)
+        .map_err(|e| Error::Request(format!("cannot read receptance {}: {e}", p.display())))?;
+    crate::io::require_rows(&data, p, Some(band_hz))?;
+    Ok(Some(RailReceptance::Measured(data)))
+}
+
+impl WavelengthRequest {
+    /// Checks the request, reads the receptance files and predicts at the site's
+    /// mean speed (a site without valid 3D sections: the embedded Appendix B sets).
+    pub fn run(&self, site: &Site) -> Result<WavelengthReport> {
+        let mean = site.speed()?.mean();
+        if !POSITIONS.contains(&self.position.as_str()) {
+            return Err(Error::param(
+                "--position",
+                format!(
+                    "\"{}\" (average | mid-bay | midspan | sleeper)",
+                    self.position
+                ),
+            ));
+        }
+        let (lo, hi) = (self.min_wavelength_mm, self.max_wavelength_mm);
+        if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+            return Err(Error::Request(
+                "invalid wavelength band: need 0 < --min-wavelength-mm < --max-wavelength-mm"
+                    .into(),
+            ));
+        }
+        let band_hz = (mean / (hi * 1e-3), mean / (lo * 1e-3));
+        let options = WavelengthOptions {
+            vertical: load_receptance(self.vertical_receptance.as_deref(), band_hz)?,
+            lateral: load_receptance(self.lateral_receptance.as_deref(), band_hz)?,
+            position: self.position.clone(),
+            unsprung_mass_kg: self.unsprung_mass_kg,
+            model_3d: Sim3dParams::from_raw(&site.raw).ok(),
+            contact_stiffness_n_per_m: self.contact_stiffness_n_per_m,
+            lateral_creepage: self.lateral_creepage,
+            friction: self.friction,
+            min_wavelength_m: lo * 1e-3,
+            max_wavelength_m: hi * 1e-3,
+        };
+        Ok(WavelengthReport {
+            prediction: predict(&options, mean)?,
+            mean_speed_m_s: mean,
+            position: self.position.clone(),
+        })
+    }
+}
+
+impl WavelengthReport {
+    /// Writes Fig. 17 (STEM_fig17_normal_force) and Fig. 16
+    /// (STEM_fig16_impedance_ratio), SVG and PNG.
+    pub fn write_figures(&self, stem: &Path) -> Result<()> {
+        for (suffix, chart) in self.prediction.charts() {
+            chart.write(&crate::report::with_suffix(stem, suffix))?;
+        }
+        Ok(())
+    }
+
+    /// The largest |Z|/c in the band with the linear and the saturated damping.
+    fn max_ratios(&self) -> (f64, f64) {
+        let p = &self.prediction;
+        (
+            p.max_ratio(p.damping_linear_ns_per_m),
+            p.max_ratio(p.damping_saturated_ns_per_m),
+        )
+    }
+
+    /// The JSON (docs/json.md).
+    pub fn to_json(&self) -> serde_json::Value {
+        let p = &self.prediction;
+        let (max_lin, max_sat) = self.max_ratios();
+        serde_json::json!({
+            "dominant_frequency_hz": p.dominant.frequency_hz,
+            "dominant_wavelength_m": p.dominant_wavelength_m,
+            "peak_at_band_edge": p.dominant.at_band_edge,
+            "mean_speed_kmh": ms_to_kmh(self.mean_speed_m_s),
+            "unsprung_mass_kg": p.coupling.unsprung_mass_kg,
+            "position": self.position,
+            "bay_interpolation": p.interpolation,
+            "bay_positions": p.bay.as_ref().map(|b| b.positions.len()),
+            "contact_stiffness_n_per_m": p.coupling.contact_stiffness_n_per_m,
+            "band_hz": [p.band_hz.0, p.band_hz.1],
+            "lateral_contact_damping_linear_ns_per_m": p.damping_linear_ns_per_m,
+            "lateral_contact_damping_saturated_ns_per_m": p.damping_saturated_ns_per_m,
+            "max_impedance_ratio_linear": max_lin,
+            "max_impedance_ratio_saturated": max_sat,
+        })
+    }
+
+    /// The printed table, and a note when the maximum is at a band edge.
+    pub fn to_text(&self) -> Text {
+        let p = &self.prediction;
+        let (max_lin, max_sat) = self.max_ratios();
+        let position = match (&p.bay, p.interpolation) {
+            (Some(_), Some(i)) => format!("rms over the sleeper bay ({i} interpolation)"),
+            (_, Some(i)) => format!("{} ({i} interpolation)", self.position),
+            _ => self.position.clone(),
+        };
+        let row = |q: &str, v: String| vec![q.to_string(), v];
+        let mut t = Text::new();
+        t.table(
+            &["quantity", "value"],
+            &[
+                row("dominant frequency (Hz)", sci(p.dominant.frequency_hz)),
+                row(
+                    "dominant wavelength (mm)",
+                    sci(p.dominant_wavelength_m * 1e3),
+                ),
+                row("mean speed (km/h)", sci(ms_to_kmh(self.mean_speed_m_s))),
+                row(
+                    "unsprung mass per wheel (kg)",
+                    sci(p.coupling.unsprung_mass_kg),
+                ),
+                row("rail position", position),
+                row(
+                    "contact stiffness (N/m)",
+                    sci(p.coupling.contact_stiffness_n_per_m),
+                ),
+                row("max |Z|/c, linear Kalker", sci(max_lin)),
+                row("max |Z|/c, Vermeulen-Johnson", sci(max_sat)),
+            ],
+        );
+        if p.dominant.at_band_edge {
+            t.line("note: the maximum is at an edge of the band (no interior peak)");
+        }
+        t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn request() -> WavelengthRequest {
+        WavelengthRequest {
+            vertical_receptance: None,
+            lateral_receptance: None,
+            position: "average".into(),
+            unsprung_mass_kg: None,
+            contact_stiffness_n_per_m: None,
+            lateral_creepage: 2.5 / (2.0 * 242.0),
+            friction: 0.3,
+            min_wavelength_mm: 30.0,
+            max_wavelength_mm: 300.0,
+        }
+    }
+
+    #[test]
+    fn invalid_requests_name_their_flag_or_file() {
+        let site = Site::case_study();
+        let bad = [
+            (
+                WavelengthRequest {
+                    position: "bogus".into(),
+                    ..request()
+                },
+                "`--position`",
+            ),
+            (
+                WavelengthRequest {
+                    min_wavelength_mm: 300.0,
+                    max_wavelength_mm: 30.0,
+                    ..request()
+                },
+                "--min-wavelength-mm",
+            ),
+            (
+                WavelengthRequest {
+                    vertical_receptance: Some("/nonexistent/v.csv".into()),
+                    ..request()
+                },
+                "cannot read receptance /nonexistent/v.csv",
+            ),
+        ];
+        for (r, what) in bad {
+            let e = r.run(&site).err().unwrap().to_string();
+            assert!(e.contains(what), "{what}: {e}");
+        }
+    }
+
+    #[test]
+    fn the_report_holds_the_prediction_at_the_mean_speed() {
+        let site = Site::case_study();
+        let report = request().run(&site).unwrap();
+        let v = report.to_json();
+        let mean = site.speed().unwrap().mean();
+        // λ = V/f (the definition of the dominant wavelength), to round-off.
+        let (f, l) = (
+            v["dominant_frequency_hz"].as_f64().unwrap(),
+            v["dominant_wavelength_m"].as_f64().unwrap(),
+        );
+        assert!((l * f / mean - 1.0).abs() < 1e-12);
+        // The band is V/λ_max..V/λ_min.
+        assert!((v["band_hz"][0].as_f64().unwrap() * 0.3 / mean - 1.0).abs() < 1e-12);
+        let text = report.to_text().to_string();
+        assert!(text.contains("rms over the sleeper bay"), "{text}");
     }
 }

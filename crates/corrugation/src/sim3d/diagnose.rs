@@ -22,6 +22,7 @@
 use super::curving::{steady_curving, SteadyCurving, SETTLE_BAY_WEIGHT};
 use super::lateral_coupling::ContactLinearisation;
 use super::vehicle::{side_sign, Vehicle, LOW};
+use super::Sim3dParams;
 use crate::error::Result;
 use serde::Serialize;
 
@@ -179,6 +180,140 @@ pub fn report_of(
     }
 }
 
+/// The steady state at the site's mean speed, wear with `params`' calibration.
+pub fn steady_state(site: &crate::site::Site, params: &Sim3dParams) -> Result<SteadyStateReport> {
+    let veh = Vehicle::new(params, site.speed()?.mean())?;
+    steady_state_report(&veh, site.wheelset_passes_per_year)
+}
+
+/// `simulate-3d --diagnose`: the steady state with the site's flange treatment and
+/// with the other one (the flange's longitudinal friction on and off).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnosis {
+    pub site_name: String,
+    /// The treatment of `steady_state`; `alternative` has the other.
+    pub flange_longitudinal_friction: bool,
+    pub steady_state: SteadyStateReport,
+    pub alternative: SteadyStateReport,
+}
+
+fn on_off(on: bool) -> &'static str {
+    if on {
+        "on"
+    } else {
+        "off"
+    }
+}
+
+impl Diagnosis {
+    /// Both steady states of `params` at the site's mean speed.
+    pub fn run(site: &crate::site::Site, params: &Sim3dParams) -> Result<Self> {
+        let mut other = params.clone();
+        let on = params.model.flange_longitudinal_friction;
+        other.model.flange_longitudinal_friction = !on;
+        Ok(Diagnosis {
+            site_name: site.name.clone(),
+            flange_longitudinal_friction: on,
+            steady_state: steady_state(site, params)?,
+            alternative: steady_state(site, &other)?,
+        })
+    }
+
+    /// The JSON (docs/json.md).
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "steady_state": self.steady_state,
+            "flange_longitudinal_friction": self.flange_longitudinal_friction,
+            "alternative_flange_treatment": {
+                "flange_longitudinal_friction": !self.flange_longitudinal_friction,
+                "steady_state": self.alternative,
+            },
+        })
+    }
+
+    /// The printed report: the bogie's attitude against curving theory, the table
+    /// of the four contacts, the rail impedance and the lateral share both ways.
+    pub fn to_text(&self) -> crate::report::text::Text {
+        use crate::report::text::sci;
+        let (r, on) = (&self.steady_state, self.flange_longitudinal_friction);
+        let mut t = crate::report::text::Text::new();
+        t.line(format!(
+            "Steady curving at {:.1} km/h, R = {:.0} m ({}; flange longitudinal friction {})",
+            r.speed_m_s * 3.6,
+            r.curve_radius_m,
+            self.site_name,
+            on_off(on)
+        ));
+        t.line(format!(
+            "angle of attack leading / trailing {:.2} / {:.2} mrad (rigid bogie: difference 2a/R = {:.2} mrad); lateral shift {:.2} / {:.2} mm (pure rolling needs {:.1} mm, flange clearance {:.1} mm)",
+            r.attack_angle_rad[0] * 1e3,
+            r.attack_angle_rad[1] * 1e3,
+            r.rigid_bogie_attack_difference_rad * 1e3,
+            r.lateral_shift_m[0] * 1e3,
+            r.lateral_shift_m[1] * 1e3,
+            r.pure_rolling_shift_m.unwrap_or(f64::INFINITY) * 1e3,
+            r.flange_clearance_m * 1e3
+        ));
+        let kn = |f: f64, digits: usize| format!("{:.*}", digits, f * 1e-3);
+        let rows: Vec<Vec<String>> = r
+            .contacts
+            .iter()
+            .map(|c| {
+                vec![
+                    format!("{} {}", c.wheelset, c.rail),
+                    kn(c.normal_n, 1),
+                    sci(c.creep_long),
+                    sci(c.creep_lat),
+                    kn(c.force_long_n, 2),
+                    kn(c.force_lat_n, 2),
+                    format!("{:.2}", c.friction_use),
+                    kn(c.flange_normal_n, 1),
+                    sci(c.contact_damping_ns_per_m),
+                    sci(c.fig16_ratio_max),
+                    format!("{:.0}", c.power_long_w),
+                    format!("{:.0}", c.power_lat_w),
+                    format!("{:.0}", c.flange_power_w),
+                    c.lateral_share.map_or("-".into(), |x| format!("{x:.3}")),
+                    c.wear_mm_per_year.map_or("-".into(), sci),
+                ]
+            })
+            .collect();
+        t.table(
+            &[
+                "wheel",
+                "N (kN)",
+                "creep x",
+                "creep y",
+                "Fx (kN)",
+                "Fy (kN)",
+                "|F|/mu N",
+                "flange N (kN)",
+                "c_lat (Ns/m)",
+                "max |Z_rail|/c",
+                "P long (W)",
+                "P lat (W)",
+                "P flange (W)",
+                "lat share",
+                "wear (mm/yr)",
+            ],
+            &rows,
+        );
+        t.line(format!(
+            "max lateral rail impedance in 30-300 mm: {} Ns/m (Eq. 19 needs the contact damping well above it)",
+            sci(r.contacts[0].rail_impedance_max_ns_per_m)
+        ));
+        let share = |r: &SteadyStateReport| r.contacts[0].lateral_share.unwrap_or(f64::NAN);
+        t.line(format!(
+            "leading low wheel lateral share: {:.3} with the flange's longitudinal friction {}, {:.3} with it {}",
+            share(r),
+            on_off(on),
+            share(&self.alternative),
+            on_off(!on),
+        ));
+        t
+    }
+}
+
 /// The kinematic longitudinal creepage of tread `side` of a wheelset at lateral
 /// shift y (+ toward the low rail) rolling at the nominal spin:
 /// −σ(b/R + λ y/r₀), σ = +1 on the low rail (`vehicle`'s slip velocity in steady
@@ -266,5 +401,30 @@ mod tests {
             );
             assert!(c.fig16_ratio_max > 0.0);
         }
+    }
+
+    #[test]
+    fn the_diagnosis_compares_both_flange_treatments_either_way_round() {
+        let site = crate::site::Site::case_study();
+        let on = Sim3dParams::case_study();
+        let mut off = on.clone();
+        off.model.flange_longitudinal_friction = !on.model.flange_longitudinal_friction;
+        let (a, b) = (
+            Diagnosis::run(&site, &on).unwrap(),
+            Diagnosis::run(&site, &off).unwrap(),
+        );
+        // Starting from the other treatment swaps the two states, bit for bit.
+        assert_eq!(a.alternative, b.steady_state);
+        assert_eq!(b.alternative, a.steady_state);
+        let j = a.to_json();
+        assert_eq!(
+            j["alternative_flange_treatment"]["flange_longitudinal_friction"],
+            serde_json::json!(!a.flange_longitudinal_friction)
+        );
+        let text = a.to_text().to_string();
+        assert!(
+            text.contains(&site.name) && text.lines().count() == 10,
+            "{text}"
+        );
     }
 }

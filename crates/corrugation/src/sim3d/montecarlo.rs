@@ -352,6 +352,23 @@ pub enum Estimator {
     SmoothedFastest,
 }
 
+named!(Estimator, "estimator", [
+    "peak" => Estimator::SpectralPeak,
+    "fastest" => Estimator::FastestGrowth,
+    "smoothed" => Estimator::SmoothedFastest,
+]);
+
+impl Estimator {
+    /// The estimator's name (`--estimator`, JSON `estimator`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Estimator::SpectralPeak => "peak",
+            Estimator::FastestGrowth => "fastest",
+            Estimator::SmoothedFastest => "smoothed",
+        }
+    }
+}
+
 /// Relative half-width of the `SmoothedFastest` average (±3 % in wavelength: 2 mm at
 /// 65 mm; the model's growth peak is ~40 % wide, so the average lowers a smooth peak
 /// by < 1 %).

@@ -1,9 +1,7 @@
 //! Study-level entry points of the 3D model shared by `simulate-3d`, the case study
 //! and the Python package: the seeded test profile, the small-amplitude comparison
-//! and the speed-averaged linear growth.
-//!
-//! The CLI's `simulate-3d` still has its own copies of these (its file is being
-//! edited in parallel this session; it is to call these once merged).
+//! and the speed-averaged linear growth, and the `simulate-3d --small-amplitude`
+//! study ([`SmallAmplitudeStudy`]: its figures, JSON and printed report).
 
 use crate::control::spread_scaled;
 use crate::error::Result;
@@ -181,3 +179,137 @@ fn shifted_pair(low: Vec<f64>, spacing: f64) -> crate::sim3d::integrate::RailPro
 
 /// Band kept of a measured profile (m), see `prepare_section`.
 pub const PROFILE_BAND_M: (f64, f64) = (0.02, 0.5);
+
+/// `simulate-3d --small-amplitude`: the small-amplitude comparison at the mean speed
+/// and the speed-averaged growth of the three models, with the contact geometry
+/// they were run with.
+pub struct SmallAmplitudeStudy {
+    pub geometry: Option<crate::sim3d::geometry::ProfileGeometry>,
+    /// With the site's contact and decoupled ([`small_amplitude`]).
+    pub growth: [SmallAmplitudeGrowth; 2],
+    pub averaged: SpeedAveragedRun,
+}
+
+impl SmallAmplitudeStudy {
+    /// Runs the study of `request` on `site`; in the folder `out` if given (prepared
+    /// as `simulate-3d`'s, `overwrite` discarding an unfinished Monte Carlo's
+    /// checkpoint), where it writes its three figures. `resume` is refused: there is
+    /// no run to continue.
+    pub fn run(
+        site: &Site,
+        request: &crate::sim3d::request::Request3d,
+        out: Option<&std::path::Path>,
+        resume: bool,
+        overwrite: bool,
+    ) -> Result<Self> {
+        use crate::report::sim3d::{
+            impedance_ratio_chart, small_amplitude_chart, speed_averaged_chart,
+        };
+        let (params, geometry) = request.small_amplitude_params(site)?;
+        if resume {
+            return Err(crate::Error::Request(
+                "--resume continues a Monte Carlo run, not --small-amplitude".into(),
+            ));
+        }
+        if let Some(dir) = out {
+            crate::sim3d::request::outputs(dir).prepare(false, overwrite)?;
+        }
+        let study = SmallAmplitudeStudy {
+            geometry,
+            growth: small_amplitude(site, &params)?,
+            averaged: speed_averaged(site, &params)?,
+        };
+        if let Some(dir) = out {
+            let r = &study.growth;
+            small_amplitude_chart(r).write(&dir.join("small_amplitude_3d_vs_2d"))?;
+            impedance_ratio_chart(&r[0]).write(&dir.join("fig16_3d_contact_impedance_ratio"))?;
+            speed_averaged_chart(&study.averaged.models)
+                .write(&dir.join("fig14_linear_growth_sd_2sd"))?;
+        }
+        Ok(study)
+    }
+
+    /// The JSON (docs/json.md, `report::sim3d::small_amplitude_json`).
+    pub fn to_json(&self) -> serde_json::Value {
+        crate::report::sim3d::small_amplitude_json(
+            self.geometry.as_ref(),
+            &self.growth,
+            &self.averaged,
+        )
+    }
+
+    /// The printed report: peaks and shape correlations per contact case, the
+    /// speed-averaged rows and the speed grid.
+    pub fn to_text(&self) -> crate::report::text::Text {
+        use crate::report::text::sci;
+        let mm = |l: f64| format!("{:.1}", l * 1e3);
+        let corr =
+            |a: &[f64], b: &[f64]| format!("{:.2}", SmallAmplitudeGrowth::shape_correlation(a, b));
+        let row = |name: &str, g: &SmallAmplitudeGrowth| -> Vec<String> {
+            let peak = |s: &[f64]| {
+                let i = SmallAmplitudeGrowth::peak(s);
+                (mm(g.wavelengths_m[i]), sci(s[i]))
+            };
+            let (l3, g3) = peak(&g.growth_3d);
+            let (l2, g2) = peak(&g.growth_2d);
+            let (l18, g18) = peak(&g.growth_2d_lateral);
+            vec![
+                name.into(),
+                l3,
+                g3,
+                l2,
+                g2,
+                corr(&g.growth_3d, &g.growth_2d),
+                l18,
+                g18,
+                corr(&g.growth_3d, &g.growth_2d_lateral),
+                corr(&g.growth_3d, &g.growth_2d_frozen),
+            ]
+        };
+        let mut t = crate::report::text::Text::new();
+        t.line(format!(
+            "Small-amplitude growth per wheelset pass at {:.1} km/h (one bogie pass, bay-average track)",
+            self.growth[0].speed_m_s * 3.6
+        ));
+        t.table(
+            &[
+                "contact",
+                "3D peak (mm)",
+                "3D growth",
+                "Eq.19 peak (mm)",
+                "Eq.19 growth",
+                "corr 3D",
+                "Eq.18 peak (mm)",
+                "Eq.18 growth",
+                "corr 3D",
+                "frozen corr 3D",
+            ],
+            &[
+                row("site", &self.growth[0]),
+                row("decoupled", &self.growth[1]),
+            ],
+        );
+        t.line("\nSpeed-averaged (Eq. 2 with each model's transfer)");
+        let rows: Vec<Vec<String>> = self
+            .averaged
+            .models
+            .iter()
+            .map(|m| {
+                vec![
+                    m.name().into(),
+                    sci(m.at_sd.growth_rate),
+                    mm(m.at_sd.dominant_wavelength_m),
+                    sci(m.at_2sd.growth_rate),
+                    mm(m.at_2sd.dominant_wavelength_m),
+                    format!("{:.2}", m.ratio()),
+                ]
+            })
+            .collect();
+        t.table(
+            &["model", "Gr(sd)", "at (mm)", "Gr(2 sd)", "at (mm)", "ratio"],
+            &rows,
+        );
+        t.line(self.averaged.grid_summary());
+        t
+    }
+}

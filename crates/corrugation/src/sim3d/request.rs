@@ -1,0 +1,403 @@
+//! The `simulate-3d` request: the user's options (units in the names, `None` for the
+//! site's value), checked and resolved against the site into everything a Monte
+//! Carlo run needs ([`Run3d`], run by `sim3d::driver`), or into the model parameters
+//! of the small-amplitude and steady-state studies. Messages name the command-line
+//! flag to change.
+
+use super::geometry::{profile_geometry, ProfileGeometry};
+use super::integrate::RailProfiles;
+use super::montecarlo::{band_bins, Estimator, MonteCarlo, DOMINANT_BAND_M};
+use super::study::{rails_from_profile, seeded_rails, TEST_PROFILE_SEED};
+use super::Sim3dParams;
+use crate::control::spread_scaled;
+use crate::error::{Error, Result};
+use crate::io::{read_profile, read_profile_from, read_transverse_profile, OwnedOutputs};
+use crate::site::Site;
+use std::path::{Path, PathBuf};
+
+/// The example 3-month profile (synthetic, examples/README.md), embedded in the
+/// library: the default does not depend on the folder the tool runs in.
+pub const EXAMPLE_PROFILE: &str = "profile_03_months.csv";
+
+/// The name of the embedded example profile in messages and in the JSON.
+pub const EXAMPLE_PROFILE_NAME: &str = "examples/profile_03_months.csv (embedded)";
+
+/// Checkpoint file name in the output folder.
+pub const CHECKPOINT_FILE: &str = "checkpoint_3d.json";
+
+/// What to simulate, as the user gave it (`None`: the site's `model_3d` value).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Request3d {
+    pub sets: Option<usize>,
+    pub bogie_passes_per_set: Option<usize>,
+    pub accelerated_wear_factor: Option<f64>,
+    /// Seed of the pass speeds.
+    pub seed: u64,
+    /// Scale of the speed distribution's spread about its mean.
+    pub sd_scale: f64,
+    pub time_step_s: Option<f64>,
+    /// Initial low-rail profile (CSV); `None`: the embedded example profile.
+    pub profile: Option<PathBuf>,
+    pub wear_calibration: Option<f64>,
+    pub estimator: Estimator,
+    /// Whether the track stiffness varies over the sleeper bay.
+    pub sleeper_passing: bool,
+    /// `false` overrides the site's `model_3d.flange_longitudinal_friction`.
+    pub flange_longitudinal_friction: bool,
+    /// Transverse wheel and rail profiles (CSV): the contact geometry.
+    pub wheel_profile: Option<PathBuf>,
+    pub rail_profile: Option<PathBuf>,
+    /// Seconds between checkpoints of a run in an output folder.
+    pub checkpoint_every_s: f64,
+}
+
+impl Default for Request3d {
+    /// The site's values, seed 1, the measured spread, the spectral-peak estimator.
+    fn default() -> Self {
+        Request3d {
+            sets: None,
+            bogie_passes_per_set: None,
+            accelerated_wear_factor: None,
+            seed: 1,
+            sd_scale: 1.0,
+            time_step_s: None,
+            profile: None,
+            wear_calibration: None,
+            estimator: Estimator::SpectralPeak,
+            sleeper_passing: true,
+            flange_longitudinal_friction: true,
+            wheel_profile: None,
+            rail_profile: None,
+            checkpoint_every_s: 30.0,
+        }
+    }
+}
+
+/// Everything a Monte Carlo run needs, resolved from the request and the site.
+#[derive(Debug, Clone)]
+pub struct Run3d {
+    pub site: Site,
+    pub params: Sim3dParams,
+    /// The contact geometry from the transverse profiles, if given.
+    pub geometry: Option<ProfileGeometry>,
+    pub initial: RailProfiles,
+    pub mc: MonteCarlo,
+    pub sd_scale: f64,
+    /// The initial profile's description (messages, JSON `profile`).
+    pub profile_source: String,
+    pub estimator: Estimator,
+    pub checkpoint_every_s: f64,
+}
+
+fn request(message: impl Into<String>) -> Error {
+    Error::Request(message.into())
+}
+
+fn positive(v: f64) -> bool {
+    v.is_finite() && v > 0.0
+}
+
+/// The integration step must be in (0, 1e-4] s.
+fn time_step_ok(dt: f64) -> bool {
+    positive(dt) && dt <= 1e-4
+}
+
+impl Request3d {
+    /// The site's 3D parameters with this request's flange treatment, and the contact
+    /// geometry from the transverse profiles if both are given.
+    pub fn model_params(&self, site: &Site) -> Result<(Sim3dParams, Option<ProfileGeometry>)> {
+        let mut params = Sim3dParams::from_raw(&site.raw)
+            .map_err(|e| request(format!("{}: 3D model sections: {e}", site.source)))?;
+        if !self.flange_longitudinal_friction {
+            params.model.flange_longitudinal_friction = false;
+        }
+        let (Some(w), Some(r)) = (&self.wheel_profile, &self.rail_profile) else {
+            return Ok((params, None));
+        };
+        let read = |p: &Path, what: &str| {
+            read_transverse_profile(p)
+                .map_err(|e| request(format!("cannot read {what} profile {}: {e}", p.display())))
+        };
+        let (wheel, rail) = (read(w, "wheel")?, read(r, "rail")?);
+        let on = |e: Error| {
+            request(format!(
+                "contact geometry of {} on {}: {e}",
+                w.display(),
+                r.display()
+            ))
+        };
+        let g = profile_geometry(&wheel, &rail).map_err(on)?;
+        Ok((params.with_profile_geometry(&g).map_err(on)?, Some(g)))
+    }
+
+    /// [`Self::model_params`] with the request's wear calibration (steady state,
+    /// small amplitude).
+    pub fn calibrated_params(&self, site: &Site) -> Result<(Sim3dParams, Option<ProfileGeometry>)> {
+        let (mut params, geometry) = self.model_params(site)?;
+        if let Some(c) = self.wear_calibration {
+            if !positive(c) {
+                return Err(request("--wear-calibration must be > 0"));
+            }
+            params.model.wear_calibration = c;
+        }
+        Ok((params, geometry))
+    }
+
+    /// [`Self::calibrated_params`] with the request's time step (small amplitude).
+    pub fn small_amplitude_params(
+        &self,
+        site: &Site,
+    ) -> Result<(Sim3dParams, Option<ProfileGeometry>)> {
+        let (mut params, geometry) = self.calibrated_params(site)?;
+        if let Some(dt) = self.time_step_s {
+            if !time_step_ok(dt) {
+                return Err(request("--dt-s must be in (0, 1e-4]"));
+            }
+            params.model.time_step = dt;
+        }
+        Ok((params, geometry))
+    }
+
+    /// The Monte Carlo run of this request on `site`: every option checked, the
+    /// initial rails read (or seeded).
+    pub fn prepare(&self, site: Site) -> Result<Run3d> {
+        let (params, geometry) = self.model_params(&site)?;
+        let m = &params.model;
+        let mut mc = MonteCarlo {
+            sets: self.sets.unwrap_or(m.sets),
+            passes: self.bogie_passes_per_set.unwrap_or(m.bogie_passes_per_set),
+            accel: self
+                .accelerated_wear_factor
+                .unwrap_or(m.accelerated_wear_factor),
+            seed: self.seed,
+            dt: self.time_step_s.unwrap_or(m.time_step),
+            run_in: m.run_in,
+            wear_calibration: self.wear_calibration.unwrap_or(m.wear_calibration),
+            sleeper_passing: self.sleeper_passing,
+        };
+        if mc.sets == 0 || mc.passes < 2 {
+            return Err(request("--sets must be ≥ 1 and --passes ≥ 2"));
+        }
+        if !(positive(mc.accel) && time_step_ok(mc.dt)) {
+            return Err(request("--accel must be > 0 and --dt-s in (0, 1e-4]"));
+        }
+        if !positive(mc.wear_calibration) {
+            return Err(request("--wear-calibration must be > 0"));
+        }
+        if !(self.sd_scale.is_finite() && self.sd_scale >= 0.0) {
+            return Err(request("--sd-scale must be ≥ 0"));
+        }
+        mc.dt = mc.dt.min(1e-4);
+        spread_scaled(site.speed()?, self.sd_scale)
+            .map_err(|e| request(format!("--sd-scale: {e}")))?;
+        let (initial, profile_source) = initial_rails(self.profile.as_deref(), m.profile_length)?;
+        Ok(Run3d {
+            site,
+            params,
+            geometry,
+            initial,
+            mc,
+            sd_scale: self.sd_scale,
+            profile_source,
+            estimator: self.estimator,
+            checkpoint_every_s: self.checkpoint_every_s,
+        })
+    }
+}
+
+/// The initial rails: the profile's first `length_m` on the low rail and the same
+/// section shifted by half its length on the high rail (no high-rail measurement;
+/// [`rails_from_profile`]), and their description. `None`: the embedded example
+/// profile (the seeded test profile if it were missing).
+pub fn initial_rails(profile: Option<&Path>, length_m: f64) -> Result<(RailProfiles, String)> {
+    let embedded = crate::field::examples::file(EXAMPLE_PROFILE);
+    let read = |p: &Path, text: Option<&str>| {
+        match text {
+            Some(text) => read_profile_from(text.as_bytes(), p),
+            None => read_profile(p),
+        }
+        .map_err(|e| request(format!("cannot read profile {}: {e}", p.display())))
+    };
+    let prof = match (profile, embedded) {
+        (Some(p), _) => Some((p, read(p, None)?)),
+        (None, Some(text)) => {
+            let p = Path::new(EXAMPLE_PROFILE_NAME);
+            Some((p, read(p, Some(text))?))
+        }
+        (None, None) => None,
+    };
+    let (rails, source) = match prof {
+        Some((p, prof)) => {
+            let n = ((length_m / prof.spacing_m).round() as usize).min(prof.heights_m.len());
+            if (n as f64) * prof.spacing_m < 1.0 {
+                return Err(request(format!(
+                    "{}: profile shorter than 1 m",
+                    p.display()
+                )));
+            }
+            let source = format!(
+                "{} (first {:.1} m, detrended, 20-500 mm)",
+                p.display(),
+                n as f64 * prof.spacing_m
+            );
+            (
+                rails_from_profile(&prof, length_m, &p.display().to_string())?,
+                source,
+            )
+        }
+        None => (
+            seeded_rails(length_m),
+            format!("seeded test profile (seed {TEST_PROFILE_SEED}, rms 2 um)"),
+        ),
+    };
+    if band_bins(rails.len(), rails.spacing, DOMINANT_BAND_M).is_empty() {
+        return Err(request(format!(
+            "{source}: no wavelength of the {:.0}-{:.0} mm growth band in {} samples at {} m spacing",
+            DOMINANT_BAND_M.0 * 1e3,
+            DOMINANT_BAND_M.1 * 1e3,
+            rails.len(),
+            rails.spacing
+        )));
+    }
+    Ok((rails, source))
+}
+
+/// The files `simulate-3d` writes in its output folder (Monte Carlo and
+/// small-amplitude), and its checkpoint.
+pub fn outputs(dir: &Path) -> OwnedOutputs {
+    OwnedOutputs {
+        dir: dir.to_path_buf(),
+        checkpoint: CHECKPOINT_FILE,
+        owns: |name| {
+            ["profile_final_set0.csv", "sets_3d.json"].contains(&name)
+                || crate::io::is_figure_of(
+                    &[
+                        "fig10_spectrum_3d",
+                        "fig11_growth_3d",
+                        "fig12_frictional_power",
+                        "small_amplitude_3d_vs_2d",
+                        "fig16_3d_contact_impedance_ratio",
+                        "fig14_linear_growth_sd_2sd",
+                    ],
+                    name,
+                )
+        },
+        sub: &[],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn error_of(r: &Request3d) -> String {
+        r.prepare(Site::case_study()).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn every_invalid_option_is_refused_naming_its_flag() {
+        let base = Request3d::default();
+        let cases: [(Request3d, &str); 6] = [
+            (
+                Request3d {
+                    sets: Some(0),
+                    ..base.clone()
+                },
+                "--sets",
+            ),
+            (
+                Request3d {
+                    bogie_passes_per_set: Some(1),
+                    ..base.clone()
+                },
+                "--passes",
+            ),
+            (
+                Request3d {
+                    accelerated_wear_factor: Some(0.0),
+                    ..base.clone()
+                },
+                "--accel",
+            ),
+            (
+                Request3d {
+                    time_step_s: Some(1e-3),
+                    ..base.clone()
+                },
+                "--dt-s",
+            ),
+            (
+                Request3d {
+                    wear_calibration: Some(f64::NAN),
+                    ..base.clone()
+                },
+                "--wear-calibration",
+            ),
+            (
+                Request3d {
+                    sd_scale: -1.0,
+                    ..base.clone()
+                },
+                "--sd-scale",
+            ),
+        ];
+        for (r, flag) in cases {
+            let e = error_of(&r);
+            assert!(e.contains(flag), "{flag}: {e}");
+        }
+        let missing = Request3d {
+            profile: Some("/nonexistent/p.csv".into()),
+            ..base.clone()
+        };
+        let e = error_of(&missing);
+        assert!(
+            e.starts_with("cannot read profile /nonexistent/p.csv"),
+            "{e}"
+        );
+        let e = Request3d {
+            time_step_s: Some(0.0),
+            ..base.clone()
+        }
+        .small_amplitude_params(&Site::case_study())
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("--dt-s"), "{e}");
+    }
+
+    #[test]
+    fn the_site_values_fill_what_the_request_leaves_open() {
+        let run = Request3d::default().prepare(Site::case_study()).unwrap();
+        let m = &run.params.model;
+        assert_eq!(
+            (run.mc.sets, run.mc.passes, run.mc.accel, run.mc.dt),
+            (
+                m.sets,
+                m.bogie_passes_per_set,
+                m.accelerated_wear_factor,
+                m.time_step
+            )
+        );
+        // The default profile is the embedded example, cut to the site's length (to
+        // one sample).
+        assert!(
+            run.profile_source.contains("(embedded)"),
+            "{}",
+            run.profile_source
+        );
+        assert!((run.initial.length() - m.profile_length).abs() <= run.initial.spacing);
+        let off = Request3d {
+            flange_longitudinal_friction: false,
+            ..Request3d::default()
+        };
+        let (p, g) = off.model_params(&Site::case_study()).unwrap();
+        assert!(!p.model.flange_longitudinal_friction && g.is_none());
+    }
+
+    #[test]
+    fn estimator_names_round_trip() {
+        use crate::named::Named;
+        for name in Estimator::NAMES {
+            assert_eq!(name.parse::<Estimator>().unwrap().name(), *name);
+        }
+    }
+}
