@@ -23,7 +23,7 @@ use corrugation::sim3d::test_profile::seeded_profile;
 use corrugation::speed::SpeedDistribution;
 use std::sync::atomic::AtomicUsize;
 
-/// Seed and rms of the case study's seeded profile (`cmd/simulate_3d.rs`).
+/// Seed and rms of the case study's seeded profile (`sim3d::study::TEST_PROFILE_SEED`).
 const SEED: u64 = 3;
 const RMS_M: f64 = 2e-6;
 

@@ -1,11 +1,6 @@
 //! `wavelength`: dominant corrugation frequency and wavelength from the vertical rail
-//! receptance coupled with the unsprung mass and the Hertz contact stiffness
-//! (Appendix A, Eq. 12, Fig. 17), and the ratio of the lateral rail impedance to the
-//! lateral contact damping (Fig. 16). Without arguments: the case-study site's 3D
-//! rail modes with the 3D model's own sleeper-bay interpolation (`model_3d.
-//! bay_interpolation`) and unsprung mass per contact (`wheelset.
-//! unsprung_mass_per_contact_kg`), the force spectrum as the rms over the bay.
-//! The workflow is `corrugation::dynamics::wavelength::WavelengthRequest`.
+//! receptance (Appendix A, Eq. 12, Fig. 17) and the lateral impedance-to-damping
+//! ratio (Fig. 16); the workflow is `corrugation::dynamics::wavelength`.
 
 use crate::common::{emit, print_json, OutputArg, SiteArg};
 use anyhow::Result;
