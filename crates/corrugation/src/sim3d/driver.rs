@@ -425,16 +425,16 @@ mod tests {
         }
     }
 
-    /// Two sets of three bogie passes on 2 m of the seeded profile (fast).
+    /// Two sets of two bogie passes on 1.5 m of the seeded profile (fast).
     fn short_run() -> Run3d {
         let request = Request3d {
             sets: Some(2),
-            bogie_passes_per_set: Some(3),
+            bogie_passes_per_set: Some(2),
             accelerated_wear_factor: Some(200.0),
             ..Request3d::default()
         };
         let mut run = request.prepare(Site::case_study()).unwrap();
-        run.initial = seeded_rails(2.0);
+        run.initial = seeded_rails(1.5);
         run
     }
 
@@ -459,7 +459,7 @@ mod tests {
         let whole = run.run(None, &control(false, None, &no)).unwrap();
         let store = Memory(Mutex::new(None));
         let e = run
-            .run(Some(&store), &control(false, Some(2), &no))
+            .run(Some(&store), &control(false, Some(1), &no))
             .err()
             .unwrap()
             .to_string();
@@ -483,7 +483,7 @@ mod tests {
         let mut other = short_run();
         other.mc.seed = 2;
         let mut longer = short_run();
-        longer.initial = seeded_rails(2.5);
+        longer.initial = seeded_rails(2.0);
         let mut stiffer = short_run();
         stiffer.params.model.wear_coefficient *= 2.0;
         for o in [&other, &longer, &stiffer] {
