@@ -3,7 +3,9 @@
 use anyhow::{Context, Result};
 use corrugation::io::DataRoot;
 pub use corrugation::report::text::sci;
+use corrugation::report::text::Text;
 use corrugation::site::Site;
+use serde_json::Value;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -74,6 +76,16 @@ pub struct OutputArg {
     pub quiet: bool,
 }
 
+impl OutputArg {
+    /// Prints the result as one JSON object (`--json`) or as its text.
+    pub fn print(&self, json: impl FnOnce() -> Result<Value>, text: impl FnOnce() -> Text) -> Result<()> {
+        match self.json {
+            true => print_json(&json()?),
+            false => emit(text().as_str()),
+        }
+    }
+}
+
 /// Writes `text` to stdout. A closed pipe (`… | head`) ends the process quietly:
 /// the reader wanted no more.
 pub fn emit(text: &str) -> Result<()> {
@@ -90,27 +102,7 @@ pub fn print_json(value: &serde_json::Value) -> Result<()> {
     emit(&(corrugation::output::checked_json(value)? + "\n"))
 }
 
-/// [`corrugation::format::parse_count`] as an argument parser: a whole number in
-/// `[MIN, MAX]` (`--points 0`, `--points 1e9`, `--passes -5` get the tool's messages).
-pub fn count_u64<const MIN: u64, const MAX: u64>(text: &str) -> Result<u64, String> {
-    corrugation::format::parse_count(text, MIN, MAX)
-}
-
-/// [`count_u64`] for `usize` options.
-pub fn count_usize<const MIN: u64, const MAX: u64>(text: &str) -> Result<usize, String> {
-    count_u64::<MIN, MAX>(text).and_then(|v| usize::try_from(v).map_err(|e| e.to_string()))
-}
-
-/// A value among a library type's names (`corrugation::named::Named`), parsed by its
-/// `FromStr`: the possible values show in `--help` and in the error for another one.
-pub fn choice<T>() -> impl clap::builder::TypedValueParser<Value = T>
-where
-    T: corrugation::named::Named + std::str::FromStr<Err = corrugation::Error>,
-    T: Clone + Send + Sync + 'static,
-{
-    use clap::builder::TypedValueParser;
-    clap::builder::PossibleValuesParser::new(T::NAMES).try_map(|s| s.parse::<T>())
-}
+pub use corrugation::options::{choice, count_u64, count_usize};
 
 /// Lets every numeric option take values that start with `-` (`--eta -6.25e-4`,
 /// `--sd-scale -1`, `--xi -inf`): clap's own negative-number test does not know the

@@ -21,6 +21,7 @@ pub mod fit;
 pub mod format;
 pub mod growth;
 pub mod io;
+pub mod options;
 pub mod output;
 pub mod plan;
 pub mod plot;

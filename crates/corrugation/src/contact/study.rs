@@ -4,9 +4,12 @@
 
 use super::{
     creep_forces, fastsim, kalker_coefficients, Bound, ContactForces, ContactInput, Creepage,
-    FastsimOptions, FastsimVariant, KalkerCoefficients, Law, PolachParams,
+    FastsimOptions, FastsimVariant, KalkerCoefficients, Law, Material, PolachParams,
 };
-use crate::error::Result;
+use crate::error::{Error, Result};
+#[cfg(feature = "clap")]
+use crate::options::{choice, count_usize};
+use std::path::PathBuf;
 use crate::plot::{Chart, Series};
 use crate::report::text::{sci, Text};
 use serde_json::{json, Value};
@@ -23,6 +26,149 @@ pub struct CreepRequest {
     pub convergence: bool,
     /// Whether to compute the creep curves of every law.
     pub curves: bool,
+}
+
+/// `creep`'s options in the user's units (mm, N, Pa); [`CreepOptions::request`]
+/// makes the SI request. Defaults: the reference case of issue 5 (a = 8 mm,
+/// b = 4 mm, Fn = 82 kN, …).
+#[derive(Debug, Clone)]
+#[cfg_attr(feature = "clap", derive(clap::Args))]
+pub struct CreepOptions {
+    /// Creep-force law: linear Kalker, Shen–Hedrick–Elkins, Polach, FASTSIM.
+    #[cfg_attr(feature = "clap", arg(long, value_parser = choice::<LawName>()))]
+    pub law: LawName,
+    /// FASTSIM traction bound.
+    #[cfg_attr(feature = "clap", arg(long, default_value = "parabolic", value_parser = choice::<Bound>()))]
+    pub bound: Bound,
+    /// FASTSIM flexibilities: CONTACT's large-creepage correction or Kalker's
+    /// (also used by --convergence and --curves-out).
+    #[cfg_attr(feature = "clap", arg(long, default_value = "corrected", value_parser = choice::<FastsimVariant>()))]
+    pub fastsim_variant: FastsimVariant,
+    /// Normal load (N).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 82e3))]
+    pub fn_n: f64,
+    /// Contact semi-axis in the rolling direction (mm).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 8.0))]
+    pub a_mm: f64,
+    /// Lateral contact semi-axis (mm).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 4.0))]
+    pub b_mm: f64,
+    /// Longitudinal creepage ξ (–).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 0.0))]
+    pub xi: f64,
+    /// Lateral creepage η (–).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = -6.25e-4))]
+    pub eta: f64,
+    /// Spin creepage φ (1/m).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 0.625))]
+    pub phi_per_m: f64,
+    /// Friction coefficient (Polach: μ0 at zero slip velocity).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 0.3))]
+    pub mu: f64,
+    /// Shear modulus G (Pa).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 82e9))]
+    pub g_pa: f64,
+    /// Poisson ratio ν ∈ [0, 0.5].
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 0.28))]
+    pub nu: f64,
+    /// Rolling speed (m/s).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 15.0))]
+    pub speed_m_s: f64,
+    /// FASTSIM grid: N strips × N elements.
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 40, value_parser = count_usize::<2, 2_000>))]
+    pub grid: usize,
+    /// Parameter set of Polach's law: Polach (2005) dry or wet, or kA = kS = 1 with
+    /// constant friction (docs/models.md).
+    #[cfg_attr(feature = "clap", arg(long, default_value = "dry", value_parser = choice::<PolachParams>()))]
+    pub polach_set: PolachParams,
+    /// Also report FASTSIM's grid convergence (both bounds, N = 10 … 1280).
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub convergence: bool,
+    /// Write the creep curves of every law to DIR/creep_curves{,_sliding}.{csv,svg,png}
+    /// (see docs/formats.md).
+    #[cfg_attr(feature = "clap", arg(long, value_name = "DIR"))]
+    pub curves_out: Option<PathBuf>,
+}
+
+/// The option of [`CreepOptions`] behind a library parameter key, for messages.
+fn flag_of(key: &str) -> &str {
+    match key {
+        "normal_force_n" => "--fn-n",
+        "semi_axis_a_m" => "--a-mm",
+        "semi_axis_b_m" => "--b-mm",
+        "shear_modulus_pa" => "--g-pa",
+        "poisson_ratio" => "--nu",
+        "speed_m_s" => "--speed-m-s",
+        "grid_nx" | "grid_ny" => "--grid",
+        "xi" => "--xi",
+        "eta" => "--eta",
+        "phi_per_m" => "--phi-per-m",
+        "mu" => "--mu",
+        other => other,
+    }
+}
+
+/// An error as "creep: bad input --FLAG: …", naming the option to change.
+fn with_flag<T>(r: Result<T>) -> Result<T> {
+    r.map_err(|e| {
+        let flag = match &e {
+            Error::InvalidParameter { key, .. } => flag_of(key),
+            _ => "",
+        };
+        Error::Request(format!("creep: bad input {flag}: {e}"))
+    })
+}
+
+impl CreepOptions {
+    /// The SI request (mm → m); the error names the option.
+    pub fn request(&self) -> Result<CreepRequest> {
+        let law = self
+            .law
+            .law(self.polach_set, self.bound, self.grid, self.fastsim_variant);
+        let creepage = Creepage {
+            xi: self.xi,
+            eta: self.eta,
+            phi_per_m: self.phi_per_m,
+        };
+        let input = ContactInput {
+            creepage,
+            normal_force_n: self.fn_n,
+            a_m: self.a_mm * 1e-3,
+            b_m: self.b_mm * 1e-3,
+            mu: self.mu,
+            material: with_flag(Material::new(self.g_pa, self.nu))?,
+            speed_m_s: self.speed_m_s,
+        };
+        Ok(CreepRequest {
+            law,
+            input,
+            grid: self.grid,
+            variant: self.fastsim_variant,
+            convergence: self.convergence,
+            curves: self.curves_out.is_some(),
+        })
+    }
+
+    /// [`creep_study`] of [`CreepOptions::request`], its curves written to
+    /// `--curves-out` (CSV, SVG and PNG); errors name the option or the file.
+    pub fn study(&self) -> Result<CreepStudy> {
+        let study = with_flag(creep_study(&self.request()?))?;
+        if let Some(dir) = &self.curves_out {
+            crate::io::create_dir(dir)?;
+            for c in &study.curves {
+                let csv = dir.join(format!("{}.csv", c.stem));
+                crate::io::atomic_write(&csv, c.csv().as_bytes()).map_err(|e| {
+                    Error::Request(format!("cannot write {}: {e}", csv.display()))
+                })?;
+                c.chart(&study.request.input)
+                    .write(&dir.join(c.stem))
+                    .map_err(|e| {
+                        Error::Request(format!("cannot write figure in {}: {e}", dir.display()))
+                    })?;
+            }
+        }
+        Ok(study)
+    }
 }
 
 /// The results of a [`CreepRequest`].
