@@ -1,6 +1,7 @@
 //! Options and output helpers shared by the commands.
 
 use anyhow::{Context, Result};
+use corrugation::growth::{GrowthRate, WavelengthRange};
 use corrugation::io::DataRoot;
 pub use corrugation::report::text::sci;
 use corrugation::report::text::Text;
@@ -78,11 +79,23 @@ pub struct OutputArg {
 
 impl OutputArg {
     /// Prints the result as one JSON object (`--json`) or as its text.
-    pub fn print(&self, json: impl FnOnce() -> Result<Value>, text: impl FnOnce() -> Text) -> Result<()> {
+    pub fn print(
+        &self,
+        json: impl FnOnce() -> Result<Value>,
+        text: impl FnOnce() -> Text,
+    ) -> Result<()> {
         match self.json {
             true => print_json(&json()?),
             false => emit(text().as_str()),
         }
+    }
+}
+
+/// A warning on stderr when the maximum of G(λ) lies on an end of the searched range;
+/// `what` names the distribution if several.
+pub fn warn_if_on_range_edge(what: &str, gr: &GrowthRate, range: WavelengthRange) {
+    if let Some(w) = corrugation::report::analytic::range_edge_warning(what, gr, range) {
+        eprintln!("warning: {w}");
     }
 }
 

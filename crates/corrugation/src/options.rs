@@ -67,7 +67,10 @@ mod tests {
     fn the_default_range_in_mm_is_the_default_range_in_metres() {
         // The CLI's defaults (10 mm, 1000 mm) are the library's default search range,
         // to the one rounding of the product mm × 1e-3.
-        let (mm, m) = (WavelengthRangeMm::default().range().unwrap(), WavelengthRange::default());
+        let (mm, m) = (
+            WavelengthRangeMm::default().range().unwrap(),
+            WavelengthRange::default(),
+        );
         assert!((mm.min_m - m.min_m).abs() <= 1e-15 * m.min_m);
         assert!((mm.max_m - m.max_m).abs() <= 1e-15 * m.max_m);
     }

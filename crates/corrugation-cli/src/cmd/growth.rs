@@ -1,37 +1,17 @@
 //! `growth`: expected growth spectrum G(λ) and growth rate Gr (Eq. 2, 3, 23).
 
-use crate::common::{emit, print_json, write_chart, write_text, OutputArg, SiteArg};
+use crate::common::{warn_if_on_range_edge, write_chart, write_text, OutputArg, SiteArg};
 use anyhow::Result;
-use corrugation::growth::{GrowthRate, WavelengthRange};
-use corrugation::report::analytic::{growth_json, growth_text, range_edge_warning, spectrum_csv};
+use corrugation::options::WavelengthRangeMm;
+use corrugation::report::analytic::{growth_json, growth_text, spectrum_csv};
 use std::path::PathBuf;
-
-/// Wavelength range options shared by the growth commands.
-#[derive(clap::Args, Debug, Clone, Copy)]
-pub struct RangeArg {
-    /// Shortest wavelength searched (mm).
-    #[arg(long, default_value_t = 10.0)]
-    pub min_wavelength_mm: f64,
-    /// Longest wavelength searched (mm).
-    #[arg(long, default_value_t = 1000.0)]
-    pub max_wavelength_mm: f64,
-}
-
-impl RangeArg {
-    pub fn range(&self) -> Result<WavelengthRange> {
-        Ok(WavelengthRange::new(
-            self.min_wavelength_mm * 1e-3,
-            self.max_wavelength_mm * 1e-3,
-        )?)
-    }
-}
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
     #[command(flatten)]
     pub site: SiteArg,
     #[command(flatten)]
-    pub range: RangeArg,
+    pub range: WavelengthRangeMm,
     #[command(flatten)]
     pub output: OutputArg,
     /// Write G(λ) as CSV (`wavelength_m,growth_per_pass`).
@@ -70,16 +50,9 @@ pub fn run(args: Args) -> Result<()> {
         );
         write_chart(&chart, stem)?;
     }
-    match args.output.json {
-        true => print_json(&growth_json(&site, dist, &gr)),
-        false => emit(growth_text(&site, dist, &gr).as_str()),
-    }
-}
-
-/// A warning on stderr when the maximum of G(λ) lies on an end of the searched range;
-/// `what` names the distribution if several.
-pub fn warn_if_on_range_edge(what: &str, gr: &GrowthRate, range: WavelengthRange) {
-    if let Some(w) = range_edge_warning(what, gr, range) {
-        eprintln!("warning: {w}");
-    }
+    let (json, text) = (
+        || Ok(growth_json(&site, dist, &gr)),
+        || growth_text(&site, dist, &gr),
+    );
+    args.output.print(json, text)
 }

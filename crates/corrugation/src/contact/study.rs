@@ -9,10 +9,10 @@ use super::{
 use crate::error::{Error, Result};
 #[cfg(feature = "clap")]
 use crate::options::{choice, count_usize};
-use std::path::PathBuf;
 use crate::plot::{Chart, Series};
 use crate::report::text::{sci, Text};
 use serde_json::{json, Value};
+use std::path::PathBuf;
 
 /// What `creep` computes.
 #[derive(Debug, Clone, Copy)]
@@ -157,9 +157,8 @@ impl CreepOptions {
             crate::io::create_dir(dir)?;
             for c in &study.curves {
                 let csv = dir.join(format!("{}.csv", c.stem));
-                crate::io::atomic_write(&csv, c.csv().as_bytes()).map_err(|e| {
-                    Error::Request(format!("cannot write {}: {e}", csv.display()))
-                })?;
+                crate::io::atomic_write(&csv, c.csv().as_bytes())
+                    .map_err(|e| Error::Request(format!("cannot write {}: {e}", csv.display())))?;
                 c.chart(&study.request.input)
                     .write(&dir.join(c.stem))
                     .map_err(|e| {

@@ -7,15 +7,16 @@ use super::{design, design_for_budgets, Baseline, DesignOptions, DesignProblem, 
 use super::{Evaluation, Family, Limits, SearchOptions, Strategy, TractionSetup};
 use crate::control::StationSpeeds;
 use crate::error::Result;
-use crate::growth::WavelengthRange;
+use crate::options::WavelengthRangeMm;
 use crate::plot::{Chart, Series};
 use crate::report::text::{sci, Text};
+use crate::report::with_suffix;
 use crate::site::speed_from_raw;
 use crate::site::Site;
 use crate::units::kmh_to_ms;
 use crate::units::ms_to_kmh;
 use serde_json::{json, Value};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A strategy family by name (the number of classes comes apart).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -31,33 +32,70 @@ named!(FamilyName, "family", [
     "band" => FamilyName::Band,
 ]);
 
-/// What `design` solves, as the user gave it (km/h, s, m; `None`: the default).
+/// What `design` solves, as the user gave it (km/h, s, m; `None`: the default), and
+/// where [`DesignStudy::write`] puts the site and the figures.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "clap", derive(clap::Args))]
 pub struct DesignRequest {
+    /// Strategy family: spread scaling, k advisory speed classes, or a randomised band.
+    #[cfg_attr(feature = "clap", arg(long, default_value = "classes", value_parser = crate::options::choice::<FamilyName>()))]
     pub family: FamilyName,
-    /// Advisory classes of the family `classes`, 1 to 8.
+    /// Number of advisory classes (family classes).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 2))]
     pub classes: usize,
-    /// Bounds of every target; default the measured mean ± 3 sd.
+    /// Line speed: upper bound on every target (km/h); default the measured mean + 3 sd.
+    #[cfg_attr(feature = "clap", arg(long))]
     pub line_speed_kmh: Option<f64>,
+    /// Minimum speed: lower bound on every target (km/h); default the measured mean − 3 sd.
+    #[cfg_attr(feature = "clap", arg(long))]
     pub min_speed_kmh: Option<f64>,
+    /// Length of the site over which the journey time is counted (m).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 500.0))]
     pub site_length_m: f64,
+    /// Largest mean journey-time penalty per train against the measured speeds (s);
+    /// none by default.
+    #[cfg_attr(feature = "clap", arg(long))]
     pub journey_time_budget_s: Option<f64>,
+    /// Largest relative increase of the mean absolute acceleration before the site
+    /// (Eq. 4–5, as `traction` computes it; 0.01 = 1 %); none by default.
+    #[cfg_attr(feature = "clap", arg(long))]
     pub max_traction_increase: Option<f64>,
+    /// Share of trains that follow the advice (the rest keep the measured speeds).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 1.0))]
     pub compliance: f64,
-    /// Driver scatter about a target; default the measured sd.
+    /// Driver scatter about an advised target (km/h); default the measured sd.
+    #[cfg_attr(feature = "clap", arg(long))]
     pub driver_sd_kmh: Option<f64>,
+    /// Seed of the global search (same seed, same result).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 1))]
     pub seed: u64,
-    /// Swarms of the search (clamped to 1..=64) and points of the front (at most 50).
+    /// Independent swarms of the global search.
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 4))]
     pub starts: usize,
+    /// Points of the Pareto front (0: none).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 6))]
     pub pareto_points: usize,
-    /// Journey-time budgets solved one by one beside the paper's scenarios.
+    /// Also solve for each of these journey-time budgets (s, comma separated), beside
+    /// the paper's sd ×2 and 50 %-compliance scenarios.
+    #[cfg_attr(feature = "clap", arg(long, value_delimiter = ','))]
     pub budgets_s: Vec<f64>,
+    /// Write the site with the best `[speed]` section to this file.
+    #[cfg_attr(feature = "clap", arg(long, value_name = "FILE"))]
+    pub write_site: Option<PathBuf>,
+    /// Write the figures STEM_pareto and STEM_spectrum (SVG and PNG).
+    #[cfg_attr(feature = "clap", arg(long, value_name = "STEM"))]
+    pub plot: Option<PathBuf>,
+    /// Distance d between the station and the site (m), Eq. (4)–(5).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 70.0))]
     pub approach_distance_m: f64,
+    /// Fraction of trains stopping at the station.
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 0.5))]
     pub stopping_fraction: f64,
+    /// Centre of the express trains' speed at the station (km/h).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 60.0))]
     pub express_speed_kmh: f64,
-    pub range: WavelengthRange,
-    /// Whether to build the figures.
-    pub charts: bool,
+    #[cfg_attr(feature = "clap", command(flatten))]
+    pub range: WavelengthRangeMm,
 }
 
 /// A solved design with its budget rows; `site` with the best `[speed]` section.
@@ -86,10 +124,28 @@ impl DesignStudy {
     pub fn charts(&self) -> &[(&'static str, Chart)] {
         &self.charts
     }
+
+    /// Writes the site with the best `[speed]` section to `r.write_site` and the
+    /// figures to `r.plot` (each file whole); the error names the file.
+    pub fn write(&self, r: &DesignRequest) -> Result<()> {
+        let failed = |what: String| move |e| crate::Error::Request(format!("{what}: {e}"));
+        if let Some(path) = &r.write_site {
+            crate::io::atomic_write(path, self.best_site_toml.as_bytes())
+                .map_err(failed(format!("cannot write {}", path.display())))?;
+        }
+        for (suffix, chart) in &self.charts {
+            let stem = with_suffix(r.plot.as_deref().unwrap_or(Path::new("design")), suffix);
+            chart
+                .write(&stem)
+                .map_err(failed(format!("cannot write figure {}", stem.display())))?;
+        }
+        Ok(())
+    }
 }
 
 /// Solves `r` on `site` (`site_dir` resolves the files of its `[speed]` section).
 pub fn design_study(site: &Site, site_dir: &Path, r: &DesignRequest) -> Result<DesignStudy> {
+    let range = r.range.range()?;
     let (model, dist) = (site.model()?, site.speed()?);
     let raw = site
         .raw
@@ -126,7 +182,7 @@ pub fn design_study(site: &Site, site_dir: &Path, r: &DesignRequest) -> Result<D
     let problem = DesignProblem {
         model,
         baseline: Baseline { dist, raw: &raw },
-        range: r.range,
+        range,
         family,
         driver_sd: r.driver_sd_kmh.map_or(dist.sd(), kmh_to_ms),
         limits,
@@ -156,7 +212,7 @@ pub fn design_study(site: &Site, site_dir: &Path, r: &DesignRequest) -> Result<D
         best_site_toml: site_header(&problem, &result) + &toml,
         json: json(&site.name, &problem, &result, &budgets)?,
         text: text(&site.name, &problem, &result, &budgets),
-        charts: match r.charts {
+        charts: match r.plot.is_some() {
             true => charts(&problem, &result)?,
             false => Vec::new(),
         },

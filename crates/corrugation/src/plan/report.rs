@@ -9,9 +9,11 @@ use super::{
 use crate::error::{Error, Result};
 use crate::field::{analyse_campaign, load_campaign, FieldOptions};
 use crate::growth::WavelengthRange;
+use crate::options::WavelengthRangeMm;
 use crate::report::text::{sci, Text};
 use crate::site::Site;
 use serde_json::{json, Value};
+use std::path::PathBuf;
 
 /// Where the measured growth rate comes from.
 pub enum MeasuredRate<'a> {
@@ -23,25 +25,67 @@ pub enum MeasuredRate<'a> {
     SiteModel,
 }
 
-/// What `plan` computes (amplitudes in µm as given).
-pub struct PlanRequest<'a> {
-    pub site: &'a Site,
-    pub rate: MeasuredRate<'a>,
-    /// A site whose `[speed]` section is the strategy compared with the measured
-    /// traffic (e.g. from `design --write-site`).
-    pub strategy_site: Option<&'a std::path::Path>,
-    /// Default: the campaign's fitted start, else 5 µm.
+/// What `plan` computes (amplitudes in µm as given): the measured rate from
+/// `campaign`, else from `growth_rate` and its interval, else from the site model.
+#[derive(Debug, Clone)]
+#[cfg_attr(feature = "clap", derive(clap::Args))]
+pub struct PlanRequest {
+    /// Field campaign: its fitted growth rate and 95 % interval are the measured rate.
+    #[cfg_attr(feature = "clap", arg(long, value_name = "FILE"))]
+    pub campaign: Option<PathBuf>,
+    /// Measured growth rate per pass (instead of a campaign; with --growth-rate-ci95).
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub growth_rate: Option<f64>,
+    /// 95 % interval of --growth-rate: LOW,HIGH.
+    #[cfg_attr(feature = "clap", arg(long, value_delimiter = ','))]
+    pub growth_rate_ci95: Vec<f64>,
+    /// A site whose [speed] section is the strategy (e.g. from `design --write-site`).
+    #[cfg_attr(feature = "clap", arg(long, value_name = "FILE"))]
+    pub strategy_site: Option<PathBuf>,
+    /// Amplitude just after grinding (µm); default the campaign's fitted start, else 5.
+    #[cfg_attr(feature = "clap", arg(long))]
     pub initial_amplitude_um: Option<f64>,
+    /// Amplitude at which the rail is reground (µm; the field pipeline's limit).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 100.0))]
     pub limit_amplitude_um: f64,
-    /// Default: the site's traffic.
+    /// Wheelset passes a year; default the site's traffic.
+    #[cfg_attr(feature = "clap", arg(long))]
     pub passes_per_year: Option<f64>,
+    /// Cost of one grinding intervention (any currency; 1 → costs in grinds).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 1.0))]
     pub cost_per_grind: f64,
+    /// Planning horizon (years).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 10.0))]
     pub horizon_years: f64,
-    /// Relative sd of every tuned model parameter.
+    /// Relative standard deviation of every tuned model parameter (Kb, Kc, ω, ζ):
+    /// the tuning uncertainty of the strategy's predicted effect.
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 0.1))]
     pub tuning_rel_sd: f64,
+    /// Monte Carlo draws.
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 20_000))]
     pub samples: usize,
+    // (no doc comment: `--seed` has no help line)
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 1))]
     pub seed: u64,
-    pub range: WavelengthRange,
+    /// Write the amplitude-against-time figure (STEM.svg and STEM.png).
+    #[cfg_attr(feature = "clap", arg(long, value_name = "STEM"))]
+    pub plot: Option<PathBuf>,
+    #[cfg_attr(feature = "clap", command(flatten))]
+    pub range: WavelengthRangeMm,
+}
+
+impl PlanRequest {
+    /// Where the measured rate comes from.
+    pub fn rate(&self) -> MeasuredRate<'_> {
+        match (&self.campaign, self.growth_rate) {
+            (Some(path), _) => MeasuredRate::Campaign(path),
+            (None, Some(growth_rate)) => MeasuredRate::Given {
+                growth_rate,
+                ci95: &self.growth_rate_ci95,
+            },
+            (None, None) => MeasuredRate::SiteModel,
+        }
+    }
 }
 
 /// A plan with its inputs.
@@ -62,10 +106,12 @@ fn in_context(what: &str) -> impl Fn(Error) -> Error + '_ {
 
 /// The measured rate, its source in words and a campaign's fitted start amplitude.
 fn field_rate(
-    r: &PlanRequest<'_>,
+    site: &Site,
+    r: &PlanRequest,
+    range: WavelengthRange,
     unc: &ModelUncertainty,
 ) -> Result<(FieldRate, String, Option<f64>)> {
-    match &r.rate {
+    match r.rate() {
         MeasuredRate::Campaign(path) => {
             let name = path.display();
             let campaign = crate::io::Campaign::from_file(path)
@@ -88,20 +134,21 @@ fn field_rate(
                     "--growth-rate needs --growth-rate-ci95 LOW,HIGH".into(),
                 ));
             }
-            let f = FieldRate::from_ci95(*growth_rate, ci95[0], ci95[1])?;
+            let f = FieldRate::from_ci95(growth_rate, ci95[0], ci95[1])?;
             Ok((f, "given growth rate and 95 % interval".into(), None))
         }
         MeasuredRate::SiteModel => {
-            let f = model_rate(r.site.model()?, r.site.speed()?, r.range, unc)?;
+            let f = model_rate(site.model()?, site.speed()?, range, unc)?;
             let source = format!("site model, tuning sd {} per parameter", r.tuning_rel_sd);
             Ok((f, source, None))
         }
     }
 }
 
-/// Runs the plan.
-pub fn plan_report(r: &PlanRequest<'_>) -> Result<PlanReport> {
-    let (model, measured) = (r.site.model()?, r.site.speed()?);
+/// Runs the plan on `site` (its model, measured speeds and traffic).
+pub fn plan_report(site: &Site, r: &PlanRequest) -> Result<PlanReport> {
+    let range = r.range.range()?;
+    let (model, measured) = (site.model()?, site.speed()?);
     if !(0.0..=1.0).contains(&r.tuning_rel_sd) {
         return Err(Error::Request(format!(
             "--tuning-rel-sd must be in [0, 1], got {}",
@@ -111,13 +158,13 @@ pub fn plan_report(r: &PlanRequest<'_>) -> Result<PlanReport> {
     let unc = ModelUncertainty::uniform(r.tuning_rel_sd);
     let passes_per_year = match r.passes_per_year {
         Some(n) => n,
-        None => r.site.passes_per_year().map_err(in_context(
+        None => site.passes_per_year().map_err(in_context(
             "give --passes-per-year or a site with [traffic]",
         ))?,
     };
-    let (field, source, fitted_a0) = field_rate(r, &unc)?;
+    let (field, source, fitted_a0) = field_rate(site, r, range, &unc)?;
     let mut strategies = vec![StrategyEffect::measured()];
-    if let Some(p) = r.strategy_site {
+    if let Some(p) = &r.strategy_site {
         let s = Site::from_file(p).map_err(in_context(&format!(
             "cannot load strategy site {}",
             p.display()
@@ -126,7 +173,7 @@ pub fn plan_report(r: &PlanRequest<'_>) -> Result<PlanReport> {
             .speed()
             .map_err(in_context(&format!("strategy site {}", p.display())))?;
         strategies.push(strategy_effect(
-            "strategy", model, measured, d, r.range, &unc,
+            "strategy", model, measured, d, range, &unc,
         )?);
     }
     let initial_amplitude = r.initial_amplitude_um.map(|a| a * 1e-6);
@@ -144,7 +191,7 @@ pub fn plan_report(r: &PlanRequest<'_>) -> Result<PlanReport> {
     };
     let plan = plan(&inputs)?;
     Ok(PlanReport {
-        site: r.site.name.clone(),
+        site: site.name.clone(),
         source,
         inputs,
         plan,

@@ -1,13 +1,16 @@
 //! The printed and JSON reports of the analytic commands (`growth`, `control`,
 //! `compliance`, `traction`), built from their typed results.
 
-use crate::control::{mean_abs_acceleration, ControlStudy, StationSpeeds};
-use crate::error::Result;
+use crate::control::{compliance_mixture, control_study, mean_abs_acceleration};
+use crate::control::{ControlStudy, GrindAmplitudes, StationSpeeds};
+use crate::error::{require_in_range, require_positive, short, Error, Result};
 use crate::format::count;
 use crate::growth::{GrowthRate, WavelengthRange};
+use crate::options::WavelengthRangeMm;
 use crate::report::text::{sci, sci_or_dash, Text};
 use crate::site::Site;
 use crate::speed::SpeedDistribution;
+use crate::units::kmh_to_ms;
 use crate::units::ms_to_kmh;
 use serde_json::{json, Value};
 
@@ -156,6 +159,106 @@ pub fn compliance_text(points: &[(f64, GrowthRate)]) -> Text {
     let mut t = Text::new();
     t.table(&["compliance", "growth rate", "wavelength (mm)"], &rows);
     t
+}
+
+/// `control`'s options (amplitudes in µm) beside the controlled distribution.
+#[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "clap", derive(clap::Args))]
+pub struct ControlOptions {
+    /// Fraction of drivers that follow the controlled distribution (Section 6.2).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 1.0))]
+    pub compliance: f64,
+    /// Corrugation amplitude just after grinding (µm).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 5.0))]
+    pub initial_amplitude_um: f64,
+    /// Amplitude at which the rail is reground (µm; Section 3: growth is exponential up to about 100 µm).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 100.0))]
+    pub limit_amplitude_um: f64,
+    #[cfg_attr(feature = "clap", command(flatten))]
+    pub range: WavelengthRangeMm,
+}
+
+impl ControlOptions {
+    /// The grind amplitudes in metres, validated (the limit above the start).
+    pub fn amplitudes(&self) -> Result<GrindAmplitudes> {
+        let (initial, limit) = (self.initial_amplitude_um, self.limit_amplitude_um);
+        require_positive("--initial-amplitude-um", initial)?;
+        require_positive("--limit-amplitude-um", limit)?;
+        if !(limit > initial) {
+            return Err(Error::Request(format!(
+                "--limit-amplitude-um {} must exceed --initial-amplitude-um {}: a grind interval is the time to grow from the one to the other",
+                short(limit),
+                short(initial)
+            )));
+        }
+        Ok(GrindAmplitudes {
+            initial: initial * 1e-6,
+            limit: limit * 1e-6,
+        })
+    }
+
+    /// The study of `site` against `target` followed by a share `compliance` of drivers.
+    pub fn study(&self, site: &Site, target: &SpeedDistribution) -> Result<ControlStudy> {
+        let amplitudes = self.amplitudes()?;
+        let (model, baseline) = (site.model()?, site.speed()?);
+        let controlled = compliance_mixture(baseline, target, self.compliance)
+            .map_err(|e| Error::Request(format!("--compliance: {e}")))?;
+        let range = self.range.range()?;
+        let traffic = site.wheelset_passes_per_year;
+        control_study(model, baseline, &controlled, range, amplitudes, traffic)
+    }
+}
+
+/// `traction`'s station and approach, as the user gives them (m, km/h).
+#[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "clap", derive(clap::Args))]
+pub struct TractionOptions {
+    /// Distance d between the station and the site over which speed changes (m).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 70.0))]
+    pub approach_distance_m: f64,
+    /// Fraction of trains stopping at the station (Section 3: half).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 0.5))]
+    pub stopping_fraction: f64,
+    /// Centre of the stopping trains' speed at the station (km/h); 0 → half-normal.
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 0.0))]
+    pub stopping_speed_kmh: f64,
+    /// Centre of the express trains' speed at the station (km/h; Section 3: 60).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 60.0))]
+    pub express_speed_kmh: f64,
+    /// Spread of each station group (km/h); default: the site's measured sd.
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub station_sd_kmh: Option<f64>,
+}
+
+impl TractionOptions {
+    /// Checks every option; the error names it.
+    pub fn validate(&self) -> Result<()> {
+        require_positive("--approach-distance-m", self.approach_distance_m)?;
+        require_in_range("--stopping-fraction", self.stopping_fraction, 0.0, 1.0)?;
+        // A station speed is ≥ 0 (0: stopping trains, half-normal) and below any train's.
+        require_in_range("--stopping-speed-kmh", self.stopping_speed_kmh, 0.0, 1000.0)?;
+        require_in_range("--express-speed-kmh", self.express_speed_kmh, 0.0, 1000.0)?;
+        if let Some(sd) = self.station_sd_kmh {
+            require_in_range("--station-sd-kmh", sd, 1e-6, 500.0)?;
+        }
+        Ok(())
+    }
+
+    /// Eq. (4)–(5) for the `existing` and the `controlled` distribution.
+    pub fn study(
+        &self,
+        existing: &SpeedDistribution,
+        controlled: &SpeedDistribution,
+    ) -> Result<TractionStudy> {
+        self.validate()?;
+        let station = StationSpeeds {
+            stopping_fraction: self.stopping_fraction,
+            stopping_speed: kmh_to_ms(self.stopping_speed_kmh),
+            express_speed: kmh_to_ms(self.express_speed_kmh),
+            sd: self.station_sd_kmh.map_or(existing.sd(), kmh_to_ms),
+        };
+        TractionStudy::new(station, existing, controlled, self.approach_distance_m)
+    }
 }
 
 /// The traction side effect of a changed distribution before the site (Eq. 4, 5).
