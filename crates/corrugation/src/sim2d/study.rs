@@ -13,6 +13,8 @@ use crate::control::spread_scaled;
 use crate::error::{short, Error, Result};
 use crate::growth::{GrowthModel, GrowthRate, WavelengthRange};
 use crate::io::{read_profile, CheckpointClock, OwnedOutputs, Profile};
+#[cfg(feature = "clap")]
+use crate::options::{choice, count_u64};
 use crate::plot::{Chart, Series};
 use crate::report::text::{sci, Text};
 use crate::site::Site;
@@ -63,6 +65,130 @@ pub struct Request2d {
     /// Seconds between checkpoints, and every K simulated passes if set.
     pub checkpoint_every_s: f64,
     pub checkpoint_every_passes: Option<u64>,
+}
+
+/// `simulate-2d`'s options as the user gives them (files; kN, µm, mm);
+/// [`Options2d::prepare`] reads the files and validates a [`Run2d`].
+#[derive(Debug, Clone)]
+#[cfg_attr(feature = "clap", derive(clap::Args))]
+pub struct Options2d {
+    /// Initial profile CSV (`distance_m,height_um`, uniform spacing).
+    #[cfg_attr(feature = "clap", arg(long, value_name = "FILE"))]
+    pub profile: PathBuf,
+    /// Wheelset passes to simulate (with --accel A, N/A simulated passes, rounded up).
+    #[cfg_attr(feature = "clap", arg(long, value_parser = count_u64::<1, 1_000_000_000_000>))]
+    pub passes: u64,
+    /// Replay pass speeds from this log (`speed_kmh`), in file order, cycling.
+    #[cfg_attr(feature = "clap", arg(long, value_name = "FILE"))]
+    pub speed_log: Option<PathBuf>,
+    /// Accelerated wear: each simulated pass stands for A wheelset passes (A ≥ 1).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 1.0))]
+    pub accel: f64,
+    /// Seed of the pass speeds drawn from the site's distribution.
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 0, value_parser = count_u64::<0, { u64::MAX }>))]
+    pub seed: u64,
+    /// Scale the spread of the site's speed distribution about its mean (Section 5).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 1.0))]
+    pub sd_scale: f64,
+    /// Snapshot (profile file and peak history) every K simulated passes
+    /// (default: 20 snapshots over the run).
+    #[cfg_attr(feature = "clap", arg(long, value_name = "K", value_parser = count_u64::<1, 1_000_000_000_000>))]
+    pub snapshot_every: Option<u64>,
+    /// Contact: linear (Eq. 20, Kb and Kc of the site) or hertz (Hertz force with loss
+    /// of contact, wear from frictional power).
+    #[cfg_attr(feature = "clap", arg(long, default_value = "linear", value_parser = choice::<Contact>()))]
+    pub contact: Contact,
+    /// Linear model: time domain from rest at the profile start, or periodic (spectral
+    /// multiplication by H(2πV/λ), exact for a periodic profile).
+    #[cfg_attr(feature = "clap", arg(long, default_value = "time", value_parser = choice::<Path2d>()))]
+    pub path: Path2d,
+    /// Hertz option: static wheel load (kN).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 62.784))]
+    pub static_load_kn: f64,
+    /// Hertz option: static contact compression (µm).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 100.0))]
+    pub static_deflection_um: f64,
+    /// Hertz option: creep coefficient C_ξP (frictional power ∝ P^C).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 1.0))]
+    pub creep_coefficient: f64,
+    /// Band of the dominant-peak analysis (mm).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 30.0))]
+    pub band_min_mm: f64,
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 300.0))]
+    pub band_max_mm: f64,
+    /// Remove the least-squares line (a trolley's offset and tilt) from the profile
+    /// before simulating.
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub detrend: bool,
+}
+
+/// How a `simulate-2d` run is checkpointed and resumed.
+#[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "clap", derive(clap::Args))]
+pub struct Checkpoints2d {
+    /// Continue from DIR/checkpoint.bin (same arguments as the interrupted run).
+    #[cfg_attr(feature = "clap", arg(long, conflicts_with = "overwrite"))]
+    pub resume: bool,
+    /// Start afresh although DIR holds the checkpoint of an unfinished run (it is
+    /// discarded).
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub overwrite: bool,
+    /// Seconds between checkpoints (the first comes after 2 s, or this if shorter).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 30.0))]
+    pub checkpoint_every_s: f64,
+    /// Also checkpoint every K simulated passes.
+    #[cfg_attr(feature = "clap", arg(long, value_name = "K"))]
+    pub checkpoint_every_passes: Option<u64>,
+    /// Stop as if interrupted after this many simulated passes (for testing).
+    #[cfg_attr(feature = "clap", arg(long, hide = true))]
+    pub stop_after: Option<u64>,
+}
+
+impl Options2d {
+    /// The SI request (kN → N, µm → m, mm → m) with the checkpoint cadence of `c`.
+    pub fn request(&self, c: &Checkpoints2d) -> Request2d {
+        Request2d {
+            passes: self.passes,
+            accel: self.accel,
+            seed: self.seed,
+            sd_scale: self.sd_scale,
+            snapshot_every: self.snapshot_every,
+            contact: self.contact,
+            path: self.path,
+            hertz: HertzContact {
+                static_load_n: self.static_load_kn * 1e3,
+                static_deflection_m: self.static_deflection_um * 1e-6,
+                creep_coefficient: self.creep_coefficient,
+            },
+            band_m: (self.band_min_mm * 1e-3, self.band_max_mm * 1e-3),
+            detrend: self.detrend,
+            checkpoint_every_s: c.checkpoint_every_s,
+            checkpoint_every_passes: c.checkpoint_every_passes,
+        }
+    }
+
+    /// [`prepare_files`] of the profile, the speed log and [`Options2d::request`].
+    pub fn prepare(&self, site: &Site, c: &Checkpoints2d) -> Result<Run2d> {
+        let log = self.speed_log.as_deref();
+        prepare_files(site, &self.profile, log, &self.request(c))
+    }
+}
+
+impl Checkpoints2d {
+    /// The [`RunControl`] of these options with an external stop and progress.
+    pub fn control<'a>(
+        &self,
+        stop: &'a dyn Fn() -> bool,
+        progress: &'a dyn Fn(u64),
+    ) -> RunControl<'a> {
+        RunControl {
+            resume: self.resume,
+            overwrite: self.overwrite,
+            stop_after: self.stop_after,
+            stop,
+            progress,
+        }
+    }
 }
 
 /// Everything a run needs, validated.
