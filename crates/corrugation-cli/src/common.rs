@@ -140,18 +140,14 @@ pub fn numeric_args_take_hyphens(cmd: clap::Command) -> clap::Command {
         })
 }
 
-/// Writes text atomically, with context.
+/// Writes text atomically; the error names the file.
 pub fn write_text(path: &Path, text: &str) -> Result<()> {
-    corrugation::io::atomic_write(path, text.as_bytes())
-        .with_context(|| format!("cannot write {}", path.display()))
+    Ok(corrugation::io::write_file(path, text)?)
 }
 
-/// Writes a figure (STEM.svg and STEM.png), with context.
+/// Writes a figure (STEM.svg and STEM.png); the error names the figure.
 pub fn write_chart(chart: &corrugation::plot::Chart, stem: &Path) -> Result<()> {
-    chart
-        .write(stem)
-        .with_context(|| format!("cannot write figure {}", stem.display()))?;
-    Ok(())
+    Ok(corrugation::io::write_chart(chart, stem)?)
 }
 
 /// A progress bar on stderr when it is a terminal and not `quiet`; hidden otherwise.

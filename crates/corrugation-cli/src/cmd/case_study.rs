@@ -1,10 +1,10 @@
 //! `case-study`: the whole paper on the embedded site, each quantity beside the
 //! paper's value (`corrugation::case_study`), with its stages and progress on stderr.
 
-use crate::common::{emit, print_json, progress, write_chart, write_text, OutputArg};
+use crate::common::{progress, OutputArg};
 use anyhow::Result;
 use corrugation::case_study::text::StageLog;
-use corrugation::case_study::{self, html::report_html, Observer, Stage};
+use corrugation::case_study::{self, Observer, Stage};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -77,18 +77,9 @@ pub fn run(args: Args) -> Result<()> {
     for w in &cs.warnings {
         eprintln!("warning: {w}");
     }
-    let rows = &cs.rows;
     if let Some(dir) = &args.out {
-        for f in &cs.figures {
-            write_chart(&f.chart, &dir.join(&f.name))?;
-        }
-        write_text(&dir.join("case_study.csv"), &case_study::csv(rows))?;
-        let json = serde_json::to_string_pretty(&case_study::json(rows))?;
-        write_text(&dir.join("case_study.json"), &json)?;
-        write_text(&dir.join("report.html"), &report_html(&cs))?;
+        cs.write(dir)?;
     }
-    match args.output.json {
-        true => print_json(&case_study::json(rows)),
-        false => emit(case_study::text::text(&cs).as_str()),
-    }
+    let json = || Ok(case_study::json(&cs.rows));
+    args.output.print(json, || case_study::text::text(&cs))
 }

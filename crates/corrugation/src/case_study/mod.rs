@@ -214,6 +214,21 @@ pub fn run(observer: &dyn Observer) -> Result<CaseStudy> {
     Ok(out)
 }
 
+impl CaseStudy {
+    /// Writes the figures (SVG, PNG), `case_study.csv`, `case_study.json` and
+    /// `report.html` into `dir`, each file whole; the error names the file.
+    pub fn write(&self, dir: &std::path::Path) -> Result<()> {
+        for f in &self.figures {
+            crate::io::write_chart(&f.chart, &dir.join(&f.name))?;
+        }
+        let json = serde_json::to_string_pretty(&json(&self.rows))
+            .map_err(|e| Error::Request(e.to_string()))?;
+        crate::io::write_file(&dir.join("case_study.csv"), &csv(&self.rows))?;
+        crate::io::write_file(&dir.join("case_study.json"), &json)?;
+        crate::io::write_file(&dir.join("report.html"), &html::report_html(self))
+    }
+}
+
 /// The rows as the `case_study.json` object.
 pub fn json(rows: &[Row]) -> serde_json::Value {
     serde_json::json!({ "rows": rows })

@@ -128,16 +128,12 @@ impl DesignStudy {
     /// Writes the site with the best `[speed]` section to `r.write_site` and the
     /// figures to `r.plot` (each file whole); the error names the file.
     pub fn write(&self, r: &DesignRequest) -> Result<()> {
-        let failed = |what: String| move |e| crate::Error::Request(format!("{what}: {e}"));
         if let Some(path) = &r.write_site {
-            crate::io::atomic_write(path, self.best_site_toml.as_bytes())
-                .map_err(failed(format!("cannot write {}", path.display())))?;
+            crate::io::write_file(path, &self.best_site_toml)?;
         }
         for (suffix, chart) in &self.charts {
-            let stem = with_suffix(r.plot.as_deref().unwrap_or(Path::new("design")), suffix);
-            chart
-                .write(&stem)
-                .map_err(failed(format!("cannot write figure {}", stem.display())))?;
+            let stem = r.plot.as_deref().unwrap_or(Path::new("design"));
+            crate::io::write_chart(chart, &with_suffix(stem, suffix))?;
         }
         Ok(())
     }

@@ -1,13 +1,51 @@
 //! The printed reports of `field` and `speeds`, and the `speeds` JSON with the site
 //! beside the log.
 
-use super::analysis::{FieldAnalysis, MethodResult};
+use super::analysis::{FieldAnalysis, FieldOptions, MethodResult, ProfileOptions};
 use super::speed_stats::SpeedLogStats;
 use crate::format::count;
 use crate::report::text::{sci, sci_or_dash, Text};
 use crate::speed::SpeedDistribution;
 use crate::units::ms_to_kmh;
 use serde_json::{json, Value};
+use std::path::Path;
+
+/// `field`'s analysis options as the user gives them (µm, mm).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "clap", derive(clap::Args))]
+pub struct FieldUserOptions {
+    /// Limiting corrugation amplitude (µm) for passes and time to the limit.
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 100.0))]
+    pub limit_um: f64,
+    /// Band-pass: shortest wavelength kept (mm).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 30.0))]
+    pub band_pass_short_mm: f64,
+    /// Band-pass: longest wavelength kept (mm).
+    #[cfg_attr(feature = "clap", arg(long, default_value_t = 300.0))]
+    pub band_pass_long_mm: f64,
+}
+
+impl FieldUserOptions {
+    /// The options in SI for a site with `passes_per_year` (wheelset passes a year).
+    pub fn options(&self, passes_per_year: Option<f64>) -> FieldOptions {
+        FieldOptions {
+            profile: ProfileOptions {
+                short_wavelength_m: self.band_pass_short_mm * 1e-3,
+                long_wavelength_m: self.band_pass_long_mm * 1e-3,
+            },
+            limit_amplitude_m: self.limit_um * 1e-6,
+            passes_per_year,
+        }
+    }
+}
+
+/// The `field` JSON ([`crate::output::field_json`]) with the campaign file and name.
+pub fn campaign_json(a: &FieldAnalysis, campaign_file: &Path, campaign_name: &str) -> Value {
+    let mut v = crate::output::field_json(a);
+    v["campaign"] = json!(campaign_file.display().to_string());
+    v["campaign_name"] = json!(campaign_name);
+    v
+}
 
 /// The printed `field` report: one row per measurement, then both methods' rates.
 pub fn field_text(a: &FieldAnalysis, campaign_name: &str) -> Text {

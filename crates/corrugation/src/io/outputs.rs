@@ -5,6 +5,22 @@
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
 
+/// Writes a file whole ([`super::atomic_write`]); the error reads "cannot write
+/// PATH: …", the wording of the CLI's messages.
+pub fn write_file(path: &Path, text: &str) -> Result<()> {
+    super::atomic_write(path, text.as_bytes())
+        .map_err(|e| Error::Request(format!("cannot write {}: {e}", path.display())))
+}
+
+/// Writes a figure (`STEM.svg`, `STEM.png`); the error reads "cannot write figure
+/// STEM: …".
+pub fn write_chart(chart: &crate::plot::Chart, stem: &Path) -> Result<()> {
+    chart
+        .write(stem)
+        .map(|_| ())
+        .map_err(|e| Error::Request(format!("cannot write figure {}: {e}", stem.display())))
+}
+
 /// The files a command writes into its output folder, by name: the folder is the
 /// command's, so a new run removes every one of them and the temporaries an
 /// interrupted write left behind.
