@@ -150,6 +150,16 @@ pub fn write_chart(chart: &corrugation::plot::Chart, stem: &Path) -> Result<()> 
     Ok(corrugation::io::write_chart(chart, stem)?)
 }
 
+/// Writes named files into the folder `dir`, each reported on stderr.
+pub fn write_files(dir: &Path, files: &[(String, String)]) -> Result<()> {
+    for (name, text) in files {
+        let path = dir.join(name);
+        write_text(&path, text)?;
+        eprintln!("wrote {} ({} bytes)", path.display(), text.len());
+    }
+    Ok(())
+}
+
 /// A progress bar on stderr when it is a terminal and not `quiet`; hidden otherwise.
 pub fn progress(len: u64, quiet: bool, what: &str) -> indicatif::ProgressBar {
     use std::io::IsTerminal;

@@ -2,7 +2,7 @@
 //! Fig. 8, 9) by Levenberg–Marquardt; `--plot STEM` writes measured vs fitted
 //! magnitude (STEM_magnitude.svg/.png) and phase (STEM_phase.svg/.png).
 
-use crate::common::{emit, print_json, OutputArg};
+use crate::common::OutputArg;
 use anyhow::{Context, Result};
 use corrugation::fit::fit_receptance;
 pub use corrugation::report::with_suffix;
@@ -38,10 +38,8 @@ pub fn run(args: Args) -> Result<()> {
                 .with_context(|| format!("cannot write{} figure", suffix.replace('_', " ")))?;
         }
     }
-    match args.output.json {
-        true => print_json(&corrugation::output::fit_json(&fit)),
-        false => {
-            emit(corrugation::fit::report::fit_text(&file.display().to_string(), &fit).as_str())
-        }
-    }
+    let json = || Ok(corrugation::output::fit_json(&fit));
+    let name = file.display().to_string();
+    args.output
+        .print(json, || corrugation::fit::report::fit_text(&name, &fit))
 }

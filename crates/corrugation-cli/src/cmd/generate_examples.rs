@@ -3,7 +3,7 @@
 //! generator `corrugation::field::synthetic`. `--out examples` regenerates the
 //! committed files.
 
-use crate::common::write_text;
+use crate::common::write_files;
 use anyhow::Result;
 use corrugation::field::synthetic::{SyntheticCampaign, SyntheticSpeedLog};
 use std::path::PathBuf;
@@ -33,10 +33,5 @@ pub fn run(args: Args) -> Result<()> {
     corrugation::io::create_dir(&args.out)?;
     let mut files = campaign.files()?;
     files.push(log.file()?);
-    for (name, text) in &files {
-        let path = args.out.join(name);
-        write_text(&path, text)?;
-        eprintln!("wrote {} ({} bytes)", path.display(), text.len());
-    }
-    Ok(())
+    write_files(&args.out, &files)
 }

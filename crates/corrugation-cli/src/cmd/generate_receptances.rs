@@ -3,7 +3,7 @@
 //! `corrugation::dynamics::synthetic::example_files`). `--out examples/receptance`
 //! regenerates the committed files.
 
-use crate::common::write_text;
+use crate::common::write_files;
 use anyhow::Result;
 use std::path::PathBuf;
 
@@ -16,10 +16,8 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<()> {
     corrugation::io::create_dir(&args.out)?;
-    for (name, text) in corrugation::dynamics::synthetic::example_files()? {
-        let path = args.out.join(&name);
-        write_text(&path, &text)?;
-        eprintln!("wrote {} ({} bytes)", path.display(), text.len());
-    }
-    Ok(())
+    write_files(
+        &args.out,
+        &corrugation::dynamics::synthetic::example_files()?,
+    )
 }

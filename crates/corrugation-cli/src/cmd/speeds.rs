@@ -1,6 +1,6 @@
 //! `speeds F`: speed-log statistics, KDE and normal fit (Section 3, Fig. 6).
 
-use crate::common::{emit, print_json, write_chart, OutputArg, SiteArg};
+use crate::common::{write_chart, OutputArg, SiteArg};
 use anyhow::{Context, Result};
 use corrugation::field::report::{check_bin_width, speeds_json, speeds_text};
 use corrugation::field::speed_stats::SpeedLogStats;
@@ -45,9 +45,7 @@ pub fn run(args: Args) -> Result<()> {
         Some(s) => Some((s.name.as_str(), s.speed()?)),
         None => None,
     };
-    if args.output.json {
-        let file = args.file.display().to_string();
-        return print_json(&speeds_json(&stats, &file, site_speed));
-    }
-    emit(speeds_text(&stats, site_speed).as_str())
+    let file = args.file.display().to_string();
+    let json = || Ok(speeds_json(&stats, &file, site_speed));
+    args.output.print(json, || speeds_text(&stats, site_speed))
 }

@@ -2,10 +2,9 @@
 //! Levenberg–Marquardt (`corrugation::fit::workflow`). Without arguments it tunes the
 //! case-study site to the embedded synthetic example campaign.
 
-use crate::common::{emit, folder, print_json, sci, write_text, OutputArg, SiteArg};
+use crate::common::{sci, write_text, OutputArg, SiteArg};
 use anyhow::Result;
 use corrugation::fit::workflow as tune;
-use corrugation::site::Site;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -46,22 +45,16 @@ pub fn run(args: Args) -> Result<()> {
         damping_ratio_rel_sd: args.damping_ratio_rel_sd,
     };
     let root = crate::common::data_root();
-    let tune::TuneOutcome {
-        tuning: t,
-        data,
-        site: tuned,
-    } = tune::tune_site(&site, args.site.folder(), root, &request)?;
+    let outcome = tune::tune_site(&site, args.site.folder(), root, &request)?;
+    let (t, data) = (&outcome.tuning, &outcome.data);
     let accepted = t.quality.acceptable || args.accept_poor_fit;
     if let Some(path) = args.write_site.as_ref().filter(|_| accepted) {
-        let raw = tuned.raw.relocated(args.site.folder(), folder(path));
-        write_text(path, &Site { raw, ..tuned }.to_toml()?)?;
+        write_text(path, &outcome.site_toml_at(args.site.folder(), path)?)?;
     }
-    match args.output.json {
-        true => print_json(&corrugation::output::tune_json(&t, &data))?,
-        false => emit(tune::tuning_text(&t, &data).as_str())?,
-    }
+    let json = || Ok(corrugation::output::tune_json(t, data));
+    args.output.print(json, || tune::tuning_text(t, data))?;
     if !accepted {
-        anyhow::bail!(tune::poor_fit_message(&t, args.write_site.is_some()));
+        anyhow::bail!(tune::poor_fit_message(t, args.write_site.is_some()));
     }
     if !t.quality.acceptable {
         let worst = sci(t.quality.max_abs_normalised_residual);

@@ -192,6 +192,23 @@ pub struct TuneOutcome {
     pub site: Site,
 }
 
+impl TuneOutcome {
+    /// The tuned site as the TOML of the file `path`: its relative data paths, given
+    /// from `site_dir`, rewritten for `path`'s folder.
+    pub fn site_toml_at(&self, site_dir: &Path, path: &Path) -> Result<String> {
+        let to = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        let raw = self.site.raw.relocated(site_dir, to);
+        Site {
+            raw,
+            ..self.site.clone()
+        }
+        .to_toml()
+    }
+}
+
 /// Tunes `site`'s model to the field data of `r` (files confined to `root`;
 /// `site_dir` resolves the site's relative paths).
 pub fn tune_site(
