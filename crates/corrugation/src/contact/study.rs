@@ -556,3 +556,56 @@ impl CreepCurves {
         t
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The CLI's defaults (the reference case of issue 5).
+    fn reference() -> CreepOptions {
+        CreepOptions {
+            law: LawName::Fastsim,
+            bound: Bound::Parabolic,
+            fastsim_variant: FastsimVariant::Corrected,
+            fn_n: 82e3,
+            a_mm: 8.0,
+            b_mm: 4.0,
+            xi: 0.0,
+            eta: -6.25e-4,
+            phi_per_m: 0.625,
+            mu: 0.3,
+            g_pa: 82e9,
+            nu: 0.28,
+            speed_m_s: 15.0,
+            grid: 40,
+            polach_set: PolachParams::DRY,
+            convergence: false,
+            curves_out: None,
+        }
+    }
+
+    #[test]
+    fn the_request_has_the_semi_axes_in_metres() {
+        let r = reference().request().unwrap();
+        // mm × 1e-3: one rounding of the product.
+        assert!((r.input.a_m - 0.008).abs() <= 1e-18);
+        assert!((r.input.b_m - 0.004).abs() <= 1e-18);
+        assert!(!r.curves && !r.convergence);
+    }
+
+    #[test]
+    fn a_bad_input_names_its_option() {
+        let bad_nu = CreepOptions {
+            nu: 0.7,
+            ..reference()
+        };
+        let e = bad_nu.request().unwrap_err().to_string();
+        assert!(e.starts_with("creep: bad input --nu: "), "{e}");
+        let bad_a = CreepOptions {
+            a_mm: -1.0,
+            ..reference()
+        };
+        let e = bad_a.study().unwrap_err().to_string();
+        assert!(e.starts_with("creep: bad input --a-mm: "), "{e}");
+    }
+}

@@ -195,6 +195,27 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_failed_write_names_the_file() {
+        let dir =
+            std::env::temp_dir().join(format!("corrugation-write-file-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // A regular file where a folder is needed: the write must fail.
+        std::fs::write(dir.join("blocker"), "x").unwrap();
+        let path = dir.join("blocker").join("out.csv");
+        let e = write_file(&path, "a,b\n").unwrap_err().to_string();
+        assert!(
+            e.starts_with(&format!("cannot write {}: ", path.display())),
+            "{e}"
+        );
+        write_file(&dir.join("ok.csv"), "a,b\n").unwrap();
+        assert_eq!(
+            std::fs::read_to_string(dir.join("ok.csv")).unwrap(),
+            "a,b\n"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
     fn temporaries_name_their_target() {
         assert_eq!(
             temporary_target(".summary.tmp.json").as_deref(),

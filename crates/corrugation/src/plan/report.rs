@@ -311,3 +311,44 @@ impl PlanReport {
 fn to_value<T: serde::Serialize>(v: &T) -> Result<Value> {
     serde_json::to_value(v).map_err(|e| Error::Numerical(e.to_string()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn request() -> PlanRequest {
+        PlanRequest {
+            campaign: None,
+            growth_rate: None,
+            growth_rate_ci95: vec![],
+            strategy_site: None,
+            initial_amplitude_um: None,
+            limit_amplitude_um: 100.0,
+            passes_per_year: None,
+            cost_per_grind: 1.0,
+            horizon_years: 10.0,
+            tuning_rel_sd: 0.1,
+            samples: 100,
+            seed: 1,
+            plot: None,
+            range: WavelengthRangeMm::default(),
+        }
+    }
+
+    #[test]
+    fn a_campaign_wins_over_a_given_rate_which_wins_over_the_site_model() {
+        assert!(matches!(request().rate(), MeasuredRate::SiteModel));
+        let given = PlanRequest {
+            growth_rate: Some(1e-6),
+            ..request()
+        };
+        assert!(
+            matches!(given.rate(), MeasuredRate::Given { growth_rate, .. } if growth_rate == 1e-6)
+        );
+        let both = PlanRequest {
+            campaign: Some(PathBuf::from("c.toml")),
+            ..given
+        };
+        assert!(matches!(both.rate(), MeasuredRate::Campaign(_)));
+    }
+}

@@ -325,3 +325,70 @@ impl TractionStudy {
         t
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn control(initial_amplitude_um: f64, limit_amplitude_um: f64) -> ControlOptions {
+        ControlOptions {
+            compliance: 1.0,
+            initial_amplitude_um,
+            limit_amplitude_um,
+            range: WavelengthRangeMm::default(),
+        }
+    }
+
+    #[test]
+    fn grind_amplitudes_are_in_metres_and_the_limit_exceeds_the_start() {
+        let a = control(5.0, 100.0).amplitudes().unwrap();
+        // µm × 1e-6: one rounding of the product.
+        assert!((a.initial - 5e-6).abs() <= 1e-21 && (a.limit - 1e-4).abs() <= 1e-19);
+        let e = control(100.0, 100.0).amplitudes().unwrap_err().to_string();
+        assert!(e.starts_with("--limit-amplitude-um 100 must exceed"), "{e}");
+        assert!(control(-1.0, 100.0).amplitudes().is_err());
+    }
+
+    fn station() -> TractionOptions {
+        TractionOptions {
+            approach_distance_m: 70.0,
+            stopping_fraction: 0.5,
+            stopping_speed_kmh: 0.0,
+            express_speed_kmh: 60.0,
+            station_sd_kmh: None,
+        }
+    }
+
+    #[test]
+    fn traction_options_out_of_range_name_their_flag() {
+        let t = TractionOptions {
+            stopping_fraction: 2.0,
+            ..station()
+        };
+        assert!(t
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("--stopping-fraction"));
+        let t = TractionOptions {
+            station_sd_kmh: Some(0.0),
+            ..station()
+        };
+        assert!(t
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("--station-sd-kmh"));
+    }
+
+    #[test]
+    fn an_unchanged_distribution_has_no_traction_side_effect() {
+        // Eq. (4)–(5) with the same distribution before and after: ⟨|a|⟩ is equal, so
+        // the relative increase is exactly 0.
+        let site = Site::case_study();
+        let d = site.speed().unwrap();
+        let s = station().study(d, d).unwrap();
+        assert_eq!(s.relative_increase(), 0.0);
+        assert!(s.before_m_s2 > 0.0);
+    }
+}

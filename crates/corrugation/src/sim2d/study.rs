@@ -639,3 +639,45 @@ fn peak_chart(sim: &Simulation, dominant: f64) -> Chart {
         y_log: true,
     }
 }
+
+#[cfg(test)]
+mod options_tests {
+    use super::*;
+
+    #[test]
+    fn the_request_is_in_si_units_with_the_checkpoint_cadence() {
+        let o = Options2d {
+            profile: PathBuf::from("p.csv"),
+            passes: 100,
+            speed_log: None,
+            accel: 1.0,
+            seed: 0,
+            sd_scale: 1.0,
+            snapshot_every: None,
+            contact: Contact::Hertz,
+            path: Path2d::Time,
+            static_load_kn: 62.784,
+            static_deflection_um: 100.0,
+            creep_coefficient: 1.0,
+            band_min_mm: 30.0,
+            band_max_mm: 300.0,
+            detrend: false,
+        };
+        let c = Checkpoints2d {
+            resume: false,
+            overwrite: false,
+            checkpoint_every_s: 7.0,
+            checkpoint_every_passes: Some(3),
+            stop_after: None,
+        };
+        let r = o.request(&c);
+        // Unit factors 1e3, 1e-6, 1e-3: one rounding of each product.
+        assert!((r.hertz.static_load_n - 62_784.0).abs() <= 1e-10);
+        assert!((r.hertz.static_deflection_m - 1e-4).abs() <= 1e-19);
+        assert!((r.band_m.0 - 0.03).abs() <= 1e-17 && (r.band_m.1 - 0.3).abs() <= 1e-16);
+        assert_eq!(
+            (r.checkpoint_every_s, r.checkpoint_every_passes),
+            (7.0, Some(3))
+        );
+    }
+}
