@@ -11,17 +11,17 @@ use corrugation::growth::WavelengthRange;
 use corrugation::io::{read_profile, Campaign, Profile};
 use corrugation::sim2d::accel::accel_error;
 use corrugation::sim2d::{Method, RunConfig, Simulation, SpeedSource};
-use corrugation::sim3d::montecarlo::{
-    aggregate_with, run_monte_carlo_resumable, Estimator, MonteCarlo,
-};
-use corrugation::sim3d::study::{rails_from_profile, seeded_rails, small_amplitude};
-use corrugation::sim3d::Sim3dParams;
+use corrugation::report::sim3d::{growth_curve, small_amplitude_comparison_json};
+use corrugation::sim3d::driver::RunControl3d;
+use corrugation::sim3d::montecarlo::Estimator;
+use corrugation::sim3d::request::Request3d;
+use corrugation::sim3d::study::{small_amplitude, SmallAmplitudeStudy};
 use corrugation::units::kmh_to_ms;
 use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
 use serde_json::json;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::Ordering;
 
 /// Field campaign analysis (Section 3, Eq. 1, Figs. 2-5): the `field --json` object.
 #[pyfunction]
@@ -234,11 +234,55 @@ pub fn simulate_2d(
     json_text(&result)
 }
 
-/// The 3D bogie-curving model's Monte Carlo (Sections 2.2, 4.2, 5; Figs. 10-12).
+/// The `simulate-3d` request from the Python arguments (`None`: the site's value).
+#[allow(clippy::too_many_arguments)]
+fn request_3d(
+    sets: Option<usize>,
+    passes: Option<usize>,
+    accel: Option<f64>,
+    seed: u64,
+    sd_scale: f64,
+    dt_s: Option<f64>,
+    profile: Option<PathBuf>,
+    wear_calibration: Option<f64>,
+    estimator: &str,
+    sleeper_passing: bool,
+    flange_longitudinal_friction: bool,
+    wheel_profile: Option<PathBuf>,
+    rail_profile: Option<PathBuf>,
+) -> PyResult<Request3d> {
+    Ok(Request3d {
+        sets,
+        bogie_passes_per_set: passes,
+        accelerated_wear_factor: accel,
+        seed,
+        sd_scale,
+        time_step_s: dt_s,
+        profile,
+        wear_calibration,
+        estimator: estimator.parse::<Estimator>().py()?,
+        sleeper_passing,
+        flange_longitudinal_friction,
+        wheel_profile,
+        rail_profile,
+        ..Request3d::default()
+    })
+}
+
+/// The site given, or the embedded case study.
+fn site_or_case(site: Option<&Site>) -> corrugation::site::Site {
+    site.map(|s| s.inner.clone())
+        .unwrap_or_else(corrugation::site::Site::case_study)
+}
+
+/// The 3D bogie-curving model's Monte Carlo (Sections 2.2, 4.2, 5; Figs. 10-12):
+/// `simulate-3d --json` (`sim3d::request`, `sim3d::driver`) plus the per-set speeds
+/// and Fig. 11's growth curve.
 #[pyfunction]
 #[pyo3(signature = (site = None, sets = None, passes = None, accel = None, seed = 1,
     sd_scale = 1.0, dt_s = None, profile = None, wear_calibration = None,
-    estimator = "peak", sleeper_passing = true))]
+    estimator = "peak", sleeper_passing = true, flange_longitudinal_friction = true,
+    wheel_profile = None, rail_profile = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_3d(
     py: Python<'_>,
@@ -253,133 +297,95 @@ pub fn simulate_3d(
     wear_calibration: Option<f64>,
     estimator: &str,
     sleeper_passing: bool,
+    flange_longitudinal_friction: bool,
+    wheel_profile: Option<PathBuf>,
+    rail_profile: Option<PathBuf>,
 ) -> PyResult<String> {
-    let case = corrugation::site::Site::case_study();
-    let site = site.map(|s| &s.inner).unwrap_or(&case);
-    let params = Sim3dParams::from_raw(&site.raw).py()?;
-    let m = &params.model;
-    let mc = MonteCarlo {
-        sets: sets.unwrap_or(m.sets),
-        passes: passes.unwrap_or(m.bogie_passes_per_set),
-        accel: accel.unwrap_or(m.accelerated_wear_factor),
+    let request = request_3d(
+        sets,
+        passes,
+        accel,
         seed,
-        dt: dt_s.unwrap_or(m.time_step),
-        run_in: m.run_in,
-        wear_calibration: wear_calibration.unwrap_or(m.wear_calibration),
+        sd_scale,
+        dt_s,
+        profile,
+        wear_calibration,
+        estimator,
         sleeper_passing,
-    };
-    if mc.sets == 0 || mc.sets > 1000 || mc.passes < 2 || mc.passes > 100_000 {
-        return Err(value_error(
-            "invalid `sets`/`passes`: need 1 ≤ sets ≤ 1000 and 2 ≤ passes ≤ 100000",
-        ));
-    }
-    let ok = |v: f64, lo: f64, hi: f64| v.is_finite() && v > lo && v <= hi;
-    if !ok(mc.accel, 0.0, f64::MAX)
-        || !ok(mc.dt, 0.0, 1e-4)
-        || !ok(mc.wear_calibration, 0.0, f64::MAX)
-    {
-        return Err(value_error("invalid `accel`, `dt_s` or `wear_calibration`: need accel > 0, 0 < dt_s ≤ 1e-4, wear_calibration > 0"));
-    }
-    if !(sd_scale.is_finite() && sd_scale >= 0.0) {
-        return Err(value_error(format!(
-            "invalid `sd_scale`: must be ≥ 0, got {sd_scale}"
-        )));
-    }
-    let estimator = match estimator {
-        "peak" => Estimator::SpectralPeak,
-        "fastest" => Estimator::FastestGrowth,
-        "smoothed" => Estimator::SmoothedFastest,
-        other => {
-            return Err(value_error(format!(
-                "invalid `estimator`: \"{other}\" (peak | fastest | smoothed)"
-            )))
-        }
-    };
-    let initial = match &profile {
-        Some(p) => rails_from_profile(
-            &read_profile(p).py()?,
-            m.profile_length,
-            &p.display().to_string(),
-        )
-        .py()?,
-        None => seeded_rails(m.profile_length),
-    };
-    let dist = spread_scaled(site.speed().py()?, sd_scale).py()?;
-    let counter = AtomicUsize::new(0);
-    let (sets_done, agg) = interruptible(py, |stop| {
-        let (done, unfinished) = run_monte_carlo_resumable(
-            &params,
-            &dist,
-            &initial,
-            &mc,
-            (vec![], vec![]),
-            &counter,
-            |_| {},
-            |_| {},
-            || stop.load(Ordering::Relaxed),
-        )?;
-        if !unfinished.is_empty() {
-            return Err(corrugation::Error::Cancelled);
-        }
-        let agg = aggregate_with(&done, &initial, mc.accel, estimator)?;
-        Ok((done, agg))
+        flange_longitudinal_friction,
+        wheel_profile,
+        rail_profile,
+    )?;
+    let run = request.prepare(site_or_case(site)).py()?;
+    let v = interruptible(py, |stop| {
+        let control = RunControl3d {
+            resume: false,
+            overwrite: false,
+            stop_after: None,
+            cancel: stop,
+            progress: &|_, _| {},
+        };
+        let done = run.run(None, &control)?;
+        let agg = &done.result;
+        let mut v = done.to_json()?;
+        v["wheelset_passes_per_bogie_pass"] = json!(agg.wheelset_passes_per_bogie_pass);
+        v["wavelengths_m"] = json!(agg.wavelengths_m);
+        v["mean_growth_spectrum"] = json!(agg.mean_growth_spectrum);
+        v["dominant_bin"] = json!(agg.dominant_bin);
+        v["accel"] = json!(run.mc.accel);
+        v["seed"] = json!(run.mc.seed);
+        v["set_speeds_kmh"] = json!(done
+            .sets
+            .iter()
+            .map(|s| s.speeds_kmh.clone())
+            .collect::<Vec<_>>());
+        // Fig. 11: the dominant bin's amplitude relative to its start, mean over sets
+        // and the 95 % CI half-width, after each bogie pass.
+        let curve = growth_curve(&done.sets, agg.dominant_bin);
+        let per = agg.wheelset_passes_per_bogie_pass;
+        v["growth_curve_wheelset_passes"] =
+            json!((0..curve.len()).map(|k| k as f64 * per).collect::<Vec<_>>());
+        v["growth_curve_mean"] = json!(curve.iter().map(|p| p.0).collect::<Vec<_>>());
+        v["growth_curve_ci95"] = json!(curve.iter().map(|p| p.1).collect::<Vec<_>>());
+        Ok(v)
     })?;
-    let mut v = serde_json::to_value(&agg).map_err(|e| value_error(e.to_string()))?;
-    v["sets"] = json!(mc.sets);
-    v["bogie_passes_per_set"] = json!(mc.passes);
-    v["accel"] = json!(mc.accel);
-    v["seed"] = json!(seed);
-    v["sd_scale"] = json!(sd_scale);
-    v["profile"] = json!(profile
-        .map(|p| p.display().to_string())
-        .unwrap_or_else(|| "seeded test profile".into()));
-    v["set_speeds_kmh"] = json!(sets_done
-        .iter()
-        .map(|s| s.speeds_kmh.clone())
-        .collect::<Vec<_>>());
-    // Fig. 11: the dominant bin's amplitude relative to its start, mean over sets and
-    // the 95 % CI half-width, after each bogie pass.
-    let curve = corrugation::report::sim3d::growth_curve(&sets_done, agg.dominant_bin);
-    let per = agg.wheelset_passes_per_bogie_pass;
-    v["growth_curve_wheelset_passes"] =
-        json!((0..curve.len()).map(|k| k as f64 * per).collect::<Vec<_>>());
-    v["growth_curve_mean"] = json!(curve.iter().map(|p| p.0).collect::<Vec<_>>());
-    v["growth_curve_ci95"] = json!(curve.iter().map(|p| p.1).collect::<Vec<_>>());
     json_text(&v)
 }
 
-/// Small-amplitude growth of one bogie pass at the mean speed: 3D against the 2D
-/// model from the same modal data, with the site's contact and decoupled.
+/// `simulate-3d --small-amplitude --json`: small-amplitude growth of one bogie pass
+/// at the mean speed, 3D against the 2D model from the same modal data, with the
+/// site's contact and decoupled (`sim3d::study`); with `speed_averaged` also the
+/// speed-averaged growth of the three models (`SmallAmplitudeStudy`, the CLI's).
 #[pyfunction]
-#[pyo3(signature = (site = None, wear_calibration = None))]
+#[pyo3(signature = (site = None, wear_calibration = None, dt_s = None,
+    flange_longitudinal_friction = true, wheel_profile = None, rail_profile = None,
+    speed_averaged = false))]
 pub fn simulate_3d_small_amplitude(
     py: Python<'_>,
     site: Option<&Site>,
     wear_calibration: Option<f64>,
+    dt_s: Option<f64>,
+    flange_longitudinal_friction: bool,
+    wheel_profile: Option<PathBuf>,
+    rail_profile: Option<PathBuf>,
+    speed_averaged: bool,
 ) -> PyResult<String> {
-    let case = corrugation::site::Site::case_study();
-    let site = site.map(|s| &s.inner).unwrap_or(&case);
-    let mut params = Sim3dParams::from_raw(&site.raw).py()?;
-    if let Some(c) = wear_calibration {
-        if !(c.is_finite() && c > 0.0) {
-            return Err(value_error(format!(
-                "invalid `wear_calibration`: must be > 0, got {c}"
-            )));
-        }
-        params = params.with_wear_calibration(c);
-    }
-    let [full, decoupled] = interruptible(py, |_| small_amplitude(site, &params))?;
-    let case_json = |r: &corrugation::sim3d::linear::SmallAmplitudeGrowth| {
-        json!({
-            "speed_m_s": r.speed_m_s,
-            "wavelengths_m": r.wavelengths_m,
-            "growth_3d": r.growth_3d,
-            "growth_2d": r.growth_2d,
-            "growth_2d_lateral": r.growth_2d_lateral,
-            "growth_2d_frozen": r.growth_2d_frozen,
-            "impedance_ratio": r.impedance_ratio,
-            "contact_damping_ns_per_m": r.contact_damping_ns_per_m,
-        })
+    let site = site_or_case(site);
+    let request = Request3d {
+        time_step_s: dt_s,
+        wear_calibration,
+        flange_longitudinal_friction,
+        wheel_profile,
+        rail_profile,
+        ..Request3d::default()
     };
-    json_text(&json!({"full": case_json(&full), "decoupled": case_json(&decoupled)}))
+    let (params, geometry) = request.small_amplitude_params(&site).py()?;
+    let v = interruptible(py, |_| match speed_averaged {
+        true => Ok(SmallAmplitudeStudy::run(&site, &request, None, false, false)?.to_json()),
+        false => Ok(small_amplitude_comparison_json(
+            geometry.as_ref(),
+            &small_amplitude(&site, &params)?,
+        )),
+    })?;
+    json_text(&v)
 }

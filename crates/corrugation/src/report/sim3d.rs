@@ -308,6 +308,40 @@ pub fn small_amplitude_json(
     r: &[SmallAmplitudeGrowth; 2],
     averaged: &SpeedAveragedRun,
 ) -> Value {
+    let mut v = small_amplitude_comparison_json(geometry, r);
+    v["speed_grid_kmh"] = json!([averaged.grid_m_s.0 * 3.6, averaged.grid_m_s.1 * 3.6]);
+    v["speed_grid_dropped_kmh"] = json!(averaged
+        .dropped
+        .iter()
+        .map(|d| d.0 * 3.6)
+        .collect::<Vec<_>>());
+    v["speed_grid_dropped_reasons"] = json!(averaged
+        .dropped
+        .iter()
+        .map(|d| d.1.clone())
+        .collect::<Vec<_>>());
+    v["speed_grid_mass_outside_2sd"] = json!(averaged.mass_outside_2sd);
+    v["speed_averaged"] = json!(averaged.models.iter().map(|m| json!({
+            "model": m.name(),
+            "growth_rate_sd": m.at_sd.growth_rate,
+            "dominant_wavelength_sd_m": m.at_sd.dominant_wavelength_m,
+            "growth_rate_2sd": m.at_2sd.growth_rate,
+            "dominant_wavelength_2sd_m": m.at_2sd.dominant_wavelength_m,
+            "ratio_sd_2sd": m.ratio(),
+            "wavelengths_m": m.at_sd.wavelengths_m,
+            "growth_sd": m.at_sd.growth,
+            "growth_2sd": m.at_2sd.growth,
+        })).collect::<Vec<_>>());
+    v
+}
+
+/// The small-amplitude comparison part of [`small_amplitude_json`] (no speed
+/// averaging): the contact geometry, the mean speed and per contact case (`site_contact`,
+/// `decoupled`) the peaks, shape correlations and spectra.
+pub fn small_amplitude_comparison_json(
+    geometry: Option<&ProfileGeometry>,
+    r: &[SmallAmplitudeGrowth; 2],
+) -> Value {
     let summary = |g: &SmallAmplitudeGrowth| {
         let (i3, i2, i18, i_fr) = (
             SmallAmplitudeGrowth::peak(&g.growth_3d),
@@ -345,20 +379,5 @@ pub fn small_amplitude_json(
         "speed_m_s": r[0].speed_m_s,
         "site_contact": summary(&r[0]),
         "decoupled": summary(&r[1]),
-        "speed_grid_kmh": [averaged.grid_m_s.0 * 3.6, averaged.grid_m_s.1 * 3.6],
-        "speed_grid_dropped_kmh": averaged.dropped.iter().map(|d| d.0 * 3.6).collect::<Vec<_>>(),
-        "speed_grid_dropped_reasons": averaged.dropped.iter().map(|d| d.1.clone()).collect::<Vec<_>>(),
-        "speed_grid_mass_outside_2sd": averaged.mass_outside_2sd,
-        "speed_averaged": averaged.models.iter().map(|m| json!({
-            "model": m.name(),
-            "growth_rate_sd": m.at_sd.growth_rate,
-            "dominant_wavelength_sd_m": m.at_sd.dominant_wavelength_m,
-            "growth_rate_2sd": m.at_2sd.growth_rate,
-            "dominant_wavelength_2sd_m": m.at_2sd.dominant_wavelength_m,
-            "ratio_sd_2sd": m.ratio(),
-            "wavelengths_m": m.at_sd.wavelengths_m,
-            "growth_sd": m.at_sd.growth,
-            "growth_2sd": m.at_2sd.growth,
-        })).collect::<Vec<_>>(),
     })
 }
