@@ -316,6 +316,74 @@ def test_simulate_3d_small_run_is_seeded():
     b = c.simulate_3d(sets=1, passes=2, accel=50, seed=4)
     assert a.growth_rate == b.growth_rate  # same seed → same bits
     assert a.wavelengths_m.shape == a.mean_growth_spectrum.shape
+    # The default initial profile is the CLI's: the embedded 3-month example.
+    assert "profile_03_months.csv (embedded)" in a.profile
+
+
+def same_json(py, ref, path=""):
+    """Every key of the CLI's JSON `ref` is in `py` with the same value (floats to
+    JSON round-trip precision, SAME)."""
+    if isinstance(ref, dict):
+        for k, v in ref.items():
+            assert k in py, f"{path}.{k} missing"
+            same_json(py[k], v, f"{path}.{k}")
+    elif isinstance(ref, list):
+        assert len(py) == len(ref), path
+        for i, (a, b) in enumerate(zip(py, ref)):
+            same_json(a, b, f"{path}[{i}]")
+    elif isinstance(ref, float):
+        assert py == pytest.approx(ref, **SAME), path
+    else:
+        assert py == ref, path
+
+
+@needs_cli
+def test_simulate_3d_equals_cli_json():
+    # Two sets of two bogie passes on the default (embedded example) profile: a few
+    # seconds. The same library run from the same request: the same bits.
+    args = ["--sets", "2", "--passes", "2", "--accel", "50", "--seed", "4", "--estimator", "smoothed"]
+    ref = cli("simulate-3d", *args)
+    py = c.simulate_3d(sets=2, passes=2, accel=50, seed=4, estimator="smoothed").to_dict()
+    ref.pop("run_time_s")  # wall time of the passes, not a result
+    same_json(py, ref)
+    # The Python extras: Fig. 11's curve starts at 1 (amplitude / its start) after
+    # 0 wheelset passes and has one point per bogie pass plus the start.
+    assert py["growth_curve_mean"][0] == 1.0 and py["growth_curve_wheelset_passes"][0] == 0.0
+    assert len(py["growth_curve_mean"]) == 3 and len(py["set_speeds_kmh"]) == 2
+
+
+@pytest.mark.parametrize("kwargs, flag", [
+    (dict(sets=0), "--sets"),
+    (dict(passes=1), "--passes"),
+    (dict(accel=0.0), "--accel"),
+    (dict(dt_s=1e-3), "--dt-s"),
+    (dict(wear_calibration=float("nan")), "--wear-calibration"),
+    (dict(sd_scale=-1.0), "--sd-scale"),
+    (dict(estimator="bogus"), "estimator"),
+    (dict(profile="/nonexistent/p.csv"), "cannot read profile /nonexistent/p.csv"),
+])
+def test_simulate_3d_invalid_option_is_valueerror_naming_it(kwargs, flag):
+    # Refused by the library's request before any pass runs.
+    with pytest.raises(ValueError, match=flag):
+        c.simulate_3d(**kwargs)
+
+
+def test_simulate_3d_small_amplitude_invalid_option_is_valueerror():
+    with pytest.raises(ValueError, match="--dt-s"):
+        c.simulate_3d_small_amplitude(dt_s=0.0)
+    with pytest.raises(ValueError, match="--wear-calibration"):
+        c.simulate_3d_small_amplitude(wear_calibration=-1.0)
+
+
+def test_ctrl_c_interrupts_a_3d_run():
+    # The defaults are the paper's run (a minute or more); Ctrl-C sets the library's
+    # cancel flag, checked after every bogie pass (about a second each).
+    t = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    t.start()
+    with pytest.raises(KeyboardInterrupt):
+        c.simulate_3d()
+    assert time.monotonic() - start < 15.0
 
 
 # ----------------------------------------------- errors, GIL and interrupts ---

@@ -293,10 +293,13 @@ class Simulation2D(_Result):
 
 @dataclass(frozen=True)
 class MonteCarlo3D(_Result):
-    """3D Monte Carlo: growth rate (per wheelset pass) with its 95 % CI half-width,
-    per-set rates, dominant wavelength (m), frictional power shares, the mean growth
-    spectrum over the band, and Fig. 11's growth curve (dominant amplitude / initial,
-    mean over sets and 95 % CI half-width, against wheelset passes)."""
+    """3D Monte Carlo: the keys of ``simulate-3d --json`` (growth rate per wheelset
+    pass with its 95 % CI half-width, per-set rates, dominant wavelength (m),
+    frictional power shares, the steady state at the mean speed, the run's
+    settings, the analytic rate at the same distribution), plus the mean growth
+    spectrum over the band, the per-set pass speeds (km/h) and Fig. 11's growth
+    curve (dominant amplitude / initial, mean over sets and 95 % CI half-width,
+    against wheelset passes)."""
 
     growth_rate: float
     growth_rate_ci95: Optional[float]
@@ -306,16 +309,26 @@ class MonteCarlo3D(_Result):
     fastest_growth_rate: float
     lateral_frictional_power_fraction: float
     lateral_frictional_energy_fraction: float
+    steady_state: Dict[str, Any]
+    sets: int
+    bogie_passes_per_set: int
+    accelerated_wear_factor: float
+    wheelset_passes_represented: float
+    sd_scale: float
+    time_step_s: float
+    wear_calibration: float
+    sleeper_passing: bool
+    estimator: str
+    profile: str
+    analytic_growth_rate: Optional[float]
+    contact_geometry: Optional[Dict[str, Any]]
+    run_time_s: float
     wheelset_passes_per_bogie_pass: float
     wavelengths_m: np.ndarray
     mean_growth_spectrum: np.ndarray
     dominant_bin: int
-    sets: int
-    bogie_passes_per_set: int
     accel: float
     seed: int
-    sd_scale: float
-    profile: str
     set_speeds_kmh: List[List[float]]
     growth_curve_wheelset_passes: np.ndarray
     growth_curve_mean: np.ndarray
@@ -325,8 +338,8 @@ class MonteCarlo3D(_Result):
 @dataclass(frozen=True)
 class SmallAmplitudeCase(_Result):
     """Small-amplitude growth per wheelset pass against wavelength (m): 3D, 2D Eq. 19
-    (constant lateral force), 2D Eq. 18, 2D frozen creepage; Fig. 16 ratio; contact
-    damping (N s/m); speed (m/s)."""
+    (constant lateral force), 2D Eq. 18, 2D frozen creepage, with their peaks and
+    shape correlations; Fig. 16 ratio; contact damping (N s/m); speed (m/s)."""
 
     speed_m_s: float
     wavelengths_m: np.ndarray
@@ -336,14 +349,44 @@ class SmallAmplitudeCase(_Result):
     growth_2d_frozen: np.ndarray
     impedance_ratio: np.ndarray
     contact_damping_ns_per_m: float
+    load_sensitivity: np.ndarray
+    frozen_sensitivity: np.ndarray
+    steady_depth_m: np.ndarray
+    peak_wavelength_3d_m: float
+    peak_growth_3d: float
+    peak_wavelength_2d_m: float
+    peak_growth_2d: float
+    peak_wavelength_2d_lateral_m: float
+    peak_growth_2d_lateral: float
+    peak_wavelength_2d_frozen_m: float
+    peak_growth_2d_frozen: float
+    shape_correlation_3d_2d: float
+    shape_correlation_3d_2d_lateral: float
+    shape_correlation_3d_2d_frozen: float
 
 
 @dataclass(frozen=True)
 class SmallAmplitude3D(_Result):
-    """The small-amplitude comparison with the site's contact and decoupled."""
+    """The small-amplitude comparison with the site's contact (``site_contact``,
+    also ``full``) and decoupled, the contact geometry from the transverse profiles
+    (None: the site's), the mean speed (m/s); with ``speed_averaged=True`` also the
+    speed grid and the speed-averaged rows of ``simulate-3d --small-amplitude``
+    (None otherwise)."""
 
-    full: SmallAmplitudeCase
+    contact_geometry: Optional[Dict[str, Any]]
+    speed_m_s: float
+    site_contact: SmallAmplitudeCase
     decoupled: SmallAmplitudeCase
+    speed_grid_kmh: Optional[List[float]] = None
+    speed_grid_dropped_kmh: Optional[List[float]] = None
+    speed_grid_dropped_reasons: Optional[List[str]] = None
+    speed_grid_mass_outside_2sd: Optional[float] = None
+    speed_averaged: Optional[List[Dict[str, Any]]] = None
+
+    @property
+    def full(self) -> SmallAmplitudeCase:
+        """The site-contact case (its name before ``site_contact``)."""
+        return self.site_contact
 
 
 @dataclass(frozen=True)
@@ -916,29 +959,59 @@ def simulate_3d(
     wear_calibration: Optional[float] = None,
     estimator: str = "peak",
     sleeper_passing: bool = True,
+    flange_longitudinal_friction: bool = True,
+    wheel_profile: Optional[PathLike] = None,
+    rail_profile: Optional[PathLike] = None,
 ) -> MonteCarlo3D:
-    """The 3D bogie-curving model's Monte Carlo (Sections 2.2, 4.2): ``sets`` x
-    ``passes`` bogie passes at accelerated wear ``accel`` (defaults: the site's
-    ``model_3d``); initial low-rail profile from a CSV (None: the seeded test
-    profile); ``estimator`` = peak | fastest | smoothed."""
+    """The 3D bogie-curving model's Monte Carlo (Sections 2.2, 4.2), as
+    ``simulate-3d``: ``sets`` x ``passes`` bogie passes at accelerated wear
+    ``accel``, step ``dt_s`` (defaults: the site's ``model_3d``); initial low-rail
+    profile from a CSV (None: the embedded 3-month example profile, as the CLI, so
+    that the defaults are the paper's run, about a minute of CPU; pass few
+    ``sets``/``passes`` for a quick look); ``estimator`` = peak | fastest | smoothed;
+    ``flange_longitudinal_friction=False`` lets the flange slide laterally only;
+    ``wheel_profile`` with ``rail_profile`` (transverse CSVs, y_mm,z_mm) give the
+    contact geometry. Invalid options raise ``ValueError`` with the library's
+    message, which names the CLI flag (``--dt-s`` for ``dt_s``)."""
     d = json.loads(_core.simulate_3d(
-        _inner(site), sets, passes, accel, seed, sd_scale, dt_s,
-        None if profile is None else str(profile), wear_calibration, estimator,
-        sleeper_passing))
+        _inner(site), sets, passes, accel, seed, sd_scale, dt_s, _path(profile),
+        wear_calibration, estimator, sleeper_passing, flange_longitudinal_friction,
+        _path(wheel_profile), _path(rail_profile)))
     return _build(MonteCarlo3D, d, arrays=("set_growth_rates", "wavelengths_m", "mean_growth_spectrum",
                                            "growth_curve_wheelset_passes", "growth_curve_mean",
                                            "growth_curve_ci95"))
 
 
-def simulate_3d_small_amplitude(site: Optional[Site] = None, wear_calibration: Optional[float] = None) -> SmallAmplitude3D:
+def simulate_3d_small_amplitude(
+    site: Optional[Site] = None,
+    wear_calibration: Optional[float] = None,
+    dt_s: Optional[float] = None,
+    flange_longitudinal_friction: bool = True,
+    wheel_profile: Optional[PathLike] = None,
+    rail_profile: Optional[PathLike] = None,
+    speed_averaged: bool = False,
+) -> SmallAmplitude3D:
     """Small-amplitude growth of one bogie pass at the mean speed: 3D against the 2D
     model from the same modal data (Eq. 19, Eq. 18), with the site's contact and
-    decoupled (friction 0.002, no conicity)."""
-    d = json.loads(_core.simulate_3d_small_amplitude(_inner(site), wear_calibration))
+    decoupled (friction 0.002, no conicity). ``speed_averaged=True`` adds the
+    speed-averaged growth of the three models: then ``to_dict()`` holds every key
+    of ``simulate-3d --small-amplitude --json`` (tens of seconds of CPU; the
+    comparison alone takes about one)."""
+    d = json.loads(_core.simulate_3d_small_amplitude(
+        _inner(site), wear_calibration, dt_s, flange_longitudinal_friction,
+        _path(wheel_profile), _path(rail_profile), speed_averaged))
     arrays = ("wavelengths_m", "growth_3d", "growth_2d", "growth_2d_lateral", "growth_2d_frozen",
-              "impedance_ratio")
-    return SmallAmplitude3D(full=_build(SmallAmplitudeCase, d["full"], arrays),
-                            decoupled=_build(SmallAmplitudeCase, d["decoupled"], arrays))
+              "impedance_ratio", "load_sensitivity", "frozen_sensitivity", "steady_depth_m")
+
+    def case(key: str) -> SmallAmplitudeCase:
+        return _build(SmallAmplitudeCase, {"speed_m_s": d["speed_m_s"], **d[key]}, arrays)
+
+    rest = {k: v for k, v in d.items() if k not in ("site_contact", "decoupled")}
+    return SmallAmplitude3D(site_contact=case("site_contact"), decoupled=case("decoupled"), **rest)
+
+
+def _path(p: Optional[PathLike]) -> Optional[str]:
+    return None if p is None else str(p)
 
 
 def case_study(out_dir: Optional[PathLike] = None,
