@@ -22,8 +22,7 @@ use crate::sim3d::montecarlo::{
     aggregate_with, run_monte_carlo_resumable, Estimator, MonteCarlo, SetResult,
 };
 use crate::sim3d::study::{small_amplitude, speed_averaged, SPEED_GRID_NODES};
-use crate::sim3d::study::{TEST_PROFILE_RMS_M, TEST_PROFILE_SEED};
-use crate::sim3d::test_profile::seeded_profile;
+use crate::sim3d::study::{seeded_rails, TEST_PROFILE_SEED};
 use crate::sim3d::Sim3dParams;
 use crate::speed::SpeedDistribution;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -77,14 +76,7 @@ pub fn run(ctx: &Context, out: &mut CaseStudy) -> Result<()> {
     // `Estimator::SmoothedFastest`, measured in the README): the model selects
     // its own wavelength (with the synthetic 3-month example profile its 101 mm
     // corrugation does not grow in this model, see the report of issue 6).
-    let n = (params.model.profile_length / 1e-3).round() as usize;
-    let low = seeded_profile(n, 1e-3, TEST_PROFILE_RMS_M, TEST_PROFILE_SEED).heights_m;
-    let mut high = low.clone();
-    high.rotate_left(n / 2);
-    let initial = RailProfiles {
-        spacing: 1e-3,
-        heights: [low, high],
-    };
+    let initial = seeded_rails(params.model.profile_length);
     let source =
         format!("seeded test profile (seed {TEST_PROFILE_SEED}, rms 2 um), fastest growth of the spectrum averaged over +/- 3 % in wavelength");
     let aggregate =
