@@ -9,9 +9,9 @@ use corrugation::field::{
 use corrugation::fit::workflow::{field_data, tuned_site};
 use corrugation::growth::WavelengthRange;
 use corrugation::io::{read_profile, Campaign, Profile};
+use corrugation::report::sim3d::{growth_curve, small_amplitude_comparison_json};
 use corrugation::sim2d::accel::accel_error;
 use corrugation::sim2d::{Method, RunConfig, Simulation, SpeedSource};
-use corrugation::report::sim3d::{growth_curve, small_amplitude_comparison_json};
 use corrugation::sim3d::driver::RunControl3d;
 use corrugation::sim3d::montecarlo::Estimator;
 use corrugation::sim3d::request::Request3d;
@@ -360,6 +360,7 @@ pub fn simulate_3d(
 #[pyo3(signature = (site = None, wear_calibration = None, dt_s = None,
     flange_longitudinal_friction = true, wheel_profile = None, rail_profile = None,
     speed_averaged = false))]
+#[allow(clippy::too_many_arguments)]
 pub fn simulate_3d_small_amplitude(
     py: Python<'_>,
     site: Option<&Site>,

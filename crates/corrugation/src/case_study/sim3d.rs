@@ -21,8 +21,8 @@ use crate::sim3d::linear::SmallAmplitudeGrowth;
 use crate::sim3d::montecarlo::{
     aggregate_with, run_monte_carlo_resumable, Estimator, MonteCarlo, SetResult,
 };
-use crate::sim3d::study::{small_amplitude, speed_averaged, SPEED_GRID_NODES};
 use crate::sim3d::study::{seeded_rails, TEST_PROFILE_SEED};
+use crate::sim3d::study::{small_amplitude, speed_averaged, SPEED_GRID_NODES};
 use crate::sim3d::Sim3dParams;
 use crate::speed::SpeedDistribution;
 use std::sync::atomic::{AtomicUsize, Ordering};

@@ -321,7 +321,10 @@ pub fn small_amplitude_json(
         .map(|d| d.1.clone())
         .collect::<Vec<_>>());
     v["speed_grid_mass_outside_2sd"] = json!(averaged.mass_outside_2sd);
-    v["speed_averaged"] = json!(averaged.models.iter().map(|m| json!({
+    v["speed_averaged"] = json!(averaged
+        .models
+        .iter()
+        .map(|m| json!({
             "model": m.name(),
             "growth_rate_sd": m.at_sd.growth_rate,
             "dominant_wavelength_sd_m": m.at_sd.dominant_wavelength_m,
@@ -331,7 +334,8 @@ pub fn small_amplitude_json(
             "wavelengths_m": m.at_sd.wavelengths_m,
             "growth_sd": m.at_sd.growth,
             "growth_2sd": m.at_2sd.growth,
-        })).collect::<Vec<_>>());
+        }))
+        .collect::<Vec<_>>());
     v
 }
 
