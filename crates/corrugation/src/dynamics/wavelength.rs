@@ -22,6 +22,9 @@ use crate::site::Site;
 use crate::units::ms_to_kmh;
 use std::path::{Path, PathBuf};
 
+/// Default steady lateral creepage for the contact damping: wheelbase/(2R) =
+/// 2.5 m/(2 · 242 m), the angle of attack of a bogie in the case-study curve.
+pub const CASE_STUDY_LATERAL_CREEPAGE: f64 = 2.5 / (2.0 * 242.0);
 /// Rail positions `position` accepts.
 pub const POSITIONS: [&str; 4] = ["average", "mid-bay", "midspan", "sleeper"];
 
@@ -64,7 +67,7 @@ impl Default for WavelengthOptions {
             unsprung_mass_kg: None,
             model_3d: None,
             contact_stiffness_n_per_m: None,
-            lateral_creepage: 2.5 / (2.0 * 242.0),
+            lateral_creepage: CASE_STUDY_LATERAL_CREEPAGE,
             friction: 0.3,
             min_wavelength_m: 0.030,
             max_wavelength_m: 0.300,
@@ -453,7 +456,7 @@ mod tests {
             position: "average".into(),
             unsprung_mass_kg: None,
             contact_stiffness_n_per_m: None,
-            lateral_creepage: 2.5 / (2.0 * 242.0),
+            lateral_creepage: CASE_STUDY_LATERAL_CREEPAGE,
             friction: 0.3,
             min_wavelength_mm: 30.0,
             max_wavelength_mm: 300.0,
