@@ -1,15 +1,34 @@
-//! Fixed-step integration of one bogie pass (classical Runge–Kutta, 4th order).
+//! Fixed-step integration of one bogie pass.
 //!
-//! Step choice: the stiffest parts are the contact on the lightest rail mode (Hertz
-//! k_H ≈ 1.2e9 N/m on 40 kg with k = 1–2e9 N/m: ω ≈ 8e3 rad/s) and the heavily damped
-//! on-sleeper vertical mode 1 (c/m = 1e5 1/s). RK4 is stable for |λ·dt| < 2.78 on the
-//! negative real axis, so dt = 2.5e-5 s (λ dt = 2.5 for that mode, ω dt = 0.2 for the
-//! contact) is stable and resolves the 100–1000 Hz band with ≥ 40 steps per period.
-//! Convergence (test `halving_the_time_step…` in `linear`): from 2.5e-5 to 1.25e-5 s
-//! the small-amplitude growth spectrum changes by at most 4e-5 of its peak. At
-//! 15 m/s one step is 0.38 mm, below the 1 mm profile spacing, so every profile
-//! sample is seen.
+//! Scheme (`Scheme`, default `ExponentialRk4`): the rail's modal coordinates are
+//! linear time-invariant oscillators driven by the contact force (receptance and
+//! mode-shape bay interpolation: only their input and output gains move along the
+//! bay), so they are propagated exactly over each step by ETDRK4 (`exponential`),
+//! and the rest of the state (wheelsets, bogie) by classical RK4, stage for stage.
+//! Classical RK4 on the whole state was limited by the heavily damped on-sleeper
+//! vertical mode 1 (c/m = 1e5 1/s, real-axis limit |λ dt| < 2.78: dt = 2.5e-5 s,
+//! `--dt-s 4e-5` diverged); it is kept as the reference and for `term_by_term`
+//! interpolation, whose m, k, c vary along the bay.
+//!
+//! Step choice. What is left explicit is the coupling through the contact: the Hertz
+//! spring (k_H ≈ 1.2e9 N/m) on all vertical rail coordinates together,
+//! ω ≈ √(k_H Σ g_i/m_i) ≈ 9e3 rad/s, and the lateral creep damping on the lateral
+//! coordinates (≤ 1.6e4 1/s at the linear creep coefficient). At dt = 1e-4 s these
+//! are ω dt ≈ 0.9 and λ dt ≈ 1.6, inside RK4's limits (2.83, 2.78). A pass makes
+//! the step commensurate with the profile spacing (`pass_step`: the largest
+//! dt ≤ `model_3d.time_step_s` with V dt = Δx/j), so every 1 mm sample is seen and
+//! the piecewise-linear profile's kinks fall on step boundaries; with the default
+//! 1e-4 s that is one 1 mm step per sample above 36 km/h (6.6e-5 s at 54.7 km/h,
+//! 5.1e-5 s at 70 km/h, 9.0e-5 s at 40 km/h). Convergence, measured on the
+//! small-amplitude growth spectrum (test `halving_the_time_step…` in `linear`; the
+//! largest change at any wavelength relative to the peak growth), one step per
+//! sample against two: 4.8e-4 at 40 km/h, 6.3e-4 at 54.7 km/h, 1.16e-3 at 70 km/h;
+//! against a 6e-6 s reference 8.6e-4, 1.03e-3 and 1.46e-3 (classical RK4 at the old
+//! 2.5e-5 s: 1.7e-4, 1.1e-4, 1.4e-4). The exponential and the classical scheme
+//! agree to 2e-9 of the peak at 6.25e-6 s. The wear of a step is its power over its
+//! segment by the corrected midpoint rule (`run_pass`).
 
+use super::exponential::ExpRk4;
 use super::vehicle::{ContactOut, Excitation, Vehicle};
 use crate::error::{Error, Result};
 
@@ -63,6 +82,18 @@ pub struct PassResult {
     /// Flange frictional energy (J, not applied to the running band).
     pub flange_energy: f64,
     pub steps: usize,
+}
+
+/// The time-stepping scheme of a pass.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Scheme {
+    /// Classical RK4 on the whole state (the scheme before issue 13's performance
+    /// item; kept as the independent reference and for time-varying rail sets).
+    ClassicalRk4,
+    /// ETDRK4 with the rail modes propagated exactly (`exponential`); classical RK4
+    /// on the rest of the state.
+    #[default]
+    ExponentialRk4,
 }
 
 /// Workspace of the RK4 scheme.
@@ -146,16 +177,32 @@ pub fn integrate<F: FnMut(usize, f64, &[ContactOut; 4])>(
     rails: Option<&RailProfiles>,
     mut each: F,
 ) -> Result<()> {
+    let exponential = veh.scheme == Scheme::ExponentialRk4 && veh.rail_is_time_invariant();
     let mut rk = Rk4::new(y.len());
+    let mut etd = exponential.then(|| {
+        let l = veh.layout;
+        ExpRk4::new(l.dofs(), l.rail(0), &veh.rail_terms(), dt)
+    });
     let length = rails.map(|r| r.length()).unwrap_or(0.0);
     let mut out = [ContactOut::default(); 4];
+    let mut scratch = [ContactOut::default(); 4];
     let v = veh.speed;
     let mut ex0 = excitation(veh, rails, x_start, length);
     for k in 0..steps {
         let x = x_start + v * dt * k as f64;
         let exh = excitation(veh, rails, x + 0.5 * v * dt, length);
         let ex1 = excitation(veh, rails, x + v * dt, length);
-        rk.step(veh, y, dt, [&ex0, &exh, &ex1], &mut out);
+        match etd.as_mut() {
+            Some(etd) => {
+                let ex = [&ex0, &exh, &exh, &ex1];
+                // The contact results are those of the first stage (time t).
+                etd.step(y, |stage, ys, dy| {
+                    let o = if stage == 0 { &mut out } else { &mut scratch };
+                    veh.forcing(ys, ex[stage], dy, o);
+                });
+            }
+            None => rk.step(veh, y, dt, [&ex0, &exh, &ex1], &mut out),
+        }
         each(k, x, &out);
         ex0 = ex1;
         if k % 4096 == 0 && y.iter().any(|a| !a.is_finite()) {
@@ -196,19 +243,33 @@ pub fn deposit(energy: &mut [f64], spacing: f64, x: f64, travel: f64, e: f64) {
     }
 }
 
+/// The time step of a pass at speed V over profiles of spacing Δx: the largest
+/// dt ≤ `max_dt` whose travel V dt is Δx/j for a whole j ≥ 1. The profile is
+/// piecewise linear between its samples; with commensurate steps its kinks fall on
+/// step boundaries, so every step sees a smooth excitation and every sample is seen
+/// (V dt ≤ Δx). A step drifting against the samples instead makes an error that
+/// beats with the drift (measured: 1.7e-3 of the peak growth at 70 km/h and
+/// dt = 5e-5 s, V dt = 0.97 mm, against 1.5e-4 at 4e-5 s).
+pub fn pass_step(max_dt: f64, speed: f64, spacing: f64) -> f64 {
+    let j = (spacing / (speed * max_dt)).ceil().max(1.0);
+    spacing / (j * speed)
+}
+
 /// One bogie pass over the loop of rail profiles, from the steady-curving state `y0`.
 /// The bogie runs `run_in + L`; wear is recorded for X ∈ [run_in, run_in + L), so each
-/// wheel passes every profile sample exactly once.
+/// wheel passes every profile sample exactly once. `max_dt` bounds the step, which
+/// is made commensurate with the profile spacing ([`pass_step`]).
 pub fn run_pass(
     veh: &Vehicle,
     y0: &[f64],
     rails: &RailProfiles,
-    dt: f64,
+    max_dt: f64,
     run_in: f64,
 ) -> Result<PassResult> {
     let n = rails.len();
     let length = rails.length();
     let v = veh.speed;
+    let dt = pass_step(max_dt, v, rails.spacing);
     // Step k stands for [x_k − V dt/2, x_k + V dt/2): the last one must reach past
     // run_in + L, hence the extra half step.
     let steps = ((run_in + length) / (v * dt) + 0.5).ceil() as usize;
@@ -227,7 +288,7 @@ pub fn run_pass(
     let mut hits = vec![0u32; n];
     let mut ab_sum = [(0.0, 0.0, 0.0); 2];
     let lead_x = veh.wheelset_x(0);
-    integrate(veh, &mut y, dt, steps, 0.0, Some(rails), |_, x, out| {
+    let mut record = |x: f64, out: &[ContactOut; 4], power: &[[f64; 3]; 4]| {
         // The power at x stands for the segment [x − V dt/2, x + V dt/2) (midpoint
         // rule: a segment starting at x would shift the wear by V dt/2, a first-order
         // phase error), clipped to the recorded window so that every sample is
@@ -241,8 +302,8 @@ pub fn run_pass(
         for w in 0..2 {
             let xp = (seg_start + veh.wheelset_x(w)).rem_euclid(length);
             for s in 0..2 {
-                let o = &out[2 * w + s];
-                let e = (o.tread.power_long + o.tread.power_lat) * dt * share;
+                let (o, [p_long, p_lat, p_flange]) = (&out[2 * w + s], power[2 * w + s]);
+                let e = (p_long + p_lat) * dt * share;
                 deposit(
                     &mut res.energy[s],
                     rails.spacing,
@@ -250,9 +311,9 @@ pub fn run_pass(
                     seg_end - seg_start,
                     e,
                 );
-                res.energy_long[s] += o.tread.power_long * dt * share;
-                res.energy_lat[s] += o.tread.power_lat * dt * share;
-                res.flange_energy += o.flange_power * dt * share;
+                res.energy_long[s] += p_long * dt * share;
+                res.energy_lat[s] += p_lat * dt * share;
+                res.flange_energy += p_flange * dt * share;
                 ab_sum[s].0 += e * o.tread.a;
                 ab_sum[s].1 += e * o.tread.b;
                 ab_sum[s].2 += e;
@@ -265,6 +326,33 @@ pub fn run_pass(
         res.power_long_lead_low[i] += o.tread.power_long;
         res.normal_lead_low[i] += o.normal;
         hits[i] += 1;
+    };
+    // Each step is recorded one step late, with the corrected midpoint rule
+    // P + (P₋ − 2P + P₊)/24 over its segment (exact for a cubic power; the plain
+    // midpoint rule's error (k V dt)²/24 at wavenumber k made the growth spectrum
+    // converge at second order only). The first step has no predecessor and the
+    // last none after it: both lie outside the recorded window (run-in, past its
+    // end) unless run_in = 0, where the first is recorded uncorrected.
+    let powers = |out: &[ContactOut; 4]| -> [[f64; 3]; 4] {
+        out.map(|o| [o.tread.power_long, o.tread.power_lat, o.flange_power])
+    };
+    let mut before: Option<[[f64; 3]; 4]> = None;
+    let mut pending: Option<(f64, [ContactOut; 4])> = None;
+    integrate(veh, &mut y, dt, steps + 1, 0.0, Some(rails), |_, x, out| {
+        let next = powers(out);
+        if let Some((xc, oc)) = pending.take() {
+            let mut p = powers(&oc);
+            if let Some(b) = before {
+                for c in 0..4 {
+                    for q in 0..3 {
+                        p[c][q] += (b[c][q] - 2.0 * p[c][q] + next[c][q]) / 24.0;
+                    }
+                }
+            }
+            record(xc, &oc, &p);
+            before = Some(powers(&oc));
+        }
+        pending = Some((x, *out));
     })?;
     for (i, &hit) in hits.iter().enumerate() {
         if hit > 0 {
@@ -390,5 +478,111 @@ mod tests {
             .map(|i| (f[i] - f[i + bay]).abs())
             .fold(0.0, f64::max);
         assert!(d < 0.05 * (hi - lo), "not periodic with the bay: {d}");
+    }
+
+    /// A pass over a 1.5 m loop of 2 µm rms roughness with sleeper passing, from
+    /// 0.5 m of run-in, with the given scheme and largest step.
+    fn short_pass(scheme: Scheme, max_dt: f64) -> PassResult {
+        let (mut veh, y0, _) = setup();
+        veh.scheme = scheme;
+        let n = 1500;
+        let low = crate::sim3d::test_profile::seeded_profile(n, 1e-3, 2e-6, 5).heights_m;
+        let rails = RailProfiles {
+            spacing: 1e-3,
+            heights: [low.clone(), low],
+        };
+        run_pass(&veh, &y0, &rails, max_dt, 0.5).unwrap()
+    }
+
+    #[test]
+    fn exponential_pass_matches_classical_rk4_at_a_small_step() {
+        // The two schemes differ only in how the rail modes are stepped; at
+        // 1.25e-5 s both are converged far below the test's 1e-6 of the mean
+        // energy per sample (the small-amplitude spectra agree to 2e-9 at 6.25e-6 s).
+        let (a, b) = (
+            short_pass(Scheme::ExponentialRk4, 1.25e-5),
+            short_pass(Scheme::ClassicalRk4, 1.25e-5),
+        );
+        for s in 0..2 {
+            let mean = a.energy[s].iter().sum::<f64>() / a.energy[s].len() as f64;
+            let worst = a.energy[s]
+                .iter()
+                .zip(&b.energy[s])
+                .map(|(x, y)| (x - y).abs() / mean)
+                .fold(0.0, f64::max);
+            assert!(worst < 1e-6, "rail {s}: {worst:e}");
+        }
+        let worst = a
+            .normal_lead_low
+            .iter()
+            .zip(&b.normal_lead_low)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-6 * 6e4, "normal force {worst} N");
+    }
+
+    #[test]
+    fn default_step_agrees_with_a_fine_classical_reference() {
+        // The default step (one 1 mm step per sample at 54.7 km/h) against classical
+        // RK4 at 1.25e-5 s on a rough rail with sleeper passing: energy per sample
+        // within 1 % of its mean (the roughness modulates it by ~10 %; the
+        // small-amplitude spectrum, the finer measure, is in `linear`).
+        let p = Sim3dParams::case_study();
+        let (a, b) = (
+            short_pass(Scheme::ExponentialRk4, p.model.time_step),
+            short_pass(Scheme::ClassicalRk4, 1.25e-5),
+        );
+        for s in 0..2 {
+            let mean = b.energy[s].iter().sum::<f64>() / b.energy[s].len() as f64;
+            let spread = b.energy[s]
+                .iter()
+                .map(|x| (x - mean).abs() / mean)
+                .fold(0.0, f64::max);
+            let worst = a.energy[s]
+                .iter()
+                .zip(&b.energy[s])
+                .map(|(x, y)| (x - y).abs() / mean)
+                .fold(0.0, f64::max);
+            eprintln!("rail {s}: largest difference {worst:e} of the mean, modulation {spread:.3}");
+            assert!(worst < 1e-2, "rail {s}: {worst:e}");
+        }
+    }
+
+    #[test]
+    fn exponential_scheme_is_stable_where_classical_rk4_diverges() {
+        // dt = 4e-5 s puts the on-sleeper vertical mode 1 at λ dt = −4, outside
+        // RK4's stability interval: the old scheme must report divergence, the new
+        // one stay at the steady state on a smooth rail with sleeper passing (normal
+        // force within 20 % of the static load: the sleeper-passing modulation is
+        // ~5 %), also at 9e-5 s, the default step's value at 40 km/h.
+        let (mut veh, y0, _) = setup();
+        veh.scheme = Scheme::ClassicalRk4;
+        let mut y = y0.clone();
+        assert!(integrate(&veh, &mut y, 4e-5, 5000, 0.0, None, |_, _, _| {}).is_err());
+        veh.scheme = Scheme::ExponentialRk4;
+        for dt in [4e-5, 9e-5] {
+            let mut y = y0.clone();
+            let mut first = None;
+            let mut worst: f64 = 0.0;
+            integrate(&veh, &mut y, dt, (0.2 / dt) as usize, 0.0, None, |_, _, out| {
+                let f0 = *first.get_or_insert(out[0].normal);
+                worst = worst.max((out[0].normal / f0 - 1.0).abs());
+            })
+            .unwrap();
+            assert!(worst < 0.2, "dt {dt:e}: normal force varied by {worst}");
+        }
+    }
+
+    #[test]
+    fn pass_step_is_commensurate_and_bounded() {
+        // V dt = Δx/j with j whole, dt ≤ max_dt, and the largest such dt.
+        for (max_dt, kmh) in [(1e-4, 54.7), (1e-4, 30.0), (2.5e-5, 70.0), (1e-4, 70.0)] {
+            let v = kmh / 3.6;
+            let dt = pass_step(max_dt, v, 1e-3);
+            let j = 1e-3 / (v * dt);
+            assert!((j - j.round()).abs() < 1e-9 && j.round() >= 1.0, "{j}");
+            assert!(dt <= max_dt * (1.0 + 1e-12));
+            assert!(j.round() == 1.0 || 1e-3 / ((j.round() - 1.0) * v) > max_dt);
+        }
     }
 }

@@ -390,8 +390,12 @@ mod tests {
             .map(|(x, y)| (x - y).abs() / scale)
             .fold(0.0, f64::max);
         eprintln!("dt -> dt/2: largest change {worst:e} of the peak growth");
-        // The issue asks < 1 %; measured 4e-5, so 1e-3 still catches a first-order
-        // error (a deposit shifted by V dt/2 gave 7e-3).
+        // The issue asks < 1 %, issue 13's performance item < 1e-3. Measured with the
+        // exponential integrator at the default 1e-4 s (one 1 mm step per profile
+        // sample at 54.7 km/h, dt = 6.6e-5 s, against two at dt/2): 6.3e-4 (4.8e-4 at
+        // 40 km/h, 1.16e-3 at 70 km/h, the top of the speed distribution; against a
+        // 6e-6 s reference 1.0e-3). 1e-3 still catches a first-order error (a
+        // deposit shifted by V dt/2 gave 7e-3).
         assert!(worst < 1e-3, "{worst:e}");
     }
 

@@ -8,6 +8,7 @@ pub mod contact_law;
 pub mod curving;
 pub mod diagnose;
 pub mod driver;
+pub mod exponential;
 pub mod geometry;
 pub mod integrate;
 pub mod lateral_coupling;

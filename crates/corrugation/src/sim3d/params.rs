@@ -130,7 +130,8 @@ pub struct RawModel3d {
     /// Polach's friction decay B (s/m); default 0.6 (Polach 2005, dry).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub friction_decay_s_per_m: Option<f64>,
-    /// Integration step (s); default 2.5e-5 (see `integrate`).
+    /// Largest integration step (s); default 1e-4 (see `integrate`: a pass makes it
+    /// commensurate with the profile spacing, `integrate::pass_step`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub time_step_s: Option<f64>,
     /// Distance run before wear is recorded (m); default 2 m.
@@ -274,6 +275,10 @@ pub struct Sim3dParams {
     pub rail: RailModeSets,
     pub model: Model3d,
 }
+
+/// Default largest time step of the 3D model (s): one step per 1 mm profile sample
+/// above 36 km/h with the exponential integrator (`integrate` module doc).
+pub const DEFAULT_TIME_STEP_S: f64 = 1e-4;
 
 /// Shear modulus and Young's modulus of steel used for the derived axle modes.
 pub const STEEL_E_PA: f64 = 210e9;
@@ -674,7 +679,7 @@ fn model_from_raw(m: &RawModel3d) -> Result<Model3d> {
         )?,
         time_step: require_in_range(
             &k("time_step_s"),
-            m.time_step_s.unwrap_or(2.5e-5),
+            m.time_step_s.unwrap_or(DEFAULT_TIME_STEP_S),
             1e-7,
             1e-4,
         )?,

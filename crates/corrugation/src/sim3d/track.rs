@@ -121,6 +121,21 @@ impl ModalTrack {
         self.midspan.is_empty()
     }
 
+    /// Whether every modal coordinate has fixed m, k, c (only the gains move along
+    /// the bay): true for `Receptance` and `ModeShape`, false for `TermByTerm`.
+    pub fn is_time_invariant(&self) -> bool {
+        self.interpolation != BayInterpolation::TermByTerm || self.fixed_weight.is_some()
+    }
+
+    /// m, k, c of every coordinate, in coordinate order (for `TermByTerm` at the
+    /// fixed weight, or mid-span if there is none: only meaningful when
+    /// [`ModalTrack::is_time_invariant`]).
+    pub fn coordinate_terms(&self) -> Vec<ModalTerm> {
+        let w = self.fixed_weight.unwrap_or(1.0);
+        let g = self.gains(w);
+        (0..self.len()).map(|i| self.coordinate(i, w, &g).0).collect()
+    }
+
     /// Mid-span weight at track position x (m); sleepers at x = k·spacing.
     pub fn weight(&self, x: f64) -> f64 {
         if let Some(w) = self.fixed_weight {
@@ -319,6 +334,32 @@ pub fn accelerations(track: &ModalTrack, w: f64, u: &[f64], v: &[f64], f: f64, a
             }
             for (i, (a, t)) in acc_sleeper.iter_mut().zip(&track.sleeper).enumerate() {
                 *a = one(t, g.sleeper_in, u[n + i], v[n + i]);
+            }
+        }
+    }
+}
+
+/// The forcing part of [`accelerations`]: g_i f / m_i on every coordinate (the
+/// exponential integrator propagates −(c_i u̇_i + k_i u_i)/m_i itself). For
+/// `TermByTerm` at a fixed weight, its one set with gain 1.
+#[inline]
+pub fn forcing_accelerations(track: &ModalTrack, w: f64, f: f64, acc: &mut [f64]) {
+    let n = track.midspan.len();
+    match track.interpolation {
+        BayInterpolation::TermByTerm => {
+            let w = track.fixed_weight.unwrap_or(w);
+            for (i, a) in acc[..n].iter_mut().enumerate() {
+                *a = f / track.term(i, w).mass;
+            }
+        }
+        _ => {
+            let g = track.gains(w);
+            let (acc_mid, acc_sleeper) = acc[..track.len()].split_at_mut(n);
+            for (a, t) in acc_mid.iter_mut().zip(&track.midspan) {
+                *a = g.mid_in * f / t.mass;
+            }
+            for (a, t) in acc_sleeper.iter_mut().zip(&track.sleeper) {
+                *a = g.sleeper_in * f / t.mass;
             }
         }
     }

@@ -132,6 +132,9 @@ pub struct Vehicle {
     pub axlebox_half: f64,
     /// Multiplies every suspension and wheelset-mode damper (1 in a pass; > 1 to settle).
     pub damping_boost: f64,
+    /// Time-stepping scheme (`integrate`); the exponential one falls back to
+    /// classical RK4 where the rail sets are not time-invariant (`TermByTerm`).
+    pub scheme: super::integrate::Scheme,
 }
 
 impl Vehicle {
@@ -202,6 +205,7 @@ impl Vehicle {
             torsion_c,
             axlebox_half: w.axle_length / 2.0 + w.wheel_to_bearing,
             damping_boost: 1.0,
+            scheme: super::integrate::Scheme::default(),
         })
     }
 
@@ -239,6 +243,39 @@ impl Vehicle {
         dy: &mut [f64],
         out: &mut [ContactOut; 4],
     ) {
+        self.evaluate(y, ex, dy, out, true);
+    }
+
+    /// As [`Vehicle::derivatives`] without the rail's own linear modal terms: on
+    /// every rail coordinate the position entry is 0 and the velocity entry the
+    /// forcing acceleration g_in F / m (the part N of y' = L y + N that the
+    /// exponential integrator needs, `exponential`). Only for time-invariant rail
+    /// sets ([`ModalTrack::is_time_invariant`]).
+    pub fn forcing(&self, y: &[f64], ex: &Excitation, dy: &mut [f64], out: &mut [ContactOut; 4]) {
+        self.evaluate(y, ex, dy, out, false);
+    }
+
+    /// Whether the rail coordinates are time-invariant oscillators (the exponential
+    /// integrator applies).
+    pub fn rail_is_time_invariant(&self) -> bool {
+        self.vertical.is_time_invariant() && self.lateral.is_time_invariant()
+    }
+
+    /// The oscillator of every rail coordinate, in state order (positions
+    /// `layout.rail(0)..layout.dofs()`); time-invariant sets only.
+    pub fn rail_terms(&self) -> Vec<super::params::ModalTerm> {
+        let (v, l) = (self.vertical.coordinate_terms(), self.lateral.coordinate_terms());
+        (0..4).flat_map(|_| v.iter().chain(&l).copied()).collect()
+    }
+
+    fn evaluate(
+        &self,
+        y: &[f64],
+        ex: &Excitation,
+        dy: &mut [f64],
+        out: &mut [ContactOut; 4],
+        rail_linear_terms: bool,
+    ) {
         let n = self.layout.dofs();
         let (q, v) = y.split_at(n);
         let (dq, acc) = dy.split_at_mut(n);
@@ -248,7 +285,10 @@ impl Vehicle {
         self.contact_forces(q, v, ex, acc, out);
         self.suspension_forces(q, v, acc);
         self.body_loads(v, acc);
-        self.divide_by_masses(q, v, ex, acc);
+        self.divide_by_masses(q, v, ex, acc, rail_linear_terms);
+        if !rail_linear_terms {
+            dq[self.layout.rail(0)..].fill(0.0);
+        }
     }
 
     fn contact_forces(
@@ -455,7 +495,14 @@ impl Vehicle {
         f[ob + 2] += -h * s.wagon_mass * a_u;
     }
 
-    fn divide_by_masses(&self, q: &[f64], v: &[f64], ex: &Excitation, f: &mut [f64]) {
+    fn divide_by_masses(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        ex: &Excitation,
+        f: &mut [f64],
+        rail_linear_terms: bool,
+    ) {
         let l = self.layout;
         let m_w = self.p.wheelset.mass;
         for w in 0..2 {
@@ -487,6 +534,14 @@ impl Vehicle {
             let wv = ex.bay_weight[c];
             let nv = l.n_vert;
             let force_v = f[r];
+            let rl = r + nv;
+            let nl = l.n_lat;
+            let force_l = f[rl];
+            if !rail_linear_terms {
+                track::forcing_accelerations(&self.vertical, wv, force_v, &mut f[r..r + nv]);
+                track::forcing_accelerations(&self.lateral, wv, force_l, &mut f[rl..rl + nl]);
+                continue;
+            }
             track::accelerations(
                 &self.vertical,
                 wv,
@@ -495,9 +550,6 @@ impl Vehicle {
                 force_v,
                 &mut f[r..r + nv],
             );
-            let rl = r + nv;
-            let nl = l.n_lat;
-            let force_l = f[rl];
             track::accelerations(
                 &self.lateral,
                 wv,
