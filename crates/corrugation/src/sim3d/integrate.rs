@@ -319,8 +319,10 @@ pub fn run_pass(
                 ab_sum[s].2 += e;
             }
         }
+        // The sample whose cell [(i − ½)Δx, (i + ½)Δx) holds x (as `deposit`; with
+        // steps of Δx/j landing on the samples a floor would split them by round-off).
         let xp = (x + lead_x).rem_euclid(length);
-        let i = ((xp / rails.spacing) as usize).min(n - 1);
+        let i = ((xp / rails.spacing + 0.5).floor() as usize) % n;
         let o = &out[0];
         res.power_lat_lead_low[i] += o.tread.power_lat;
         res.power_long_lead_low[i] += o.tread.power_long;
@@ -480,12 +482,13 @@ mod tests {
         assert!(d < 0.05 * (hi - lo), "not periodic with the bay: {d}");
     }
 
-    /// A pass over a 1.5 m loop of 2 µm rms roughness with sleeper passing, from
-    /// 0.5 m of run-in, with the given scheme and largest step.
+    /// A pass over a 1.37 m loop (two sleeper bays: the bay weight has no jump where
+    /// the loop closes) of 2 µm rms roughness with sleeper passing, from 0.5 m of
+    /// run-in, with the given scheme and largest step.
     fn short_pass(scheme: Scheme, max_dt: f64) -> PassResult {
         let (mut veh, y0, _) = setup();
         veh.scheme = scheme;
-        let n = 1500;
+        let n = 1370;
         let low = crate::sim3d::test_profile::seeded_profile(n, 1e-3, 2e-6, 5).heights_m;
         let rails = RailProfiles {
             spacing: 1e-3,
@@ -525,8 +528,9 @@ mod tests {
     fn default_step_agrees_with_a_fine_classical_reference() {
         // The default step (one 1 mm step per sample at 54.7 km/h) against classical
         // RK4 at 1.25e-5 s on a rough rail with sleeper passing: energy per sample
-        // within 1 % of its mean (the roughness modulates it by ~10 %; the
-        // small-amplitude spectrum, the finer measure, is in `linear`).
+        // within 1e-3 of its mean (measured 2.1e-4 at the sample where the recorded
+        // window closes, 9e-5 elsewhere; the sleeper passing and the roughness
+        // modulate it by ±50 %; the small-amplitude spectrum is in `linear`).
         let p = Sim3dParams::case_study();
         let (a, b) = (
             short_pass(Scheme::ExponentialRk4, p.model.time_step),
@@ -544,32 +548,43 @@ mod tests {
                 .map(|(x, y)| (x - y).abs() / mean)
                 .fold(0.0, f64::max);
             eprintln!("rail {s}: largest difference {worst:e} of the mean, modulation {spread:.3}");
-            assert!(worst < 1e-2, "rail {s}: {worst:e}");
+            assert!(worst < 1e-3, "rail {s}: {worst:e}");
         }
     }
 
     #[test]
     fn exponential_scheme_is_stable_where_classical_rk4_diverges() {
         // dt = 4e-5 s puts the on-sleeper vertical mode 1 at λ dt = −4, outside
-        // RK4's stability interval: the old scheme must report divergence, the new
-        // one stay at the steady state on a smooth rail with sleeper passing (normal
-        // force within 20 % of the static load: the sleeper-passing modulation is
-        // ~5 %), also at 9e-5 s, the default step's value at 40 km/h.
+        // RK4's stability interval: the old scheme must report divergence. The new
+        // one, at 4e-5 s and at 9e-5 s (the default step at 40 km/h), must give the
+        // sleeper-passing normal force of classical RK4 at 2.5e-5 s after the start
+        // transient (t > 0.1 s): its range within 0.1 % of the load (measured equal
+        // to the newton, 53048-55583 N, for all three).
         let (mut veh, y0, _) = setup();
+        let range = |veh: &Vehicle, dt: f64| -> (f64, f64) {
+            let mut y = y0.clone();
+            let (mut lo, mut hi) = (f64::MAX, f64::MIN);
+            integrate(veh, &mut y, dt, (0.2 / dt) as usize, 0.0, None, |k, _, out| {
+                if k as f64 * dt > 0.1 {
+                    (lo, hi) = (lo.min(out[0].normal), hi.max(out[0].normal));
+                }
+            })
+            .unwrap();
+            (lo, hi)
+        };
         veh.scheme = Scheme::ClassicalRk4;
         let mut y = y0.clone();
         assert!(integrate(&veh, &mut y, 4e-5, 5000, 0.0, None, |_, _, _| {}).is_err());
+        let reference = range(&veh, 2.5e-5);
+        assert!(reference.1 - reference.0 > 1e3, "{reference:?}");
         veh.scheme = Scheme::ExponentialRk4;
         for dt in [4e-5, 9e-5] {
-            let mut y = y0.clone();
-            let mut first = None;
-            let mut worst: f64 = 0.0;
-            integrate(&veh, &mut y, dt, (0.2 / dt) as usize, 0.0, None, |_, _, out| {
-                let f0 = *first.get_or_insert(out[0].normal);
-                worst = worst.max((out[0].normal / f0 - 1.0).abs());
-            })
-            .unwrap();
-            assert!(worst < 0.2, "dt {dt:e}: normal force varied by {worst}");
+            let (lo, hi) = range(&veh, dt);
+            let tol = 1e-3 * reference.1;
+            assert!(
+                (lo - reference.0).abs() < tol && (hi - reference.1).abs() < tol,
+                "dt {dt:e}: {lo}..{hi} against {reference:?}"
+            );
         }
     }
 
