@@ -84,7 +84,11 @@ pub struct ExpRk4 {
 impl ExpRk4 {
     /// `terms[i]` is the oscillator of position `first_modal + i`; h the step (s).
     pub fn new(dofs: usize, first_modal: usize, terms: &[ModalTerm], h: f64) -> Self {
-        assert_eq!(first_modal + terms.len(), dofs, "one term per modal coordinate");
+        assert_eq!(
+            first_modal + terms.len(),
+            dofs,
+            "one term per modal coordinate"
+        );
         // Equal terms (every contact carries the same sets) share one computation.
         let mut cache: Vec<(ModalTerm, ModeStep)> = Vec::new();
         let modes = terms
@@ -177,7 +181,8 @@ mod tests {
     /// Classical RK4 on the full derivative (the reference the old integrator used).
     fn rk4_step<F: FnMut(f64, &[f64], &mut [f64])>(y: &mut [f64], t: f64, h: f64, mut f: F) {
         let n = y.len();
-        let (mut k1, mut k2, mut k3, mut k4) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let (mut k1, mut k2, mut k3, mut k4) =
+            (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let mut tmp = vec![0.0; n];
         f(t, y, &mut k1);
         (0..n).for_each(|i| tmp[i] = y[i] + 0.5 * h * k1[i]);
@@ -221,7 +226,11 @@ mod tests {
                 (ez - 1.0 - z - z * z / 2.0) / (z * z * z),
             ];
             for (m, w) in [e, p1, p2, p3].iter().zip(want) {
-                assert!((m[(i, i)] - w).abs() < 1e-13 * w.abs(), "{z}: {} vs {w}", m[(i, i)]);
+                assert!(
+                    (m[(i, i)] - w).abs() < 1e-13 * w.abs(),
+                    "{z}: {} vs {w}",
+                    m[(i, i)]
+                );
             }
             assert!(e[(0, 1)].abs() < 1e-15 && p3[(1, 0)].abs() < 1e-15);
         }
@@ -229,7 +238,14 @@ mod tests {
 
     /// Exact response of m q̈ + c q̇ + k q = F0 + F1 cos(Ω t) from (q0, v0): the
     /// particular solution plus the free response (complex eigenvalues or real).
-    fn exact(t: &ModalTerm, (q0, v0): (f64, f64), f0: f64, f1: f64, big_omega: f64, time: f64) -> (f64, f64) {
+    fn exact(
+        t: &ModalTerm,
+        (q0, v0): (f64, f64),
+        f0: f64,
+        f1: f64,
+        big_omega: f64,
+        time: f64,
+    ) -> (f64, f64) {
         use num_complex::Complex64 as C;
         let (m, k, c) = (t.mass, t.stiffness, t.damping);
         // Particular: F0/k + Re(X e^{jΩt}), X = F1 / (k − mΩ² + jcΩ).
@@ -249,11 +265,22 @@ mod tests {
         let a2 = C::new(a0, 0.0) - a1;
         let (e1, e2) = ((l1 * time).exp(), (l2 * time).exp());
         let (pq, pv) = part(time);
-        (pq + (a1 * e1 + a2 * e2).re, pv + (a1 * l1 * e1 + a2 * l2 * e2).re)
+        (
+            pq + (a1 * e1 + a2 * e2).re,
+            pv + (a1 * l1 * e1 + a2 * l2 * e2).re,
+        )
     }
 
     /// Integrates one mode under F0 + F1 cos(Ωt) (the forcing in N) to `time`.
-    fn integrate_mode(t: &ModalTerm, y0: (f64, f64), f0: f64, f1: f64, om: f64, h: f64, time: f64) -> (f64, f64) {
+    fn integrate_mode(
+        t: &ModalTerm,
+        y0: (f64, f64),
+        f0: f64,
+        f1: f64,
+        om: f64,
+        h: f64,
+        time: f64,
+    ) -> (f64, f64) {
         let mut s = ExpRk4::new(1, 0, &[*t], h);
         let mut y = [y0.0, y0.1];
         let steps = (time / h).round() as usize;
@@ -280,8 +307,14 @@ mod tests {
                 let time = 200.0 * h;
                 let (q, v) = integrate_mode(&t, (0.0, 1e-3), f0, 0.0, 0.0, h, time);
                 let (qe, ve) = exact(&t, (0.0, 1e-3), f0, 0.0, 0.0, time);
-                assert!((q - qe).abs() < 1e-10 * q_scale, "{t:?} {h}: q {q:e} vs {qe:e}");
-                assert!((v - ve).abs() < 1e-10 * 1e-3, "{t:?} {h}: v {v:e} vs {ve:e}");
+                assert!(
+                    (q - qe).abs() < 1e-10 * q_scale,
+                    "{t:?} {h}: q {q:e} vs {qe:e}"
+                );
+                assert!(
+                    (v - ve).abs() < 1e-10 * 1e-3,
+                    "{t:?} {h}: v {v:e} vs {ve:e}"
+                );
             }
         }
     }
@@ -370,6 +403,9 @@ mod tests {
         }
         let (f_ref, f_got) = (force(time, &reference), force(time, &y));
         let amp = 1e-6 * kh;
-        assert!((f_ref - f_got).abs() < 1e-4 * amp, "{f_got} vs {f_ref} (amplitude {amp})");
+        assert!(
+            (f_ref - f_got).abs() < 1e-4 * amp,
+            "{f_got} vs {f_ref} (amplitude {amp})"
+        );
     }
 }

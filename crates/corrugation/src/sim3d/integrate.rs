@@ -564,11 +564,19 @@ mod tests {
         let range = |veh: &Vehicle, dt: f64| -> (f64, f64) {
             let mut y = y0.clone();
             let (mut lo, mut hi) = (f64::MAX, f64::MIN);
-            integrate(veh, &mut y, dt, (0.2 / dt) as usize, 0.0, None, |k, _, out| {
-                if k as f64 * dt > 0.1 {
-                    (lo, hi) = (lo.min(out[0].normal), hi.max(out[0].normal));
-                }
-            })
+            integrate(
+                veh,
+                &mut y,
+                dt,
+                (0.2 / dt) as usize,
+                0.0,
+                None,
+                |k, _, out| {
+                    if k as f64 * dt > 0.1 {
+                        (lo, hi) = (lo.min(out[0].normal), hi.max(out[0].normal));
+                    }
+                },
+            )
             .unwrap();
             (lo, hi)
         };

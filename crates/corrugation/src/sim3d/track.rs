@@ -133,7 +133,9 @@ impl ModalTrack {
     pub fn coordinate_terms(&self) -> Vec<ModalTerm> {
         let w = self.fixed_weight.unwrap_or(1.0);
         let g = self.gains(w);
-        (0..self.len()).map(|i| self.coordinate(i, w, &g).0).collect()
+        (0..self.len())
+            .map(|i| self.coordinate(i, w, &g).0)
+            .collect()
     }
 
     /// Mid-span weight at track position x (m); sleepers at x = k·spacing.

@@ -264,7 +264,10 @@ impl Vehicle {
     /// The oscillator of every rail coordinate, in state order (positions
     /// `layout.rail(0)..layout.dofs()`); time-invariant sets only.
     pub fn rail_terms(&self) -> Vec<super::params::ModalTerm> {
-        let (v, l) = (self.vertical.coordinate_terms(), self.lateral.coordinate_terms());
+        let (v, l) = (
+            self.vertical.coordinate_terms(),
+            self.lateral.coordinate_terms(),
+        );
         (0..4).flat_map(|_| v.iter().chain(&l).copied()).collect()
     }
 
