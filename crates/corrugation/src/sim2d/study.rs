@@ -410,27 +410,42 @@ impl Run2d {
         let halt = Cell::new(false);
         let io_error = RefCell::new(None);
         let stop_after = control.stop_after.unwrap_or(u64::MAX);
-        let finished = sim.run(&|| halt.get() || (control.stop)(), &mut |s, snap| {
-            if s.done() >= stop_after {
-                halt.set(true);
-            }
-            if s.done() % 256 == 0 {
-                (control.progress)(s.done());
-            }
-            let result = (|| -> Result<()> {
-                if snap {
-                    write_snapshot(&snap_dir, s)?;
-                }
-                if !s.finished() && clock.due(s.done()) {
-                    write(&checkpoint, &s.checkpoint_bytes())?;
+        // Snapshots are formatted and written on a second thread while the run goes
+        // on: on a 3000-pass replay their text was a third of the process's time.
+        let (finished, snapshots) = std::thread::scope(|scope| {
+            let (tx, rx) = std::sync::mpsc::channel::<(PathBuf, Profile)>();
+            let writer = scope.spawn(move || -> Result<()> {
+                for (path, profile) in rx {
+                    write(&path, profile.to_csv().as_bytes())?;
                 }
                 Ok(())
-            })();
-            if let Err(e) = result {
-                io_error.borrow_mut().get_or_insert(e);
-                halt.set(true); // end the run; the error is reported
-            }
+            });
+            let finished = sim.run(&|| halt.get() || (control.stop)(), &mut |s, snap| {
+                if s.done() >= stop_after {
+                    halt.set(true);
+                }
+                if s.done() % 256 == 0 {
+                    (control.progress)(s.done());
+                }
+                if snap {
+                    let passes = s.done() as f64 * s.config().accel;
+                    // A closed channel means the writer failed: its error is reported below.
+                    let _ = tx.send((snapshot_path(&snap_dir, passes), s.profile()));
+                }
+                if !s.finished() && clock.due(s.done()) {
+                    if let Err(e) = write(&checkpoint, &s.checkpoint_bytes()) {
+                        io_error.borrow_mut().get_or_insert(e);
+                        halt.set(true); // end the run; the error is reported
+                    }
+                }
+            });
+            drop(tx);
+            let snapshots = writer
+                .join()
+                .unwrap_or_else(|_| Err(Error::Request("the snapshot writer panicked".into())));
+            (finished, snapshots)
         });
+        snapshots?;
         if let Some(e) = io_error.into_inner() {
             return Err(e);
         }
