@@ -12,6 +12,8 @@ use crate::units::kmh_to_ms;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+pub mod sections_3d;
+
 /// The embedded case-study site (Table 1, Section 3 of the paper).
 pub const CASE_STUDY_SITE_TOML: &str = include_str!("../data/case_study_site.toml");
 
@@ -89,17 +91,17 @@ pub struct RawSite {
     pub speed: Option<RawSpeed>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub model: Option<RawModel>,
-    /// Sections of the 3D model (`simulate-3d`), see `crate::sim3d::params`.
+    /// Sections of the 3D model (`simulate-3d`), see [`sections_3d`]; `crate::sim3d::params` makes them typed.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub curve: Option<crate::sim3d::params::RawCurve>,
+    pub curve: Option<sections_3d::RawCurve>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub wheelset: Option<crate::sim3d::params::RawWheelset>,
+    pub wheelset: Option<sections_3d::RawWheelset>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub suspension: Option<crate::sim3d::params::RawSuspension>,
+    pub suspension: Option<sections_3d::RawSuspension>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub rail_modes: Option<crate::sim3d::params::RawRailModes>,
+    pub rail_modes: Option<sections_3d::RawRailModes>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub model_3d: Option<crate::sim3d::params::RawModel3d>,
+    pub model_3d: Option<sections_3d::RawModel3d>,
 }
 
 /// A parsed and validated site.
