@@ -459,7 +459,18 @@ impl Chart {
                 .filter(|(a, b)| a.is_finite() && b.is_finite());
             let width = line_width(s.points.len());
             let anno = match s.style {
-                Style::Line => chart.draw_series(LineSeries::new(pts, color.stroke_width(width))),
+                // Segment by segment: plotters' bitmap backend draws a joined 2 px
+                // polyline with joins that overshoot sharp minima, down to the image's
+                // edge where several points share a pixel column (test
+                // `thick_spiky_lines_do_not_overshoot_in_the_bitmap`; the SVG was right).
+                Style::Line => {
+                    let pts: Vec<(f64, f64)> = pts.collect();
+                    let style = color.stroke_width(width);
+                    chart.draw_series(
+                        pts.windows(2)
+                            .map(move |w| PathElement::new(vec![w[0], w[1]], style)),
+                    )
+                }
                 Style::Dashed => {
                     chart.draw_series(DashedLineSeries::new(pts, 8, 6, color.stroke_width(2)))
                 }
@@ -517,6 +528,77 @@ mod tests {
     }
 
     use super::*;
+
+    /// A spiky line (Fig. 10's spectra) drawn 2 px wide in the bitmap stays within
+    /// its own geometry: the lowest blue pixel of the PNG lies within the line's
+    /// width of the lowest point of the SVG's polyline (the same chart, the same
+    /// pixel grid). A joined thick polyline overshot sharp minima by several pixels
+    /// (below zero for a spectrum of magnitudes).
+    #[test]
+    fn thick_spiky_lines_do_not_overshoot_in_the_bitmap() {
+        register_font();
+        // Fig. 10's layout: bins k of a 24 m record at wavelengths 24/k m, 30–300 mm
+        // on a log axis (several points per pixel column at short wavelengths),
+        // amplitudes between 0 and 0.3 (a fixed pseudo-random sequence).
+        let mut state = 12345u64;
+        let points: Vec<(f64, f64)> = (80..800)
+            .map(|k| {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (
+                    24e3 / k as f64,
+                    0.3 * (state >> 11) as f64 / (1u64 << 53) as f64,
+                )
+            })
+            .collect();
+        let chart = Chart {
+            title: "spikes".into(),
+            x_label: "x (-)".into(),
+            y_label: "y (-)".into(),
+            series: vec![Series::line("", points)],
+            x_log: true,
+            y_log: false,
+        };
+        let mut svg = String::new();
+        chart
+            .draw(SVGBackend::with_string(&mut svg, SIZE).into_drawing_area())
+            .unwrap();
+        let svg_lowest = svg
+            .lines()
+            .filter(|l| l.contains("<polyline") && l.contains("#1F77B4"))
+            .flat_map(|l| {
+                let pts = l
+                    .split("points=\"")
+                    .nth(1)
+                    .unwrap_or("")
+                    .split('"')
+                    .next()
+                    .unwrap_or("");
+                pts.split_whitespace()
+                    .filter_map(|p| p.split(',').nth(1)?.parse::<f64>().ok())
+                    .collect::<Vec<_>>()
+            })
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(svg_lowest.is_finite(), "no blue polyline in the SVG");
+        let (w, h) = SIZE;
+        let mut buf = vec![255u8; (w * h * 3) as usize];
+        chart
+            .draw(BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area())
+            .unwrap();
+        let RGBColor(r, g, b) = PALETTE[0];
+        let blue_rows = (0..h).filter(|&y| {
+            (0..w).any(|x| {
+                let i = ((y * w + x) * 3) as usize;
+                buf[i] == r && buf[i + 1] == g && buf[i + 2] == b
+            })
+        });
+        let png_lowest = blue_rows.max().expect("blue pixels in the bitmap") as f64;
+        assert!(
+            png_lowest <= svg_lowest + 2.0,
+            "bitmap line reaches row {png_lowest}, its geometry ends at {svg_lowest}"
+        );
+    }
 
     #[test]
     fn writes_svg_and_png() {
