@@ -459,11 +459,12 @@ impl Chart {
                 .filter(|(a, b)| a.is_finite() && b.is_finite());
             let width = line_width(s.points.len());
             let anno = match s.style {
-                // Segment by segment: plotters' bitmap backend draws a joined 2 px
-                // polyline with joins that overshoot sharp minima, down to the image's
-                // edge where several points share a pixel column (test
-                // `thick_spiky_lines_do_not_overshoot_in_the_bitmap`; the SVG was right).
-                Style::Line => {
+                // A 2 px line segment by segment: plotters' bitmap backend draws a
+                // joined thick polyline with joins that overshoot sharp minima, down to
+                // the image's edge where several points share a pixel column (test
+                // `thick_spiky_lines_do_not_overshoot_in_the_bitmap`; the SVG was
+                // right). 1 px lines (dense series) have no joins and stay one polyline.
+                Style::Line if width > 1 => {
                     let pts: Vec<(f64, f64)> = pts.collect();
                     let style = color.stroke_width(width);
                     chart.draw_series(
@@ -471,6 +472,7 @@ impl Chart {
                             .map(move |w| PathElement::new(vec![w[0], w[1]], style)),
                     )
                 }
+                Style::Line => chart.draw_series(LineSeries::new(pts, color.stroke_width(width))),
                 Style::Dashed => {
                     chart.draw_series(DashedLineSeries::new(pts, 8, 6, color.stroke_width(2)))
                 }

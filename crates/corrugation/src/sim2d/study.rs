@@ -19,8 +19,9 @@ use crate::plot::{Chart, Series};
 use crate::report::text::{sci, Text};
 use crate::site::Site;
 use serde_json::{json, Value};
-use std::cell::{Cell, RefCell};
+use std::cell::Cell;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Contact model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -365,6 +366,12 @@ fn write(path: &Path, bytes: &[u8]) -> Result<()> {
     })
 }
 
+/// What the output thread of a run writes: a profile (formatted there) or bytes.
+enum Written {
+    Profile(Profile),
+    Bytes(Vec<u8>),
+}
+
 fn snapshot_path(dir: &Path, wheelset_passes: f64) -> PathBuf {
     dir.join(format!("profile_{:010.0}.csv", wheelset_passes))
 }
@@ -408,47 +415,53 @@ impl Run2d {
         }
         (control.progress)(sim.done());
         let halt = Cell::new(false);
-        let io_error = RefCell::new(None);
         let stop_after = control.stop_after.unwrap_or(u64::MAX);
-        // Snapshots are formatted and written on a second thread while the run goes
-        // on: on a 3000-pass replay their text was a third of the process's time.
-        let (finished, snapshots) = std::thread::scope(|scope| {
-            let (tx, rx) = std::sync::mpsc::channel::<(PathBuf, Profile)>();
-            let writer = scope.spawn(move || -> Result<()> {
-                for (path, profile) in rx {
-                    write(&path, profile.to_csv().as_bytes())?;
+        // Snapshots and checkpoints are written on a second thread while the run goes
+        // on (on a 3000-pass replay the snapshots' text was a third of the process's
+        // time), in the order they were made: a checkpoint on disk implies that the
+        // snapshots before it are too, so a resumed run has every snapshot.
+        let failed = AtomicBool::new(false);
+        let (finished, written) = std::thread::scope(|scope| {
+            let (tx, rx) = std::sync::mpsc::channel::<(PathBuf, Written)>();
+            let writer = scope.spawn(|| -> Result<()> {
+                for (path, what) in rx {
+                    let bytes = match what {
+                        Written::Profile(p) => p.to_csv().into_bytes(),
+                        Written::Bytes(b) => b,
+                    };
+                    if let Err(e) = write(&path, &bytes) {
+                        failed.store(true, Ordering::Relaxed); // ends the run
+                        return Err(e);
+                    }
                 }
                 Ok(())
             });
-            let finished = sim.run(&|| halt.get() || (control.stop)(), &mut |s, snap| {
+            let stop = || halt.get() || failed.load(Ordering::Relaxed) || (control.stop)();
+            let finished = sim.run(&stop, &mut |s, snap| {
                 if s.done() >= stop_after {
                     halt.set(true);
                 }
                 if s.done() % 256 == 0 {
                     (control.progress)(s.done());
                 }
+                // A closed channel means the writer failed: its error is reported below.
                 if snap {
                     let passes = s.done() as f64 * s.config().accel;
-                    // A closed channel means the writer failed: its error is reported below.
-                    let _ = tx.send((snapshot_path(&snap_dir, passes), s.profile()));
+                    let profile = Written::Profile(s.profile());
+                    let _ = tx.send((snapshot_path(&snap_dir, passes), profile));
                 }
                 if !s.finished() && clock.due(s.done()) {
-                    if let Err(e) = write(&checkpoint, &s.checkpoint_bytes()) {
-                        io_error.borrow_mut().get_or_insert(e);
-                        halt.set(true); // end the run; the error is reported
-                    }
+                    let bytes = Written::Bytes(s.checkpoint_bytes());
+                    let _ = tx.send((checkpoint.clone(), bytes));
                 }
             });
             drop(tx);
-            let snapshots = writer
+            let written = writer
                 .join()
-                .unwrap_or_else(|_| Err(Error::Request("the snapshot writer panicked".into())));
-            (finished, snapshots)
+                .unwrap_or_else(|_| Err(Error::Request("the output writer panicked".into())));
+            (finished, written)
         });
-        snapshots?;
-        if let Some(e) = io_error.into_inner() {
-            return Err(e);
-        }
+        written?;
         if !finished {
             write(&checkpoint, &sim.checkpoint_bytes())?;
             return Err(Error::Request(format!(
