@@ -14,6 +14,9 @@ use serde_json::Value;
 /// compute, never print.
 pub const OPTIONAL_KEYS: &[&str] = &[
     "annual_rate",
+    // `field` with a site file without `[traffic]`: no annual rate, no years.
+    "annual_rate_fft",
+    "years_to_limit_fft",
     "ci95",
     "growth_rate_fft_ci95",
     "growth_rate_third_octave_ci95",

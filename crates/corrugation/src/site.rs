@@ -164,10 +164,21 @@ impl Site {
     }
 
     /// [`Site::from_file`] with every file the site names confined to `root`.
+    /// A file with nothing but blank and comment lines is an error: read as a site
+    /// it would silently be one without speeds, model or traffic.
     pub fn from_file_in(path: &Path, root: &DataRoot) -> Result<Self> {
         let text = crate::io::read_text(path)?;
         let base = path.parent().unwrap_or(Path::new("."));
         let source = path.display().to_string();
+        let blank = text
+            .lines()
+            .all(|l| l.trim().is_empty() || l.trim_start().starts_with('#'));
+        if blank {
+            return Err(Error::Parse {
+                file: source,
+                message: "empty site file (no [speed], [model], [traffic] or 3D section)".into(),
+            });
+        }
         Self::from_raw_in(parse_raw(&text, &source)?, &source, base, root)
     }
 

@@ -233,6 +233,22 @@ mod tests {
     use super::*;
     use std::sync::Mutex;
 
+    #[test]
+    fn a_table_row_that_is_not_finite_is_not_written() {
+        let rows = [
+            Row::new("Gr", 8.6e-6, Some(8.0e-6), "1/pass", "fine"),
+            Row::new("ratio", f64::NAN, None, "-", "broken"),
+        ];
+        let dir = std::env::temp_dir().join(format!("corr-cs-nan-{}", std::process::id()));
+        let path = dir.join("case_study.csv");
+        let e = crate::io::write_file(&path, &csv(&rows))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 3") && e.contains("`this_tool`"), "{e}");
+        assert!(!path.exists());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
     /// Records the stages and cancels once `stop_at` has been announced.
     struct Recorder {
         stages: Mutex<Vec<Stage>>,

@@ -591,6 +591,27 @@ impl CreepCurves {
 mod tests {
     use super::*;
 
+    #[test]
+    fn a_creep_curve_that_is_not_finite_is_not_written() {
+        let curves = CreepCurves {
+            stem: "creep_curves",
+            laws: vec!["Polach"],
+            etas: vec![0.0, 1.0],
+            table: vec![vec![0.0], vec![f64::INFINITY]],
+        };
+        let dir = std::env::temp_dir().join(format!("corr-creep-inf-{}", std::process::id()));
+        let path = dir.join("creep_curves.csv");
+        let e = crate::io::atomic_write(&path, curves.csv().as_bytes())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 3") && e.contains("`Polach`") && e.contains("inf"),
+            "{e}"
+        );
+        assert!(!path.exists());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
     /// The CLI's defaults (the reference case of issue 5).
     fn reference() -> CreepOptions {
         CreepOptions {

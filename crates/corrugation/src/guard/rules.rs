@@ -54,6 +54,9 @@ pub const RULES: &[Rule] = &[
         "damping_ratio_rel_sd",
         &["damping_ratio", "receptance"],
     ),
+    Rule::RequiresAny("growth", "sd_scale", &["plot"]),
+    Rule::RequiresAny("growth", "points", &["spectrum_csv"]),
+    Rule::RequiresAny("speeds", "bin_kmh", &["plot"]),
     Rule::Conflicts(
         "simulate-3d",
         "diagnose",

@@ -3,6 +3,7 @@
 
 mod band_campaign;
 mod campaign;
+mod csv_finite;
 mod csv_text;
 mod data_root;
 pub mod fixed;
@@ -16,6 +17,7 @@ mod transverse;
 
 pub use band_campaign::{is_band_campaign, BandCampaign, BandMeasurement};
 pub use campaign::{Campaign, Measurement};
+pub use csv_finite::{first_non_finite, NonFiniteCell};
 pub use csv_text::csv_text;
 pub use data_root::DataRoot;
 pub use outputs::{is_figure_of, with_suffix, write_file, CheckpointClock, OwnedOutputs, OwnsName};
@@ -54,6 +56,8 @@ pub fn atomic_write_unsynced(path: &Path, bytes: &[u8]) -> Result<()> {
 }
 
 fn write_through_temporary(path: &Path, bytes: &[u8], sync: bool) -> Result<()> {
+    refuse_non_finite_csv(path, bytes)?;
+    refuse_non_regular_target(path)?;
     create_parent(path)?;
     let tmp = temporary_sibling(path);
     let result = (|| {
@@ -68,6 +72,34 @@ fn write_through_temporary(path: &Path, bytes: &[u8], sync: bool) -> Result<()> 
         let _ = std::fs::remove_file(&tmp);
         Error::io(path, e)
     })
+}
+
+/// A `.csv` output with NaN or an infinity in a number column is not written (the
+/// file keeps its previous content): the error names the file, line and column.
+fn refuse_non_finite_csv(path: &Path, bytes: &[u8]) -> Result<()> {
+    let is_csv = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+    match is_csv.then(|| first_non_finite(bytes)).flatten() {
+        Some(bad) => Err(Error::Numerical(format!(
+            "{}: {bad}; the file was not written",
+            path.display()
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// An output path that exists must be a regular file: the rename would replace a
+/// device, a FIFO or a socket with a regular file (`--spectrum-csv /dev/full` run
+/// as root replaced the device), and cannot replace a folder.
+fn refuse_non_regular_target(path: &Path) -> Result<()> {
+    match std::fs::metadata(path) {
+        Ok(m) if !m.is_file() => Err(Error::Parse {
+            file: path.display().to_string(),
+            message: "not a regular file: an output must be a file path (nothing written)".into(),
+        }),
+        _ => Ok(()),
+    }
 }
 
 /// `dir/.name.tmp.ext`: same directory (rename stays atomic) and same extension
@@ -457,6 +489,47 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("a.csv"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn an_output_over_a_device_fifo_or_folder_is_refused_and_leaves_it() {
+        let dir = std::env::temp_dir().join(format!("corr-io-dev-{}", std::process::id()));
+        create_dir(&dir).unwrap();
+        let fifo = dir.join("pipe.csv");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        let mut targets = vec![dir.clone()];
+        if made.is_ok_and(|s| s.success()) {
+            targets.push(fifo.clone());
+        }
+        for target in &targets {
+            let e = atomic_write(target, b"a\n1\n").unwrap_err().to_string();
+            assert!(e.contains("not a regular file"), "{e}");
+        }
+        use std::os::unix::fs::FileTypeExt;
+        if targets.len() == 2 {
+            assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_csv_with_a_nan_is_not_written_and_the_old_file_stays() {
+        let dir = std::env::temp_dir().join(format!("corr-io-nan-{}", std::process::id()));
+        create_dir(&dir).unwrap();
+        let p = dir.join("curve.CSV");
+        atomic_write(&p, b"eta,fy\n0,0\n").unwrap();
+        let e = atomic_write(&p, b"eta,fy\n0,0\n1,NaN\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("curve.CSV") && e.contains("line 3") && e.contains("`fy`"),
+            "{e}"
+        );
+        assert_eq!(std::fs::read(&p).unwrap(), b"eta,fy\n0,0\n");
+        assert!(!temporary_sibling(&p).exists());
+        // Only CSV outputs are checked: a text file may say NaN.
+        atomic_write(&dir.join("note.txt"), b"a\nNaN\n").unwrap();
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -100,19 +100,9 @@ pub(super) fn physical_key(row: &NetworkSite, inputs: &ScreenInputs) -> Result<O
 }
 
 /// A site file of a network row: a regular file (not a device), not empty (an empty
-/// file would screen the row as a physical site from its types alone, silently),
-/// every file it names inside `root`.
+/// file would screen the row as a physical site from its types alone, silently;
+/// [`Site::from_file_in`] refuses it), every file it names inside `root`.
 fn read_site(path: &std::path::Path, root: &crate::io::DataRoot) -> Result<Site> {
-    let text = crate::io::read_text_file(path)?;
-    let blank = text
-        .lines()
-        .all(|l| l.trim().is_empty() || l.trim_start().starts_with('#'));
-    if blank {
-        return Err(Error::Parse {
-            file: path.display().to_string(),
-            message: "empty site file (no [speed], [model] or 3D section)".into(),
-        });
-    }
     Site::from_file_in(path, root)
 }
 

@@ -107,6 +107,14 @@ pub fn parse_strategies(text: &str, path: &Path) -> Result<Vec<Strategy>> {
     // One line naming the file and the line (the parser's own text is 5-6 lines).
     let raw: RawStrategies =
         toml::from_str(text).map_err(|e| crate::io::toml_error(&file, text, &e))?;
+    if raw.strategy.is_empty() {
+        // A file given on purpose that holds no strategy would screen the baseline
+        // alone, as if no file had been given: say so instead.
+        return Err(in_file(
+            "no [[strategy]] in the file (without --strategies only the baseline is screened)"
+                .into(),
+        ));
+    }
     let base = path.parent().unwrap_or(Path::new("."));
     let mut out = vec![Strategy::baseline()];
     for (i, s) in raw.strategy.iter().enumerate() {
@@ -194,7 +202,14 @@ mod tests {
         // 50 % compliance with a constant 10 m/s: mean halfway between the two.
         let m = s[2].apply(&site).unwrap();
         assert!((m.mean() - 0.5 * (site.mean() + 10.0)).abs() < 1e-9);
-        assert_eq!(parse("").unwrap(), vec![Strategy::baseline()]);
+        // A file with no strategy in it is refused, not read as the baseline alone.
+        for empty in ["", "# only a comment\n"] {
+            let e = parse(empty).unwrap_err().to_string();
+            assert!(
+                e.contains("strategies.toml") && e.contains("no [[strategy]]"),
+                "{e}"
+            );
+        }
     }
 
     /// A TOML error is one line with the file and line; a 70,000-character name
