@@ -48,6 +48,7 @@ pub fn analyse_campaign(
         profile: ProfileOptions {
             short_wavelength_m: band_pass_short_mm * 1e-3,
             long_wavelength_m: band_pass_long_mm * 1e-3,
+            en15610: None,
         },
         limit_amplitude_m: limit_um * 1e-6,
         passes_per_year: site.wheelset_passes_per_year,

@@ -4,6 +4,7 @@
 //! amplitude at the dominant wavelength and the level of the dominant band against
 //! wheelset passes → Gr by two methods (Eq. 1, Fig. 5).
 
+use super::en15610::{En15610Options, En15610Result};
 use super::filter::{detrend, BandPass};
 use super::growth_fit::{fit_exponential, fit_log_linear, log_amplitude_from_db, GrowthFit};
 use super::spectrum::{amplitude_spectrum, averaged_spectrum, Peak, Spectrum};
@@ -21,6 +22,10 @@ pub struct ProfileOptions {
     /// Band-pass corners (m), the paper's 30 and 300 mm by default.
     pub short_wavelength_m: f64,
     pub long_wavelength_m: f64,
+    /// EN 15610 processing of the raw record before the spectra (spike removal,
+    /// curvature processing, each switchable) and the standard's method A spectrum
+    /// beside the tool's; `None`: neither.
+    pub en15610: Option<En15610Options>,
 }
 
 impl Default for ProfileOptions {
@@ -28,6 +33,7 @@ impl Default for ProfileOptions {
         ProfileOptions {
             short_wavelength_m: 0.030,
             long_wavelength_m: 0.300,
+            en15610: None,
         }
     }
 }
@@ -47,6 +53,8 @@ pub struct ProcessedProfile {
     pub third_octave: Vec<BandLevel>,
     /// Largest peak of `fft` between the band-pass corners.
     pub dominant: Peak,
+    /// The EN 15610 processing (what it changed, the standard's spectrum), if asked.
+    pub en15610: Option<En15610Result>,
 }
 
 /// Welch segment length: the power of two nearest above SEGMENT_TARGET_M, but no
@@ -68,7 +76,14 @@ pub fn process_profile(profile: &Profile, options: ProfileOptions) -> Result<Pro
         options.long_wavelength_m,
         profile.spacing_m,
     )?;
-    let detrended = detrend(&profile.heights_m);
+    let en15610 = options
+        .en15610
+        .map(|o| super::en15610::process(&profile.heights_m, profile.spacing_m, o))
+        .transpose()?;
+    let raw = en15610
+        .as_ref()
+        .map_or(&profile.heights_m, |r| &r.processed_m);
+    let detrended = detrend(raw);
     let filtered = bp.apply(&detrended)?;
     let dx = profile.spacing_m;
     let fft = amplitude_spectrum(&filtered, dx)?;
@@ -84,6 +99,7 @@ pub fn process_profile(profile: &Profile, options: ProfileOptions) -> Result<Pro
         averaged,
         third_octave,
         dominant,
+        en15610,
     })
 }
 
@@ -230,6 +246,10 @@ pub fn analyse_campaign(
                     dominant_band.nominal_wavelength_m * 1e3
                 ),
             })?;
+        if let Some(r) = &p.en15610 {
+            r.level_at(dominant_band.nominal_wavelength_m)
+                .map_err(in_file(&m.name))?;
+        }
         // A flat record (or one without roughness near the dominant wavelength) has
         // no amplitude whose logarithm the growth fit could take.
         if !(fft_peak.amplitude_m.is_finite() && fft_peak.amplitude_m > 0.0 && level.is_finite()) {

@@ -24,7 +24,7 @@ pub fn field_json(a: &FieldAnalysis) -> Value {
         .measurements
         .iter()
         .map(|m| {
-            json!({
+            let mut v = json!({
                 "file": m.name,
                 "wheelset_passes": m.wheelset_passes,
                 "fft_peak_um": m.fft_peak.amplitude_m * 1e6,
@@ -36,7 +36,11 @@ pub fn field_json(a: &FieldAnalysis) -> Value {
                     "level_db": l.level_db,
                     "iso_3095_limit_db": l.band.iso_3095_limit_db,
                 })).collect::<Vec<_>>(),
-            })
+            });
+            if let Some(e) = super::en15610_report::measurement_json(&m.processed) {
+                v["en15610"] = e;
+            }
+            v
         })
         .collect();
     json!({

@@ -6,6 +6,7 @@
 pub mod analysis;
 pub mod band_growth;
 pub mod en15610;
+pub mod en15610_report;
 pub mod examples;
 pub mod filter;
 pub mod growth_fit;

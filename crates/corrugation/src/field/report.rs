@@ -2,6 +2,7 @@
 //! beside the log.
 
 use super::analysis::{FieldAnalysis, FieldOptions, MethodResult, ProfileOptions};
+use super::en15610::En15610Options;
 use super::speed_stats::SpeedLogStats;
 use crate::format::count;
 use crate::speed::SpeedDistribution;
@@ -23,15 +24,41 @@ pub struct FieldUserOptions {
     /// Band-pass: longest wavelength kept (mm).
     #[cfg_attr(feature = "clap", arg(long, default_value_t = 300.0))]
     pub band_pass_long_mm: f64,
+    /// EN 15610 before the spectra: spike removal (7.2) and curvature processing
+    /// (7.3, wheel radius 0.375 m) of every profile, and the standard's method A
+    /// third-octave spectrum (1 m segments) beside the tool's.
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub en15610: bool,
+    /// EN 15610 7.2 spike removal only (with the standard's spectrum).
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub remove_spikes: bool,
+    /// EN 15610 7.3 curvature processing only (with the standard's spectrum).
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub curvature_filter: bool,
+    /// The standard's method A spectrum beside the tool's, without processing.
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub en15610_spectrum: bool,
 }
 
 impl FieldUserOptions {
+    /// The EN 15610 processing the switches ask for (`--en15610` is both steps).
+    pub fn en15610_options(&self) -> Option<En15610Options> {
+        let spikes = self.en15610 || self.remove_spikes;
+        let curvature = self.en15610 || self.curvature_filter;
+        (spikes || curvature || self.en15610_spectrum).then(|| En15610Options {
+            spike_removal: spikes,
+            curvature_processing: curvature,
+            ..En15610Options::default()
+        })
+    }
+
     /// The options in SI for a site with `passes_per_year` (wheelset passes a year).
     pub fn options(&self, passes_per_year: Option<f64>) -> FieldOptions {
         FieldOptions {
             profile: ProfileOptions {
                 short_wavelength_m: self.band_pass_short_mm * 1e-3,
                 long_wavelength_m: self.band_pass_long_mm * 1e-3,
+                en15610: self.en15610_options(),
             },
             limit_amplitude_m: self.limit_um * 1e-6,
             passes_per_year,
@@ -78,6 +105,9 @@ pub fn field_text(a: &FieldAnalysis, campaign_name: &str) -> Text {
         &band,
     ];
     t.table(&header, &rows).line("");
+    for m in &a.measurements {
+        super::en15610_report::measurement_text(&mut t, &m.name, &m.processed);
+    }
     let ci = |m: &MethodResult| {
         m.fit
             .ci95
