@@ -174,7 +174,7 @@ fn field_rate(
 ) -> PyResult<(FieldRate, String, Option<f64>)> {
     if let Some(path) = src.campaign {
         let c = Campaign::from_file(path).py()?;
-        let measurements = load_campaign(&c).py()?;
+        let measurements = load_campaign(&c, site.wheelset_passes_per_year).py()?;
         let options = FieldOptions {
             limit_amplitude_m: src.limit_amplitude_um * 1e-6,
             ..FieldOptions::default()

@@ -40,7 +40,10 @@ pub fn analyse_campaign(
     let (measurements, name) = match &campaign {
         Some(p) => {
             let c = Campaign::from_file(p).py()?;
-            (load_campaign(&c).py()?, Some(c.name))
+            (
+                load_campaign(&c, site.wheelset_passes_per_year).py()?,
+                Some(c.name),
+            )
         }
         None => (corrugation::field::examples::measurements().py()?, None),
     };

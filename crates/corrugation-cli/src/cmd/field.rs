@@ -10,7 +10,7 @@ use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Campaign file (TOML: [[measurement]] file, wheelset_passes).
+    /// Campaign file (TOML: [[measurement]] file, wheelset_passes or date).
     #[arg(long, value_name = "FILE")]
     pub campaign: PathBuf,
     /// Site file for the traffic (annual rate, years to the limit); default: the
@@ -37,7 +37,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     let campaign = Campaign::from_file_in(file, data_root())
         .with_context(|| format!("cannot read campaign {}", file.display()))?;
-    let measurements = load_campaign(&campaign)?;
+    let measurements = load_campaign(&campaign, site.wheelset_passes_per_year)?;
     let options = args.analysis.options(site.wheelset_passes_per_year);
     let analysis = analyse_campaign(&measurements, options)
         .with_context(|| format!("cannot analyse campaign {}", file.display()))?;
@@ -47,9 +47,8 @@ pub fn run(args: Args) -> Result<()> {
             write_chart(&chart, &dir.join(stem))?;
         }
     }
-    let name = &campaign.name;
-    let json = || Ok(campaign_json(&analysis, file, name));
-    args.output.print(json, || field_text(&analysis, name))
+    let json = || Ok(campaign_json(&analysis, file, &campaign));
+    args.output.print(json, || field_text(&analysis, &campaign))
 }
 
 /// A band-level campaign (third-octave levels per measurement): growth per band.

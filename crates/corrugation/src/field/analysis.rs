@@ -10,7 +10,7 @@ use super::growth_fit::{fit_exponential, fit_log_linear, log_amplitude_from_db, 
 use super::spectrum::{amplitude_spectrum, averaged_spectrum, Peak, Spectrum};
 use super::third_octave::{third_octave, Band, BandLevel};
 use crate::error::{Error, Result};
-use crate::io::Profile;
+use crate::io::{CivilDate, Profile};
 
 /// Target length of a Welch segment (m): 4 m resolves the 400 mm band (λ ≤ L/4)
 /// with about 2.4 lines and the 100 mm band with about 9.
@@ -109,11 +109,20 @@ pub struct FieldMeasurement {
     /// Name used in errors (the file).
     pub name: String,
     pub wheelset_passes: u64,
+    /// The date the campaign gives instead of the passes (these then counted from
+    /// the traffic).
+    pub date: Option<CivilDate>,
     pub profile: Profile,
 }
 
-/// Reads every profile of a campaign (errors name the profile file and line).
-pub fn load_campaign(campaign: &crate::io::Campaign) -> Result<Vec<FieldMeasurement>> {
+/// Reads every profile of a campaign (errors name the profile file and line); a
+/// campaign by date has its passes counted from `passes_per_year`, the site's
+/// traffic ([`crate::io::Campaign::with_traffic`]).
+pub fn load_campaign(
+    campaign: &crate::io::Campaign,
+    passes_per_year: Option<f64>,
+) -> Result<Vec<FieldMeasurement>> {
+    let campaign = campaign.with_traffic(passes_per_year)?;
     campaign
         .measurements
         .iter()
@@ -121,6 +130,7 @@ pub fn load_campaign(campaign: &crate::io::Campaign) -> Result<Vec<FieldMeasurem
             Ok(FieldMeasurement {
                 name: m.file.display().to_string(),
                 wheelset_passes: m.wheelset_passes,
+                date: m.date,
                 profile: crate::io::read_profile(&m.file)?,
             })
         })
@@ -152,6 +162,7 @@ impl Default for FieldOptions {
 pub struct MeasurementResult {
     pub name: String,
     pub wheelset_passes: u64,
+    pub date: Option<CivilDate>,
     pub processed: ProcessedProfile,
     /// FFT peak at the campaign's dominant wavelength (refined).
     pub fft_peak: Peak,
@@ -265,6 +276,7 @@ pub fn analyse_campaign(
         results.push(MeasurementResult {
             name: m.name.clone(),
             wheelset_passes: m.wheelset_passes,
+            date: m.date,
             processed: p,
             fft_peak,
             dominant_band_level_db: level,
@@ -332,6 +344,7 @@ mod tests {
             .map(|m| FieldMeasurement {
                 name: format!("{} months", m.months),
                 wheelset_passes: m.wheelset_passes,
+                date: None,
                 profile: m.profile,
             })
             .collect();
@@ -384,11 +397,13 @@ mod tests {
             FieldMeasurement {
                 name: "short.csv".into(),
                 wheelset_passes: 0,
+                date: None,
                 profile: p.clone(),
             },
             FieldMeasurement {
                 name: "b.csv".into(),
                 wheelset_passes: 5,
+                date: None,
                 profile: p,
             },
         ];

@@ -11,7 +11,7 @@
 use super::growth_fit::{fit_log_linear, log_amplitude_from_db, GrowthFit};
 use super::third_octave::{band, band_index_of, Band};
 use crate::error::{short, Error, Result};
-use crate::io::BandCampaign;
+use crate::io::{BandCampaign, CivilDate};
 
 /// One band's growth.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,6 +30,11 @@ pub struct BandGrowthAnalysis {
     pub fastest: usize,
     pub limit_amplitude_m: f64,
     pub passes_per_year: Option<f64>,
+    /// Per measurement: its passes (counted from the traffic for a campaign by date)
+    /// and its date.
+    pub measurements: Vec<(u64, Option<CivilDate>)>,
+    /// For a campaign by date: the date the passes are counted from.
+    pub start_date: Option<CivilDate>,
 }
 
 /// The bands a campaign names, each checked to be a nominal third-octave wavelength.
@@ -62,6 +67,7 @@ pub fn analyse_band_campaign(
     passes_per_year: Option<f64>,
 ) -> Result<BandGrowthAnalysis> {
     crate::error::require_positive("limit_amplitude_um", limit_amplitude_m)?;
+    let c = &c.with_traffic(passes_per_year)?;
     let bands = campaign_bands(c)?;
     let passes: Vec<f64> = c
         .measurements
@@ -93,6 +99,12 @@ pub fn analyse_band_campaign(
         fastest,
         limit_amplitude_m,
         passes_per_year,
+        measurements: c
+            .measurements
+            .iter()
+            .map(|m| (m.wheelset_passes, m.date))
+            .collect(),
+        start_date: c.start_date,
     })
 }
 
@@ -115,7 +127,18 @@ impl BandGrowthAnalysis {
             })
             .collect();
         let f = &self.bands[self.fastest];
-        serde_json::json!({
+        let measurements: Vec<_> = self
+            .measurements
+            .iter()
+            .map(|(n, d)| {
+                let mut v = serde_json::json!({ "wheelset_passes": n });
+                if let Some(d) = d {
+                    v["date"] = serde_json::json!(d.to_string());
+                }
+                v
+            })
+            .collect();
+        let mut v = serde_json::json!({
             "campaign": name,
             "kind": "band_levels",
             "limit_amplitude_um": self.limit_amplitude_m * 1e6,
@@ -123,7 +146,12 @@ impl BandGrowthAnalysis {
             "fastest_band_mm": f.band.nominal_wavelength_m * 1e3,
             "fastest_growth_rate": f.fit.growth_rate,
             "bands": bands,
-        })
+            "measurements": measurements,
+        });
+        if let Some(d) = self.start_date {
+            v["grinding_date"] = serde_json::json!(d.to_string());
+        }
+        v
     }
 
     /// The per-band table.
@@ -133,6 +161,20 @@ impl BandGrowthAnalysis {
         t.line(format!(
             "band-level campaign {name}: log-linear growth per band (95 % CI, Student t)"
         ));
+        if let Some(start) = self.start_date {
+            t.line(super::report::dated_line(start, self.passes_per_year));
+            let rows: Vec<Vec<String>> = self
+                .measurements
+                .iter()
+                .map(|(n, d)| {
+                    vec![
+                        d.map(|d| d.to_string()).unwrap_or_default(),
+                        crate::format::count(*n as f64),
+                    ]
+                })
+                .collect();
+            t.table(&["date", "wheelset passes"], &rows);
+        }
         let opt =
             |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map(f).unwrap_or_else(|| "-".into());
         let rows: Vec<Vec<String>> = self
@@ -211,6 +253,64 @@ mod tests {
         // The fastest band is the 100 mm one; the 80 mm band barely changes.
         assert_eq!(a.fastest, 1);
         assert!(a.bands[2].fit.growth_rate.abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_campaign_by_date_fits_as_the_passes_counted_by_hand() {
+        // Grinding 2025-01-06; measured 2025-01-06, 04-07, 07-07, 10-06: 0, 91, 182
+        // and 273 days (Jan 25 + Feb 28 + Mar 31 + 7, …). At 353,000 passes a year:
+        // 91·353000/365.25 = 87,947.98 → 87,948; 175,895.96 → 175,896; 263,843.94 →
+        // 263,844. The same levels by those passes: the same fit, to the last bit.
+        let levels = [
+            "[2.0, 10.0, 1.0]",
+            "[2.3, 12.1, 0.8]",
+            "[2.5, 14.8, 1.1]",
+            "[2.9, 16.9, 0.9]",
+        ];
+        let entries = |key: &str, values: [&str; 4]| -> String {
+            values
+                .iter()
+                .zip(levels)
+                .map(|(v, l)| format!("[[measurement]]\n{key} = {v}\nlevels_db = {l}\n"))
+                .collect()
+        };
+        let head = "band_wavelengths_mm = [125, 100, 80]\n";
+        let by_date = format!(
+            "{head}grinding_date = 2025-01-06\n{}",
+            entries(
+                "date",
+                ["2025-01-06", "2025-04-07", "2025-07-07", "2025-10-06"]
+            )
+        );
+        let by_hand = format!(
+            "{head}{}",
+            entries("wheelset_passes", ["0", "87948", "175896", "263844"])
+        );
+        let fit = |text: &str| {
+            let c = BandCampaign::from_toml_str(text, Path::new("bands.toml")).unwrap();
+            analyse_band_campaign(&c, 100e-6, Some(353_000.0)).unwrap()
+        };
+        let (d, h) = (fit(&by_date), fit(&by_hand));
+        assert_eq!(d.bands, h.bands);
+        let passes: Vec<u64> = d.measurements.iter().map(|m| m.0).collect();
+        assert_eq!(passes, [0, 87_948, 175_896, 263_844]);
+        let v = d.to_json("x");
+        assert_eq!(v["grinding_date"], "2025-01-06");
+        assert_eq!(v["measurements"][2]["date"], "2025-07-07");
+        assert_eq!(v["measurements"][2]["wheelset_passes"], 175_896);
+        eprintln!(
+            "100 mm band: Gr by date {:e}, by hand {:e}",
+            d.bands[1].fit.growth_rate, h.bands[1].fit.growth_rate
+        );
+        // Without the traffic a dated campaign cannot be fitted.
+        let c = BandCampaign::from_toml_str(&by_date, Path::new("bands.toml")).unwrap();
+        let e = analyse_band_campaign(&c, 100e-6, None)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("bands.toml") && e.contains("wheelset_passes_per_year"),
+            "{e}"
+        );
     }
 
     #[test]

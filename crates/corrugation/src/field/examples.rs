@@ -66,6 +66,7 @@ pub fn measurements() -> Result<Vec<FieldMeasurement>> {
             Ok(FieldMeasurement {
                 name: m.file.display().to_string(),
                 wheelset_passes: m.wheelset_passes,
+                date: m.date,
                 profile: read_profile_from(text.as_bytes(), &m.file)?,
             })
         })

@@ -37,6 +37,9 @@ pub fn field_json(a: &FieldAnalysis) -> Value {
                     "iso_3095_limit_db": l.band.iso_3095_limit_db,
                 })).collect::<Vec<_>>(),
             });
+            if let Some(d) = m.date {
+                v["date"] = json!(d.to_string());
+            }
             if let Some(e) = super::en15610_report::measurement_json(&m.processed) {
                 v["en15610"] = e;
             }

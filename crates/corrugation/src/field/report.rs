@@ -5,6 +5,7 @@ use super::analysis::{FieldAnalysis, FieldOptions, MethodResult, ProfileOptions}
 use super::en15610::En15610Options;
 use super::speed_stats::SpeedLogStats;
 use crate::format::count;
+use crate::io::{Campaign, CivilDate};
 use crate::speed::SpeedDistribution;
 use crate::text::{sci, sci_or_dash, Text};
 use crate::units::ms_to_kmh;
@@ -66,44 +67,63 @@ impl FieldUserOptions {
     }
 }
 
-/// The `field` JSON ([`super::json::field_json`]) with the campaign file and name.
-pub fn campaign_json(a: &FieldAnalysis, campaign_file: &Path, campaign_name: &str) -> Value {
+/// The `field` JSON ([`super::json::field_json`]) with the campaign file and name,
+/// and for a campaign by date the date its passes are counted from.
+pub fn campaign_json(a: &FieldAnalysis, campaign_file: &Path, campaign: &Campaign) -> Value {
     let mut v = super::json::field_json(a);
     v["campaign"] = json!(campaign_file.display().to_string());
-    v["campaign_name"] = json!(campaign_name);
+    v["campaign_name"] = json!(campaign.name);
+    if let Some(d) = campaign.start_date {
+        v["grinding_date"] = json!(d.to_string());
+    }
     v
 }
 
+/// How a campaign by date counts its passes.
+pub fn dated_line(start: CivilDate, passes_per_year: Option<f64>) -> String {
+    format!(
+        "wheelset passes counted from {start} at {} a year (days / {})",
+        passes_per_year.map_or_else(|| "-".into(), count),
+        crate::io::dated::DAYS_PER_YEAR
+    )
+}
+
 /// The printed `field` report: one row per measurement, then both methods' rates.
-pub fn field_text(a: &FieldAnalysis, campaign_name: &str) -> Text {
+pub fn field_text(a: &FieldAnalysis, campaign: &Campaign) -> Text {
     let mut t = Text::new();
-    if !campaign_name.is_empty() {
-        t.line(campaign_name);
+    if !campaign.name.is_empty() {
+        t.line(&campaign.name);
     }
+    if let Some(start) = campaign.start_date {
+        t.line(dated_line(start, a.options.passes_per_year));
+    }
+    let dated = campaign.start_date.is_some();
     let rows: Vec<Vec<String>> = a
         .measurements
         .iter()
         .map(|m| {
-            vec![
-                m.name.clone(),
+            let mut row = vec![m.name.clone()];
+            if dated {
+                row.push(m.date.map(|d| d.to_string()).unwrap_or_default());
+            }
+            row.extend([
                 m.wheelset_passes.to_string(),
                 sci(m.fft_peak.amplitude_m * 1e6),
                 sci(m.fft_peak.wavelength_m * 1e3),
                 sci(m.dominant_band_level_db),
-            ]
+            ]);
+            row
         })
         .collect();
     let band = format!(
         "{} mm band (dB re 1 µm)",
         sci(a.dominant_band.nominal_wavelength_m * 1e3)
     );
-    let header = [
-        "measurement",
-        "wheelset passes",
-        "FFT peak (µm)",
-        "at λ (mm)",
-        &band,
-    ];
+    let mut header = vec!["measurement"];
+    if dated {
+        header.push("date");
+    }
+    header.extend(["wheelset passes", "FFT peak (µm)", "at λ (mm)", &band]);
     t.table(&header, &rows).line("");
     for m in &a.measurements {
         super::en15610_report::measurement_text(&mut t, &m.name, &m.processed);

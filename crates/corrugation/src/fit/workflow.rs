@@ -48,7 +48,10 @@ pub fn analyse_in(
     root: &crate::io::DataRoot,
 ) -> Result<FieldAnalysis> {
     let measurements = match campaign {
-        Some(p) => load_campaign(&Campaign::from_file_in(p, root)?)?,
+        Some(p) => load_campaign(
+            &Campaign::from_file_in(p, root)?,
+            site.wheelset_passes_per_year,
+        )?,
         None => examples::measurements()?,
     };
     let options = FieldOptions {

@@ -6,18 +6,22 @@
 //! name = "optional"
 //! band_wavelengths_mm = [125, 100, 80]   # nominal R10 wavelengths of the bands
 //! [[measurement]]
-//! wheelset_passes = 0
+//! wheelset_passes = 0                   # or: date = 2025-03-14
 //! levels_db = [1.5, 8.2, -0.3]          # one level per band, same order
 //! ```
+//! Dates instead of passes as in a profile campaign ([`super::dated`]: an optional
+//! `grinding_date`, passes from the site's traffic by [`BandCampaign::with_traffic`]).
 //! Unknown keys are an error; measurements in strictly increasing passes, at least
 //! two; every level finite and within ±100 dB; band wavelengths positive and
 //! distinct (that they name third-octave bands is checked by `field::band_growth`).
 //! Errors name the file and the line.
 
 use super::campaign::line_of;
+use super::dated::{check_dates, civil_date, passes_from_dates, when_of, CivilDate, When};
 use crate::error::{short, Error, Result};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
+use toml::value::Datetime;
 use toml::Spanned;
 
 #[derive(Debug, Deserialize)]
@@ -26,6 +30,7 @@ struct RawBandCampaign {
     #[serde(default)]
     name: String,
     band_wavelengths_mm: Spanned<Vec<f64>>,
+    grinding_date: Option<Spanned<Datetime>>,
     #[serde(default)]
     measurement: Vec<Spanned<RawBandMeasurement>>,
 }
@@ -33,14 +38,18 @@ struct RawBandCampaign {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawBandMeasurement {
-    wheelset_passes: Spanned<i64>,
+    wheelset_passes: Option<Spanned<i64>>,
+    date: Option<Spanned<Datetime>>,
     levels_db: Spanned<Vec<f64>>,
 }
 
-/// One measurement: passes and one level per band (dB re 1 µm).
+/// One measurement: passes (or its date) and one level per band (dB re 1 µm).
 #[derive(Debug, Clone, PartialEq)]
 pub struct BandMeasurement {
+    /// For a dated measurement: from the traffic, 0 until
+    /// [`BandCampaign::with_traffic`].
     pub wheelset_passes: u64,
+    pub date: Option<CivilDate>,
     pub levels_db: Vec<f64>,
     pub line: u64,
 }
@@ -54,6 +63,9 @@ pub struct BandCampaign {
     pub band_wavelengths_mm: Vec<f64>,
     pub bands_line: u64,
     pub measurements: Vec<BandMeasurement>,
+    /// For a campaign by date: `grinding_date` or the first measurement's date.
+    pub start_date: Option<CivilDate>,
+    pub passes_counted: bool,
 }
 
 /// True if campaign text is a band-level campaign (it names its bands).
@@ -108,21 +120,37 @@ impl BandCampaign {
                 ),
             });
         }
-        let mut measurements: Vec<BandMeasurement> = Vec::new();
+        let mut whens = Vec::with_capacity(raw.measurement.len());
         for entry in &raw.measurement {
             let m = entry.get_ref();
             let line = line_of(text, entry.span().start);
-            let passes_line = line_of(text, m.wheelset_passes.span().start);
-            let passes = *m.wheelset_passes.get_ref();
-            if passes < 0 {
-                return Err(Error::data(
-                    source,
-                    passes_line,
-                    format!("wheelset_passes must be ≥ 0, got {passes}"),
-                ));
-            }
-            if let Some(prev) = measurements.last() {
-                if passes as u64 <= prev.wheelset_passes {
+            whens.push(when_of(
+                text,
+                source,
+                line,
+                m.wheelset_passes.as_ref(),
+                m.date.as_ref(),
+            )?);
+        }
+        let grinding = raw
+            .grinding_date
+            .as_ref()
+            .map(|g| {
+                let l = line_of(text, g.span().start);
+                civil_date(source, l, "grinding_date", g.get_ref()).map(|d| (d, l))
+            })
+            .transpose()?;
+        let start_date = check_dates(source, &whens, grinding)?;
+        let mut measurements: Vec<BandMeasurement> = Vec::new();
+        for (entry, &(when, passes_line)) in raw.measurement.iter().zip(&whens) {
+            let m = entry.get_ref();
+            let line = line_of(text, entry.span().start);
+            let (passes, date) = match when {
+                When::Passes(n) => (n, None),
+                When::Date(d) => (0, Some(d)),
+            };
+            if let (Some(prev), None) = (measurements.last(), date) {
+                if passes <= prev.wheelset_passes {
                     return Err(Error::data(
                         source,
                         passes_line,
@@ -154,7 +182,8 @@ impl BandCampaign {
                 ));
             }
             measurements.push(BandMeasurement {
-                wheelset_passes: passes as u64,
+                wheelset_passes: passes,
+                date,
                 levels_db: levels.clone(),
                 line,
             });
@@ -165,7 +194,25 @@ impl BandCampaign {
             band_wavelengths_mm: bands,
             bands_line,
             measurements,
+            start_date,
+            passes_counted: false,
         })
+    }
+
+    /// The campaign with a dated campaign's passes counted from the site's traffic;
+    /// a campaign by passes is returned as is.
+    pub fn with_traffic(&self, per_year: Option<f64>) -> Result<BandCampaign> {
+        let mut c = self.clone();
+        let Some(start) = self.start_date else {
+            return Ok(c);
+        };
+        let dates: Vec<CivilDate> = self.measurements.iter().filter_map(|m| m.date).collect();
+        let passes = passes_from_dates(&self.source, start, &dates, per_year)?;
+        for (m, n) in c.measurements.iter_mut().zip(passes) {
+            m.wheelset_passes = n;
+        }
+        c.passes_counted = true;
+        Ok(c)
     }
 }
 

@@ -5,17 +5,23 @@
 //! name = "optional"
 //! [[measurement]]
 //! file = "profile_00_months.csv"   # relative to the campaign file, or absolute
-//! wheelset_passes = 0
+//! wheelset_passes = 0                # or: date = 2025-03-14
 //! ```
-//! Unknown keys are an error. Measurements must be listed in strictly increasing
+//! A measurement may give its `date` (TOML local date) instead of `wheelset_passes`;
+//! the passes then follow from the site's traffic, counted from the campaign-level
+//! `grinding_date = 2025-01-06` or, if absent, the first measurement's date
+//! ([`super::dated`]; resolved by [`Campaign::with_traffic`]). Unknown keys are an
+//! error. Measurements must be listed in strictly increasing
 //! order of `wheelset_passes` (a duplicate count or an unordered list is almost
 //! always a typo); every file must exist. Errors name the campaign file and the line
 //! of the offending entry.
 
+use super::dated::{check_dates, civil_date, passes_from_dates, when_of, CivilDate, When};
 use super::DataRoot;
 use crate::error::{Error, Result};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
+use toml::value::Datetime;
 use toml::Spanned;
 
 #[derive(Debug, Deserialize)]
@@ -23,6 +29,7 @@ use toml::Spanned;
 struct RawCampaign {
     #[serde(default)]
     name: String,
+    grinding_date: Option<Spanned<Datetime>>,
     #[serde(default)]
     measurement: Vec<Spanned<RawMeasurement>>,
 }
@@ -31,7 +38,8 @@ struct RawCampaign {
 #[serde(deny_unknown_fields)]
 struct RawMeasurement {
     file: String,
-    wheelset_passes: Spanned<i64>,
+    wheelset_passes: Option<Spanned<i64>>,
+    date: Option<Spanned<Datetime>>,
 }
 
 /// One measurement of a campaign.
@@ -41,8 +49,11 @@ pub struct Measurement {
     pub file: PathBuf,
     /// The file name as written in the campaign.
     pub file_as_written: String,
-    /// Wheelset passes since grinding.
+    /// Wheelset passes since grinding (for a dated measurement: from the traffic,
+    /// 0 until [`Campaign::with_traffic`]).
     pub wheelset_passes: u64,
+    /// The date the measurement gives instead of its passes.
+    pub date: Option<CivilDate>,
     /// Line of the entry in the campaign file.
     pub line: u64,
 }
@@ -54,6 +65,11 @@ pub struct Campaign {
     /// Where the campaign came from (its path).
     pub source: PathBuf,
     pub measurements: Vec<Measurement>,
+    /// For a campaign by date: the date passes are counted from (`grinding_date`, or
+    /// the first measurement's).
+    pub start_date: Option<CivilDate>,
+    /// Whether the passes of a dated campaign have been counted from the traffic.
+    pub passes_counted: bool,
 }
 
 /// 1-based line of byte `offset` in `text`.
@@ -121,21 +137,36 @@ impl Campaign {
                 ),
             });
         }
-        let mut measurements: Vec<Measurement> = Vec::with_capacity(raw.measurement.len());
+        let mut whens = Vec::with_capacity(raw.measurement.len());
         for entry in &raw.measurement {
+            let m = entry.get_ref();
+            let line = line_of(text, entry.span().start);
+            whens.push(when_of(
+                text,
+                source,
+                line,
+                m.wheelset_passes.as_ref(),
+                m.date.as_ref(),
+            )?);
+        }
+        let grinding = raw
+            .grinding_date
+            .as_ref()
+            .map(|g| {
+                let l = line_of(text, g.span().start);
+                civil_date(source, l, "grinding_date", g.get_ref()).map(|d| (d, l))
+            })
+            .transpose()?;
+        let start_date = check_dates(source, &whens, grinding)?;
+        let mut measurements: Vec<Measurement> = Vec::with_capacity(raw.measurement.len());
+        for (entry, &(when, passes_line)) in raw.measurement.iter().zip(&whens) {
             let line = line_of(text, entry.span().start);
             let m = entry.get_ref();
-            let passes_line = line_of(text, m.wheelset_passes.span().start);
-            let passes = *m.wheelset_passes.get_ref();
-            if passes < 0 {
-                return Err(Error::data(
-                    source,
-                    passes_line,
-                    format!("wheelset_passes must be ≥ 0, got {passes}"),
-                ));
-            }
-            let passes = passes as u64;
-            if let Some(prev) = measurements.last() {
+            let (passes, date) = match when {
+                When::Passes(n) => (n, None),
+                When::Date(d) => (0, Some(d)),
+            };
+            if let (Some(prev), None) = (measurements.last(), date) {
                 if passes == prev.wheelset_passes {
                     return Err(Error::data(
                         source,
@@ -179,6 +210,7 @@ impl Campaign {
                 file,
                 file_as_written: m.file.clone(),
                 wheelset_passes: passes,
+                date,
                 line,
             });
         }
@@ -186,7 +218,25 @@ impl Campaign {
             name: raw.name,
             source: source.to_path_buf(),
             measurements,
+            start_date,
+            passes_counted: false,
         })
+    }
+
+    /// The campaign with a dated campaign's passes counted from the site's traffic
+    /// (`per_year` wheelset passes a year); a campaign by passes is returned as is.
+    pub fn with_traffic(&self, per_year: Option<f64>) -> Result<Campaign> {
+        let mut c = self.clone();
+        let Some(start) = self.start_date else {
+            return Ok(c);
+        };
+        let dates: Vec<CivilDate> = self.measurements.iter().filter_map(|m| m.date).collect();
+        let passes = passes_from_dates(&self.source, start, &dates, per_year)?;
+        for (m, n) in c.measurements.iter_mut().zip(passes) {
+            m.wheelset_passes = n;
+        }
+        c.passes_counted = true;
+        Ok(c)
     }
 }
 
@@ -243,6 +293,70 @@ mod tests {
             (
                 format!("{}{}", m("a.csv", "0"), m("b.csv", "\"many\"")),
                 "campaign.toml",
+            ),
+        ] {
+            let e = parse(&text).unwrap_err().to_string();
+            assert!(e.contains(needle), "expected `{needle}` in: {e}");
+        }
+    }
+
+    #[test]
+    fn dates_instead_of_passes() {
+        let dated = |a: &str, b: &str| {
+            format!("[[measurement]]\nfile = \"a.csv\"\ndate = {a}\n\n[[measurement]]\nfile = \"b.csv\"\ndate = {b}\n")
+        };
+        let c = parse(&dated("2025-01-06", "2025-04-07")).unwrap();
+        assert_eq!(
+            c.start_date.map(|d| d.to_string()).as_deref(),
+            Some("2025-01-06")
+        );
+        assert_eq!(
+            c.measurements[1].date.map(|d| d.to_string()).as_deref(),
+            Some("2025-04-07")
+        );
+        // 91 days at 365.25 passes a year: 91 passes; 353,000 a year: 87,947.98 → 87,948.
+        let n =
+            |per_year: f64| c.with_traffic(Some(per_year)).unwrap().measurements[1].wheelset_passes;
+        assert_eq!(n(365.25), 91);
+        assert_eq!(n(353_000.0), 87_948);
+        let with_grinding = format!(
+            "grinding_date = 2025-01-01\n{}",
+            dated("2025-01-06", "2025-04-07")
+        );
+        let g = parse(&with_grinding)
+            .unwrap()
+            .with_traffic(Some(365.25))
+            .unwrap();
+        assert_eq!(
+            (
+                g.measurements[0].wheelset_passes,
+                g.measurements[1].wheelset_passes
+            ),
+            (5, 96)
+        );
+        let e = c.with_traffic(None).unwrap_err().to_string();
+        assert!(e.contains("wheelset_passes_per_year"), "{e}");
+        let mixed = "[[measurement]]\nfile = \"a.csv\"\ndate = 2025-01-06\n[[measurement]]\nfile = \"b.csv\"\nwheelset_passes = 5\n";
+        for (text, needle) in [
+            (mixed.to_string(), "campaign.toml:6: gives wheelset_passes where line 3 gives a date"),
+            (dated("2025-04-07", "2025-04-07"), "campaign.toml:7: dates must be strictly increasing: 2025-04-07 after 2025-04-07 (line 3)"),
+            (dated("2025-04-07", "2025-01-06"), "campaign.toml:7: dates must be strictly increasing"),
+            (
+                format!("grinding_date = 2025-02-01\n{}", dated("2025-01-06", "2025-04-07")),
+                "campaign.toml:4: date 2025-01-06 is before the grinding date 2025-02-01 (line 1)",
+            ),
+            (
+                format!("grinding_date = 2025-02-01\n{OK}"),
+                "campaign.toml:1: grinding_date needs the measurements' dates",
+            ),
+            (dated("2025-01-06T10:00:00", "2025-04-07"), "campaign.toml:3: date = 2025-01-06T10:00:00: give a date only"),
+            (
+                "[[measurement]]\nfile = \"a.csv\"\ndate = 2025-01-06\nwheelset_passes = 0\n[[measurement]]\nfile = \"b.csv\"\ndate = 2025-02-06\n".into(),
+                "campaign.toml:1: give wheelset_passes or date, not both",
+            ),
+            (
+                "[[measurement]]\nfile = \"a.csv\"\n[[measurement]]\nfile = \"b.csv\"\ndate = 2025-02-06\n".into(),
+                "campaign.toml:1: missing wheelset_passes (or date)",
             ),
         ] {
             let e = parse(&text).unwrap_err().to_string();

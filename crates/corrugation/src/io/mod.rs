@@ -5,6 +5,7 @@ mod band_campaign;
 mod campaign;
 mod csv_text;
 mod data_root;
+pub mod dated;
 pub mod fixed;
 pub mod outputs;
 mod profile;
@@ -18,6 +19,7 @@ pub use band_campaign::{is_band_campaign, BandCampaign, BandMeasurement};
 pub use campaign::{Campaign, Measurement};
 pub use csv_text::csv_text;
 pub use data_root::DataRoot;
+pub use dated::CivilDate;
 pub use outputs::{is_figure_of, with_suffix, write_file, CheckpointClock, OwnedOutputs, OwnsName};
 pub use read::{read_regular_file, read_text, MAX_TEXT_BYTES};
 

@@ -128,7 +128,7 @@ fn field_rate(
             let name = path.display();
             let campaign = crate::io::Campaign::from_file(path)
                 .map_err(in_context(&format!("cannot read campaign {name}")))?;
-            let measurements = &load_campaign(&campaign)?;
+            let measurements = &load_campaign(&campaign, site.wheelset_passes_per_year)?;
             let options = FieldOptions {
                 limit_amplitude_m: r.limit_amplitude_um * 1e-6,
                 ..FieldOptions::default()

@@ -147,7 +147,7 @@ fn campaign_state(
     root: &crate::io::DataRoot,
 ) -> Result<(f64, f64)> {
     let campaign = crate::io::Campaign::from_file_in(path, root)?;
-    let measurements = crate::field::analysis::load_campaign(&campaign)?;
+    let measurements = crate::field::analysis::load_campaign(&campaign, Some(passes_per_year))?;
     let options = crate::field::analysis::FieldOptions {
         passes_per_year: Some(passes_per_year),
         ..Default::default()
