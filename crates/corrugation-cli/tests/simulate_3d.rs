@@ -235,6 +235,10 @@ fn transverse_profiles_set_the_contact_geometry() {
     std::fs::write(&w, wheel).unwrap();
     std::fs::write(&r, rail).unwrap();
     let (ws, rs) = (w.to_str().unwrap(), r.to_str().unwrap());
+    // Placed as `wheel-rail` places them: no inclination, and the taping line over
+    // the rail's centre. The gauge point (14 mm below the crown) is on the face at
+    // 20 + (14 − 0.667)/3 = 24.444 mm, so the rail's centre lies 717.5 + 24.444 =
+    // 741.944 mm from the track centre: flange back 680 + 61.944 mm.
     let v = json(&run(&[
         "--small-amplitude",
         "--json",
@@ -242,9 +246,18 @@ fn transverse_profiles_set_the_contact_geometry() {
         ws,
         "--rail-profile",
         rs,
+        "--rail-inclination",
+        "0",
+        "--flange-back-offset-mm",
+        "61.944",
     ]));
     let g = &v["contact_geometry"];
-    assert!((g["conicity"].as_f64().unwrap() - 0.05).abs() < 1e-3, "{g}");
+    // The 0.1 mm strips of the contact search quantise the radius: 1.5e-3 (the
+    // library's closed-form test).
+    assert!(
+        (g["conicity"].as_f64().unwrap() - 0.05).abs() < 1.5e-3,
+        "{g}"
+    );
     assert!(
         (g["rail_crown_radius_m"].as_f64().unwrap() / 0.3 - 1.0).abs() < 1e-2,
         "{g}"

@@ -12,6 +12,7 @@
 
 use crate::common::{choice, emit, print_json, progress, OutputArg, SiteArg};
 use anyhow::Result;
+use corrugation::contact::wheel_rail::TrackLayout;
 use corrugation::sim3d::compare::run_pair;
 use corrugation::sim3d::diagnose::Diagnosis;
 use corrugation::sim3d::driver::RunControl3d;
@@ -97,15 +98,32 @@ pub struct Args {
     /// Stop as if interrupted after this many bogie passes (for testing).
     #[arg(long, hide = true)]
     pub stop_after: Option<usize>,
-    /// Transverse wheel profile (CSV y_mm,z_mm: from the taping line toward the
-    /// flange, radius increase); with --rail-profile it replaces the site's conicity,
-    /// contact radii, flange angle and clearance and rail crown radius.
+    /// Wheel profile (SIMPACK .prw or CSV y_mm,z_mm: from the taping line toward
+    /// the flange, radius increase), read and placed as `wheel-rail` does; with
+    /// --rail-profile it replaces the site's conicity, contact radii, flange angle
+    /// and clearance and rail crown radius.
     #[arg(long, value_name = "FILE", requires = "rail_profile")]
     pub wheel_profile: Option<PathBuf>,
-    /// Transverse rail-head profile (CSV y_mm,z_mm: from the rail centre toward the
+    /// Rail profile (SIMPACK .prr or CSV y_mm,z_mm: from the rail centre toward the
     /// gauge side, height), used with --wheel-profile.
     #[arg(long, value_name = "FILE", requires = "wheel_profile")]
     pub rail_profile: Option<PathBuf>,
+    /// With the profiles: track gauge (mm) between the gauge points.
+    #[arg(long, default_value_t = 1435.0, requires = "wheel_profile")]
+    pub gauge_mm: f64,
+    /// With the profiles: depth of the gauge point below the top of the rail (mm).
+    #[arg(long, default_value_t = 14.0, requires = "wheel_profile")]
+    pub gauge_height_mm: f64,
+    /// With the profiles: distance between the flange backs (mm).
+    #[arg(long, default_value_t = 1360.0, requires = "wheel_profile")]
+    pub flange_back_mm: f64,
+    /// With the profiles: flange back to the wheel profile's origin (mm).
+    #[arg(long, default_value_t = 70.0, requires = "wheel_profile")]
+    pub flange_back_offset_mm: f64,
+    /// With the profiles: rail inclination toward the track centre (0.025 = 1:40;
+    /// 0 for a profile drawn already inclined).
+    #[arg(long, default_value_t = 0.025, requires = "wheel_profile")]
+    pub rail_inclination: f64,
     /// Instead of the Monte Carlo: the small-amplitude growth spectrum of one bogie
     /// pass at the mean speed, 3D against the 2D model built from the same modal
     /// data, with the full contact and with the tangential coupling removed.
@@ -159,6 +177,14 @@ impl Args {
             flange_longitudinal_friction: !self.no_flange_longitudinal_friction,
             wheel_profile: self.wheel_profile.clone(),
             rail_profile: self.rail_profile.clone(),
+            track: TrackLayout {
+                gauge_m: self.gauge_mm * 1e-3,
+                gauge_height_m: self.gauge_height_mm * 1e-3,
+                flange_back_m: self.flange_back_mm * 1e-3,
+                flange_back_offset_m: self.flange_back_offset_mm * 1e-3,
+                rail_inclination: self.rail_inclination,
+                ..TrackLayout::STANDARD
+            },
             checkpoint_every_s: self.checkpoint_every_s,
             band_m: self.band_mm.map(|(lo, hi)| (lo * 1e-3, hi * 1e-3)),
             broadband_seed: self.broadband,

@@ -4,9 +4,12 @@
 //! of the small-amplitude and steady-state studies. Messages name the command-line
 //! flag to change.
 
+use crate::contact::wheel_rail::TrackLayout;
 use crate::control::spread_scaled;
 use crate::error::{Error, Result};
-use crate::io::{read_profile, read_profile_from, read_transverse_profile, OwnedOutputs};
+use crate::io::{
+    read_measured_profile, read_profile, read_profile_from, OwnedOutputs, ProfileKind,
+};
 use crate::sim3d::estimate::Fixed;
 use crate::sim3d::geometry::{profile_geometry, ProfileGeometry};
 use crate::sim3d::integrate::RailProfiles;
@@ -46,9 +49,14 @@ pub struct Request3d {
     pub sleeper_passing: bool,
     /// `false` overrides the site's `model_3d.flange_longitudinal_friction`.
     pub flange_longitudinal_friction: bool,
-    /// Transverse wheel and rail profiles (CSV): the contact geometry.
+    /// Wheel and rail profiles (SIMPACK or CSV, as `wheel-rail` reads them): the
+    /// contact geometry.
     pub wheel_profile: Option<PathBuf>,
     pub rail_profile: Option<PathBuf>,
+    /// Where the profiles sit on the track (gauge, gauge-point depth, flange back,
+    /// rail inclination), as in `wheel-rail`; the nominal radius is the site's
+    /// rolling radius.
+    pub track: TrackLayout,
     /// Seconds between checkpoints of a run in an output folder.
     pub checkpoint_every_s: f64,
     /// A band of wavelengths (m) fixed for the `band` estimator and the σ/2σ
@@ -77,6 +85,7 @@ impl Default for Request3d {
             flange_longitudinal_friction: true,
             wheel_profile: None,
             rail_profile: None,
+            track: TrackLayout::STANDARD,
             checkpoint_every_s: 30.0,
             band_m: None,
             broadband_seed: None,
@@ -129,11 +138,16 @@ impl Request3d {
         let (Some(w), Some(r)) = (&self.wheel_profile, &self.rail_profile) else {
             return Ok((params, None));
         };
-        let read = |p: &Path, what: &str| {
-            read_transverse_profile(p)
+        let read = |p: &Path, kind: ProfileKind, what: &str| {
+            read_measured_profile(p, kind)
                 .map_err(|e| request(format!("cannot read {what} profile {}: {e}", p.display())))
         };
-        let (wheel, rail) = (read(w, "wheel")?, read(r, "rail")?);
+        let wheel = read(w, ProfileKind::Wheel, "wheel")?;
+        let rail = read(r, ProfileKind::Rail, "rail")?;
+        let layout = TrackLayout {
+            nominal_radius_m: params.wheelset.rolling_radius,
+            ..self.track
+        };
         let on = |e: Error| {
             request(format!(
                 "contact geometry of {} on {}: {e}",
@@ -141,7 +155,7 @@ impl Request3d {
                 r.display()
             ))
         };
-        let g = profile_geometry(&wheel, &rail).map_err(on)?;
+        let g = profile_geometry(&wheel, &rail, &layout).map_err(on)?;
         Ok((params.with_profile_geometry(&g).map_err(on)?, Some(g)))
     }
 
