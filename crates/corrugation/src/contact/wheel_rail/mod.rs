@@ -25,3 +25,7 @@ pub use solve::{
     wheel_rail_contact, ContactPatch, TrackForces, WheelRailContact, WheelRailRequest,
 };
 pub use track::{Side, TrackLayout, WheelsetPose};
+
+#[cfg(test)]
+#[path = "left_wheel_tests.rs"]
+mod left_wheel_tests;
