@@ -40,7 +40,10 @@ pub fn analyse_campaign(
     let (measurements, name) = match &campaign {
         Some(p) => {
             let c = Campaign::from_file(p).py()?;
-            (load_campaign(&c).py()?, Some(c.name))
+            (
+                load_campaign(&c, site.wheelset_passes_per_year).py()?,
+                Some(c.name),
+            )
         }
         None => (corrugation::field::examples::measurements().py()?, None),
     };
@@ -48,6 +51,7 @@ pub fn analyse_campaign(
         profile: ProfileOptions {
             short_wavelength_m: band_pass_short_mm * 1e-3,
             long_wavelength_m: band_pass_long_mm * 1e-3,
+            en15610: None,
         },
         limit_amplitude_m: limit_um * 1e-6,
         passes_per_year: site.wheelset_passes_per_year,

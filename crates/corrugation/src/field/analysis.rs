@@ -4,12 +4,13 @@
 //! amplitude at the dominant wavelength and the level of the dominant band against
 //! wheelset passes → Gr by two methods (Eq. 1, Fig. 5).
 
+use super::en15610::{En15610Options, En15610Result};
 use super::filter::{detrend, BandPass};
 use super::growth_fit::{fit_exponential, fit_log_linear, log_amplitude_from_db, GrowthFit};
 use super::spectrum::{amplitude_spectrum, averaged_spectrum, Peak, Spectrum};
 use super::third_octave::{third_octave, Band, BandLevel};
 use crate::error::{Error, Result};
-use crate::io::Profile;
+use crate::io::{CivilDate, Profile};
 
 /// Target length of a Welch segment (m): 4 m resolves the 400 mm band (λ ≤ L/4)
 /// with about 2.4 lines and the 100 mm band with about 9.
@@ -21,6 +22,10 @@ pub struct ProfileOptions {
     /// Band-pass corners (m), the paper's 30 and 300 mm by default.
     pub short_wavelength_m: f64,
     pub long_wavelength_m: f64,
+    /// EN 15610 processing of the raw record before the spectra (spike removal,
+    /// curvature processing, each switchable) and the standard's method A spectrum
+    /// beside the tool's; `None`: neither.
+    pub en15610: Option<En15610Options>,
 }
 
 impl Default for ProfileOptions {
@@ -28,6 +33,7 @@ impl Default for ProfileOptions {
         ProfileOptions {
             short_wavelength_m: 0.030,
             long_wavelength_m: 0.300,
+            en15610: None,
         }
     }
 }
@@ -47,6 +53,8 @@ pub struct ProcessedProfile {
     pub third_octave: Vec<BandLevel>,
     /// Largest peak of `fft` between the band-pass corners.
     pub dominant: Peak,
+    /// The EN 15610 processing (what it changed, the standard's spectrum), if asked.
+    pub en15610: Option<En15610Result>,
 }
 
 /// Welch segment length: the power of two nearest above SEGMENT_TARGET_M, but no
@@ -68,7 +76,14 @@ pub fn process_profile(profile: &Profile, options: ProfileOptions) -> Result<Pro
         options.long_wavelength_m,
         profile.spacing_m,
     )?;
-    let detrended = detrend(&profile.heights_m);
+    let en15610 = options
+        .en15610
+        .map(|o| super::en15610::process(&profile.heights_m, profile.spacing_m, o))
+        .transpose()?;
+    let raw = en15610
+        .as_ref()
+        .map_or(&profile.heights_m, |r| &r.processed_m);
+    let detrended = detrend(raw);
     let filtered = bp.apply(&detrended)?;
     let dx = profile.spacing_m;
     let fft = amplitude_spectrum(&filtered, dx)?;
@@ -84,6 +99,7 @@ pub fn process_profile(profile: &Profile, options: ProfileOptions) -> Result<Pro
         averaged,
         third_octave,
         dominant,
+        en15610,
     })
 }
 
@@ -93,11 +109,20 @@ pub struct FieldMeasurement {
     /// Name used in errors (the file).
     pub name: String,
     pub wheelset_passes: u64,
+    /// The date the campaign gives instead of the passes (these then counted from
+    /// the traffic).
+    pub date: Option<CivilDate>,
     pub profile: Profile,
 }
 
-/// Reads every profile of a campaign (errors name the profile file and line).
-pub fn load_campaign(campaign: &crate::io::Campaign) -> Result<Vec<FieldMeasurement>> {
+/// Reads every profile of a campaign (errors name the profile file and line); a
+/// campaign by date has its passes counted from `passes_per_year`, the site's
+/// traffic ([`crate::io::Campaign::with_traffic`]).
+pub fn load_campaign(
+    campaign: &crate::io::Campaign,
+    passes_per_year: Option<f64>,
+) -> Result<Vec<FieldMeasurement>> {
+    let campaign = campaign.with_traffic(passes_per_year)?;
     campaign
         .measurements
         .iter()
@@ -105,6 +130,7 @@ pub fn load_campaign(campaign: &crate::io::Campaign) -> Result<Vec<FieldMeasurem
             Ok(FieldMeasurement {
                 name: m.file.display().to_string(),
                 wheelset_passes: m.wheelset_passes,
+                date: m.date,
                 profile: crate::io::read_profile(&m.file)?,
             })
         })
@@ -136,6 +162,7 @@ impl Default for FieldOptions {
 pub struct MeasurementResult {
     pub name: String,
     pub wheelset_passes: u64,
+    pub date: Option<CivilDate>,
     pub processed: ProcessedProfile,
     /// FFT peak at the campaign's dominant wavelength (refined).
     pub fft_peak: Peak,
@@ -230,6 +257,10 @@ pub fn analyse_campaign(
                     dominant_band.nominal_wavelength_m * 1e3
                 ),
             })?;
+        if let Some(r) = &p.en15610 {
+            r.level_at(dominant_band.nominal_wavelength_m)
+                .map_err(in_file(&m.name))?;
+        }
         // A flat record (or one without roughness near the dominant wavelength) has
         // no amplitude whose logarithm the growth fit could take.
         if !(fft_peak.amplitude_m.is_finite() && fft_peak.amplitude_m > 0.0 && level.is_finite()) {
@@ -245,6 +276,7 @@ pub fn analyse_campaign(
         results.push(MeasurementResult {
             name: m.name.clone(),
             wheelset_passes: m.wheelset_passes,
+            date: m.date,
             processed: p,
             fft_peak,
             dominant_band_level_db: level,
@@ -312,6 +344,7 @@ mod tests {
             .map(|m| FieldMeasurement {
                 name: format!("{} months", m.months),
                 wheelset_passes: m.wheelset_passes,
+                date: None,
                 profile: m.profile,
             })
             .collect();
@@ -364,11 +397,13 @@ mod tests {
             FieldMeasurement {
                 name: "short.csv".into(),
                 wheelset_passes: 0,
+                date: None,
                 profile: p.clone(),
             },
             FieldMeasurement {
                 name: "b.csv".into(),
                 wheelset_passes: 5,
+                date: None,
                 profile: p,
             },
         ];

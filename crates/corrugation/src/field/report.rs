@@ -2,8 +2,10 @@
 //! beside the log.
 
 use super::analysis::{FieldAnalysis, FieldOptions, MethodResult, ProfileOptions};
+use super::en15610::En15610Options;
 use super::speed_stats::SpeedLogStats;
 use crate::format::count;
+use crate::io::{Campaign, CivilDate};
 use crate::speed::SpeedDistribution;
 use crate::text::{sci, sci_or_dash, Text};
 use crate::units::ms_to_kmh;
@@ -23,15 +25,41 @@ pub struct FieldUserOptions {
     /// Band-pass: longest wavelength kept (mm).
     #[cfg_attr(feature = "clap", arg(long, default_value_t = 300.0))]
     pub band_pass_long_mm: f64,
+    /// EN 15610 before the spectra: spike removal (7.2) and curvature processing
+    /// (7.3, wheel radius 0.375 m) of every profile, and the standard's method A
+    /// third-octave spectrum (1 m segments) beside the tool's.
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub en15610: bool,
+    /// EN 15610 7.2 spike removal only (with the standard's spectrum).
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub remove_spikes: bool,
+    /// EN 15610 7.3 curvature processing only (with the standard's spectrum).
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub curvature_filter: bool,
+    /// The standard's method A spectrum beside the tool's, without processing.
+    #[cfg_attr(feature = "clap", arg(long))]
+    pub en15610_spectrum: bool,
 }
 
 impl FieldUserOptions {
+    /// The EN 15610 processing the switches ask for (`--en15610` is both steps).
+    pub fn en15610_options(&self) -> Option<En15610Options> {
+        let spikes = self.en15610 || self.remove_spikes;
+        let curvature = self.en15610 || self.curvature_filter;
+        (spikes || curvature || self.en15610_spectrum).then(|| En15610Options {
+            spike_removal: spikes,
+            curvature_processing: curvature,
+            ..En15610Options::default()
+        })
+    }
+
     /// The options in SI for a site with `passes_per_year` (wheelset passes a year).
     pub fn options(&self, passes_per_year: Option<f64>) -> FieldOptions {
         FieldOptions {
             profile: ProfileOptions {
                 short_wavelength_m: self.band_pass_short_mm * 1e-3,
                 long_wavelength_m: self.band_pass_long_mm * 1e-3,
+                en15610: self.en15610_options(),
             },
             limit_amplitude_m: self.limit_um * 1e-6,
             passes_per_year,
@@ -39,45 +67,67 @@ impl FieldUserOptions {
     }
 }
 
-/// The `field` JSON ([`super::json::field_json`]) with the campaign file and name.
-pub fn campaign_json(a: &FieldAnalysis, campaign_file: &Path, campaign_name: &str) -> Value {
+/// The `field` JSON ([`super::json::field_json`]) with the campaign file and name,
+/// and for a campaign by date the date its passes are counted from.
+pub fn campaign_json(a: &FieldAnalysis, campaign_file: &Path, campaign: &Campaign) -> Value {
     let mut v = super::json::field_json(a);
     v["campaign"] = json!(campaign_file.display().to_string());
-    v["campaign_name"] = json!(campaign_name);
+    v["campaign_name"] = json!(campaign.name);
+    if let Some(d) = campaign.start_date {
+        v["grinding_date"] = json!(d.to_string());
+    }
     v
 }
 
+/// How a campaign by date counts its passes.
+pub fn dated_line(start: CivilDate, passes_per_year: Option<f64>) -> String {
+    format!(
+        "wheelset passes counted from {start} at {} a year (days / {})",
+        passes_per_year.map_or_else(|| "-".into(), count),
+        crate::io::dated::DAYS_PER_YEAR
+    )
+}
+
 /// The printed `field` report: one row per measurement, then both methods' rates.
-pub fn field_text(a: &FieldAnalysis, campaign_name: &str) -> Text {
+pub fn field_text(a: &FieldAnalysis, campaign: &Campaign) -> Text {
     let mut t = Text::new();
-    if !campaign_name.is_empty() {
-        t.line(campaign_name);
+    if !campaign.name.is_empty() {
+        t.line(&campaign.name);
     }
+    if let Some(start) = campaign.start_date {
+        t.line(dated_line(start, a.options.passes_per_year));
+    }
+    let dated = campaign.start_date.is_some();
     let rows: Vec<Vec<String>> = a
         .measurements
         .iter()
         .map(|m| {
-            vec![
-                m.name.clone(),
+            let mut row = vec![m.name.clone()];
+            if dated {
+                row.push(m.date.map(|d| d.to_string()).unwrap_or_default());
+            }
+            row.extend([
                 m.wheelset_passes.to_string(),
                 sci(m.fft_peak.amplitude_m * 1e6),
                 sci(m.fft_peak.wavelength_m * 1e3),
                 sci(m.dominant_band_level_db),
-            ]
+            ]);
+            row
         })
         .collect();
     let band = format!(
         "{} mm band (dB re 1 µm)",
         sci(a.dominant_band.nominal_wavelength_m * 1e3)
     );
-    let header = [
-        "measurement",
-        "wheelset passes",
-        "FFT peak (µm)",
-        "at λ (mm)",
-        &band,
-    ];
+    let mut header = vec!["measurement"];
+    if dated {
+        header.push("date");
+    }
+    header.extend(["wheelset passes", "FFT peak (µm)", "at λ (mm)", &band]);
     t.table(&header, &rows).line("");
+    for m in &a.measurements {
+        super::en15610_report::measurement_text(&mut t, &m.name, &m.processed);
+    }
     let ci = |m: &MethodResult| {
         m.fit
             .ci95

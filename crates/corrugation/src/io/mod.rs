@@ -6,6 +6,7 @@ mod campaign;
 mod csv_finite;
 mod csv_text;
 mod data_root;
+pub mod dated;
 pub mod fixed;
 pub mod outputs;
 mod profile;
@@ -20,6 +21,7 @@ pub use campaign::{Campaign, Measurement};
 pub use csv_finite::{first_non_finite, NonFiniteCell};
 pub use csv_text::csv_text;
 pub use data_root::DataRoot;
+pub use dated::CivilDate;
 pub use outputs::{is_figure_of, with_suffix, write_file, CheckpointClock, OwnedOutputs, OwnsName};
 pub use read::{read_regular_file, read_text, MAX_TEXT_BYTES};
 
