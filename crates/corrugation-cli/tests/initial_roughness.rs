@@ -282,3 +282,91 @@ fn bad_roughness_values_are_refused() {
     let e = refused(&["control", "--initial-roughness", "60"]);
     assert!(e.contains("--limit-amplitude-um"), "{e}");
 }
+
+/// A track type file may give `initial_roughness`: rows of that type that set none
+/// (no column value, no site-file key) start from it, before --initial-roughness;
+/// a row's own value still wins; a bad value is an error naming the type file.
+#[test]
+fn a_track_type_gives_the_start_of_its_sites() {
+    let dir = fresh_dir("track-type");
+    let types = dir.join("types/track");
+    std::fs::create_dir_all(&types).unwrap();
+    let shipped = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../corrugation/data/types/track/appendix_b.toml"),
+    )
+    .unwrap();
+    let typed = shipped.replacen(
+        "name = \"appendix_b\"",
+        "name = \"rough\"\ninitial_roughness = 4.0",
+        1,
+    );
+    assert_ne!(typed, shipped, "the shipped type's name line moved");
+    std::fs::write(types.join("rough.toml"), &typed).unwrap();
+    let plain = dir.join("plain.toml");
+    std::fs::write(&plain, case_study_toml()).unwrap();
+    let net = dir.join("network.csv");
+    std::fs::write(
+        &net,
+        format!(
+            "site_id,radius_m,cant_mm,length_m,wheelset_passes_per_year,mean_kmh,sd_kmh,\
+             track_type,vehicle_type,site_file,initial_roughness\n\
+             typed,242,56.2,300,353000,54.7,4.6,rough,appendix_b,{p},\n\
+             row,242,56.2,300,353000,54.7,4.6,rough,appendix_b,{p},-3\n\
+             other,242,56.2,300,353000,54.7,4.6,appendix_b,appendix_b,{p},\n",
+            p = s(&plain)
+        ),
+    )
+    .unwrap();
+    let t = dir.join("types");
+    let v = json(&[
+        "screen",
+        s(&net),
+        "--out",
+        s(&dir.join("o")),
+        "--types",
+        s(&t),
+        "--initial-roughness",
+        "6",
+        "--json",
+        "--quiet",
+    ]);
+    let site = |id: &str| {
+        v["sites"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|x| x["site_id"] == id)
+            .unwrap()
+            .clone()
+    };
+    for (id, level, origin) in [
+        ("typed", 4.0, "track type"),
+        ("row", -3.0, "network row"),
+        ("other", 6.0, "--initial-roughness"),
+    ] {
+        let x = site(id);
+        assert!(
+            rel(f(&x["initial_amplitude_um"]), amplitude_um(level)) < 1e-14,
+            "{x}"
+        );
+        assert!(
+            x["initial_roughness"].as_str().unwrap().contains(origin),
+            "{x}"
+        );
+    }
+    std::fs::write(types.join("rough.toml"), typed.replace("= 4.0", "= 99.0")).unwrap();
+    let e = refused(&[
+        "screen",
+        s(&net),
+        "--out",
+        s(&dir.join("p")),
+        "--types",
+        s(&t),
+        "--quiet",
+    ]);
+    assert!(
+        e.contains("rough.toml") && e.contains("initial_roughness"),
+        "{e}"
+    );
+}

@@ -10,8 +10,9 @@
 //! types folder, which take precedence over shipped types of the same name.
 
 use crate::error::{Error, Result};
+use crate::field::InitialRoughness;
 use crate::sim3d::params::{RawCurve, RawModel3d, RawRailModes, RawSuspension, RawWheelset};
-use crate::site::RawSite;
+use crate::site::{RawRoughness, RawSite};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -40,6 +41,10 @@ pub struct TrackType {
     pub name: String,
     #[serde(default)]
     pub description: String,
+    /// Roughness after grinding on this track (a standard spectrum's name or a level
+    /// in dB re 1 µm): the start of sites of this type that set none themselves.
+    #[serde(default)]
+    pub initial_roughness: Option<RawRoughness>,
     pub track: RawTrackGeometry,
     pub rail_modes: RawRailModes,
 }
@@ -112,6 +117,12 @@ impl Catalog {
                     .unwrap_or_default();
                 let name = if kind == "track" {
                     let t: TrackType = parse(&text, &source)?;
+                    if let Some(r) = &t.initial_roughness {
+                        r.validate().map_err(|e| Error::Parse {
+                            file: source.clone(),
+                            message: e.to_string(),
+                        })?;
+                    }
                     let name = t.name.clone();
                     c.tracks.insert(name.clone(), t);
                     name
@@ -167,6 +178,18 @@ impl Catalog {
             )
         })?;
         Ok((track, vehicle))
+    }
+
+    /// The track type's `initial_roughness`, if it gives one (checked when read).
+    pub fn track_roughness(&self, track_type: &str) -> Result<Option<InitialRoughness>> {
+        match self
+            .tracks
+            .get(track_type)
+            .and_then(|t| t.initial_roughness.as_ref())
+        {
+            Some(r) => r.validate().map(Some),
+            None => Ok(None),
+        }
     }
 
     /// The 3D sections of a site on curve `radius_m`, `cant_mm` with the named types.

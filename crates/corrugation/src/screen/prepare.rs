@@ -56,10 +56,13 @@ pub(super) fn prepare(row: &NetworkSite, inputs: &ScreenInputs) -> Result<Prepar
         Some(r) => Some((r, "network row")),
         None => match site.as_ref().and_then(|s| s.initial_roughness) {
             Some(r) => Some((r, "site file")),
-            None => inputs
-                .settings
-                .initial_roughness
-                .map(|r| (r, "--initial-roughness")),
+            None => match inputs.catalog.track_roughness(&row.track_type)? {
+                Some(r) => Some((r, "track type")),
+                None => inputs
+                    .settings
+                    .initial_roughness
+                    .map(|r| (r, "--initial-roughness")),
+            },
         },
     };
     let fingerprint = key::SiteContent {
