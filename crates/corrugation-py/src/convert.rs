@@ -88,3 +88,28 @@ where
         }
     })
 }
+
+/// `initial_roughness` as the Python layer passes it (a spectrum's name, or a level
+/// in dB as text), parsed as the CLI's `--initial-roughness`; the error names the key.
+pub fn roughness(
+    text: Option<&str>,
+    initial_amplitude_um: Option<f64>,
+) -> PyResult<Option<corrugation::field::InitialRoughness>> {
+    if text.is_some() && initial_amplitude_um.is_some() {
+        return Err(value_error(
+            "initial_amplitude_um and initial_roughness conflict: both give the start; give one",
+        ));
+    }
+    text.map(str::parse).transpose().py()
+}
+
+/// The roughness of a call and where it was set: the argument before the site
+/// file's key (as `pick_roughness` for the CLI's option).
+pub fn pick_roughness(
+    argument: Option<corrugation::field::InitialRoughness>,
+    site: Option<corrugation::field::InitialRoughness>,
+) -> Option<(corrugation::field::InitialRoughness, &'static str)> {
+    argument
+        .map(|r| (r, "initial_roughness argument"))
+        .or_else(|| site.map(|r| (r, "site file")))
+}

@@ -209,7 +209,7 @@ fn field_rate(
     strategy_site = None, initial_amplitude_um = None, limit_amplitude_um = 100.0,
     passes_per_year = None, cost_per_grind = 1.0, horizon_years = 10.0,
     tuning_rel_sd = 0.1, samples = 20_000, seed = 1, min_wavelength_m = 0.01,
-    max_wavelength_m = 1.0))]
+    max_wavelength_m = 1.0, initial_roughness = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -228,7 +228,9 @@ pub fn plan(
     seed: u64,
     min_wavelength_m: f64,
     max_wavelength_m: f64,
+    initial_roughness: Option<String>,
 ) -> PyResult<String> {
+    let argument = crate::convert::roughness(initial_roughness.as_deref(), initial_amplitude_um)?;
     let s = &site.inner;
     let range = WavelengthRange::new(min_wavelength_m, max_wavelength_m).py()?;
     if !(0.0..=1.0).contains(&tuning_rel_sd) {
@@ -255,13 +257,22 @@ pub fn plan(
         let d = t.inner.speed().py()?;
         strategies.push(strategy_effect("strategy", model, measured, d, range, &unc).py()?);
     }
+    // As `plan`: the given start, else the campaign's fitted one, else the
+    // roughness (argument, then site key) at the dominant wavelength, else 5 µm.
+    let start = corrugation::initial_amplitude::resolve(
+        initial_amplitude_um.map(|a| a * 1e-6),
+        fitted_a0,
+        crate::convert::pick_roughness(argument, s.initial_roughness),
+        || {
+            let (model, measured) = (s.model()?, s.speed()?);
+            Ok(model.growth_rate(measured, range)?.dominant_wavelength_m)
+        },
+    )
+    .py()?;
     let inputs = PlanInputs {
         field,
         strategies,
-        initial_amplitude: initial_amplitude_um
-            .map(|a| a * 1e-6)
-            .or(fitted_a0)
-            .unwrap_or(5e-6),
+        initial_amplitude: start.amplitude_m,
         limit_amplitude: limit_amplitude_um * 1e-6,
         passes_per_year,
         cost_per_grind,
@@ -281,7 +292,7 @@ pub fn plan(
     v["site"] = json!(s.name);
     v["growth_rate_source"] = json!(source);
     v["field"] = to_value(&inputs.field)?;
-    v["initial_amplitude_um"] = json!(inputs.initial_amplitude * 1e6);
+    start.json_fields(&mut v);
     v["limit_amplitude_um"] = json!(limit_amplitude_um);
     v["passes_per_year"] = json!(passes_per_year);
     v["tuning_rel_sd"] = json!(tuning_rel_sd);

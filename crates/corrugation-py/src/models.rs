@@ -234,7 +234,7 @@ fn controlled(site: &Site, target: Option<&Site>, sd_scale: f64) -> PyResult<Spe
 #[pyfunction]
 #[pyo3(signature = (site, sd_scale = 2.0, target = None, compliance = 1.0,
     initial_amplitude_um = None, limit_amplitude_um = 100.0,
-    min_wavelength_m = 0.01, max_wavelength_m = 1.0))]
+    min_wavelength_m = 0.01, max_wavelength_m = 1.0, initial_roughness = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn control(
     py: Python<'_>,
@@ -246,18 +246,20 @@ pub fn control(
     limit_amplitude_um: f64,
     min_wavelength_m: f64,
     max_wavelength_m: f64,
+    initial_roughness: Option<String>,
 ) -> PyResult<String> {
     let r = range(min_wavelength_m, max_wavelength_m)?;
+    let argument = crate::convert::roughness(initial_roughness.as_deref(), initial_amplitude_um)?;
     let s = &site.inner;
     let (model, baseline) = (s.model().py()?, s.speed().py()?);
     let target = controlled(site, target, sd_scale)?;
     let mixed = compliance_mixture(baseline, &target, compliance).py()?;
-    // As `control`: the given start, else the site's `initial_roughness` at the
-    // baseline's dominant wavelength, else 5 µm.
+    // As `control`: the given start, else the roughness (argument, then the site's
+    // `initial_roughness`) at the baseline's dominant wavelength, else 5 µm.
     let start = corrugation::initial_amplitude::resolve(
         initial_amplitude_um.map(|a| a * 1e-6),
         None,
-        corrugation::initial_amplitude::pick_roughness(None, s.initial_roughness),
+        crate::convert::pick_roughness(argument, s.initial_roughness),
         || Ok(model.growth_rate(baseline, r)?.dominant_wavelength_m),
     )
     .py()?;

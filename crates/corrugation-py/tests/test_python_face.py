@@ -375,3 +375,36 @@ def test_every_array_returned_is_read_only():
     assert len(found) > 15
     writeable = [p for p, a in found if a.flags.writeable]
     assert not writeable, writeable
+
+
+@needs_cli
+@pytest.mark.parametrize("value,flag", [("cnossos-average", "cnossos-average"), (4.0, "4"),
+                                        (-2, "-2")])
+def test_initial_roughness_argument_equals_the_cli_option(value, flag):
+    """``initial_roughness`` of control and plan is ``--initial-roughness``: the same
+    start (and the closed form sqrt(2)*10^(L/20) um for a level), the same years."""
+    site = c.Site.case_study()
+    py = c.control(site, initial_roughness=value)
+    ref = cli("control", "--initial-roughness", flag)
+    assert py.initial_amplitude_um == pytest.approx(ref["initial_amplitude_um"], rel=1e-12)
+    assert py.initial_amplitude_source == "initial_roughness"
+    assert py.controlled.years_to_limit == pytest.approx(ref["controlled"]["years_to_limit"],
+                                                        rel=1e-12)
+    if not isinstance(value, str):
+        assert py.initial_amplitude_um == pytest.approx(2 ** 0.5 * 10 ** (value / 20), rel=1e-12)
+    plan = c.plan(site, initial_roughness=value, samples=2000)
+    ref = cli("plan", "--initial-roughness", flag, "--samples", "2000")
+    assert plan.initial_amplitude_um == pytest.approx(ref["initial_amplitude_um"], rel=1e-12)
+    assert plan.initial_amplitude_source == ref["initial_amplitude_source"]
+
+
+def test_initial_roughness_argument_errors_name_the_key():
+    site = c.Site.case_study()
+    with pytest.raises(ValueError, match="initial_amplitude_um and initial_roughness conflict"):
+        c.control(site, initial_amplitude_um=5.0, initial_roughness="cnossos-average")
+    with pytest.raises(ValueError, match="initial_roughness"):
+        c.plan(site, initial_roughness=float("nan"))
+    with pytest.raises(ValueError, match="initial_roughness"):
+        c.control(site, initial_roughness="loud")
+    with pytest.raises(TypeError, match="initial_roughness"):
+        c.control(site, initial_roughness=True)  # type: ignore[arg-type]

@@ -86,6 +86,17 @@ def growth_spectrum(site: Site, wavelengths_m: Any) -> np.ndarray:
     return _readonly(_core.growth_spectrum(_site(site), w))
 
 
+def _roughness(value: Union[None, str, float]) -> Optional[str]:
+    """``initial_roughness`` as the core takes it: a spectrum's name, or a level in
+    dB written out (the core parses both as ``--initial-roughness``)."""
+    if value is None or isinstance(value, str):
+        return value
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise TypeError("invalid `initial_roughness`: a spectrum's name (str) or a level "
+                        f"in dB re 1 um (float), got {type(value).__name__}")
+    return repr(float(value))
+
+
 def control(
     site: Site,
     sd_scale: float = 2.0,
@@ -95,14 +106,18 @@ def control(
     limit_amplitude_um: float = 100.0,
     min_wavelength_m: float = 0.01,
     max_wavelength_m: float = 1.0,
+    initial_roughness: Union[None, str, float] = None,
 ) -> ControlStudy:
     """Growth under a controlled distribution (Section 5): the site's spread scaled
     by ``sd_scale`` about its mean, or ``target``'s distribution; a fraction
     ``compliance`` of drivers follows it (Section 6.2). The start after grinding:
-    ``initial_amplitude_um``, else the site's ``initial_roughness``, else 5 um."""
+    ``initial_amplitude_um``, else ``initial_roughness`` (a standard spectrum's name
+    such as ``"cnossos-average"``, or a level in dB re 1 um) at the baseline's
+    dominant wavelength, else the site's ``initial_roughness``, else 5 um."""
     d = json.loads(_core.control(_site(site), sd_scale, _inner(target, "target"), compliance,
                                  initial_amplitude_um, limit_amplitude_um,
-                                 min_wavelength_m, max_wavelength_m))
+                                 min_wavelength_m, max_wavelength_m,
+                                 _roughness(initial_roughness)))
     _warn_range_edge(d)
     d["baseline"] = _build(ScenarioGrowth, d["baseline"])
     d["controlled"] = _build(ScenarioGrowth, d["controlled"])
@@ -413,6 +428,7 @@ def plan(
     seed: int = 1,
     min_wavelength_m: float = 0.01,
     max_wavelength_m: float = 1.0,
+    initial_roughness: Union[None, str, float] = None,
 ) -> GrindingPlan:
     """Grinding plan with uncertainty, as ``corrugation plan`` (same arguments,
     same seed, same numbers): the measured rate from a field ``campaign`` (TOML),
@@ -420,7 +436,8 @@ def plan(
     site model's Gr with the tuning uncertainty ``tuning_rel_sd`` (relative sd of
     Kb, Kc, omega, zeta); ``strategy``: a site whose ``[speed]`` is the strategy, or
     a :class:`Design` (its best strategy); amplitudes after grinding (default the
-    campaign's fitted start, else 5) and at regrinding (um); traffic (wheelset
+    campaign's fitted start, else ``initial_roughness`` or the site's at the
+    dominant wavelength, else 5) and at regrinding (um); traffic (wheelset
     passes a year, default the site's); cost of one grind; horizon (years);
     ``samples`` seeded Monte Carlo draws. None: the case-study site."""
     site = Site.case_study() if site is None else site
@@ -433,7 +450,7 @@ def plan(
         _site(site), _path(campaign, "campaign"), growth_rate, ci,
         _inner(strategy, "strategy"), initial_amplitude_um, limit_amplitude_um, passes_per_year,
         cost_per_grind, horizon_years, tuning_rel_sd, samples, seed, min_wavelength_m,
-        max_wavelength_m))
+        max_wavelength_m, _roughness(initial_roughness)))
     strategies = []
     for sp in d["strategies"]:
         band = sp.pop("amplitude", [])

@@ -53,7 +53,8 @@ def growth_rate(site: Site, min_wavelength_m: float = 0.01, max_wavelength_m: fl
 def growth_spectrum(site: Site, wavelengths_m: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
 def control(site: Site, sd_scale: float = 2.0, target: Optional[Site] = None, compliance: float = 1.0,
             initial_amplitude_um: Optional[float] = None, limit_amplitude_um: float = 100.0,
-            min_wavelength_m: float = 0.01, max_wavelength_m: float = 1.0) -> str: ...
+            min_wavelength_m: float = 0.01, max_wavelength_m: float = 1.0,
+            initial_roughness: Optional[str] = None) -> str: ...
 def compliance(site: Site, sd_scale: float = 2.0, target: Optional[Site] = None, steps: int = 11,
                min_wavelength_m: float = 0.01, max_wavelength_m: float = 1.0) -> str: ...
 def traction(site: Site, sd_scale: float = 2.0, target: Optional[Site] = None,
@@ -104,7 +105,8 @@ def plan(site: Site, campaign: Optional[str] = None, growth_rate: Optional[float
          initial_amplitude_um: Optional[float] = None, limit_amplitude_um: float = 100.0,
          passes_per_year: Optional[float] = None, cost_per_grind: float = 1.0, horizon_years: float = 10.0,
          tuning_rel_sd: float = 0.1, samples: int = 20000, seed: int = 1,
-         min_wavelength_m: float = 0.01, max_wavelength_m: float = 1.0) -> str: ...
+         min_wavelength_m: float = 0.01, max_wavelength_m: float = 1.0,
+         initial_roughness: Optional[str] = None) -> str: ...
 def screen_network_local(network_csv: str, strategies_toml: Optional[str] = None, types: Optional[str] = None,
                          initial_amplitude_um: Optional[float] = None, limit_amplitude_um: float = 100.0,
                          grind_cost_per_m: Optional[float] = None, node_step_kmh: float = ...,
