@@ -3,9 +3,7 @@
 use crate::convert::{interruptible, json_text, value_error, OrPy};
 use crate::models::{read_speed_log, Site};
 use corrugation::control::spread_scaled;
-use corrugation::field::{
-    analyse_campaign as analyse, load_campaign, FieldOptions, ProfileOptions,
-};
+use corrugation::field::{analyse_campaign as analyse, load_campaign};
 use corrugation::fit::workflow::{field_data, tuned_site};
 use corrugation::growth::WavelengthRange;
 use corrugation::io::{read_profile, Campaign, Profile};
@@ -24,9 +22,13 @@ use std::path::PathBuf;
 use std::sync::atomic::Ordering;
 
 /// Field campaign analysis (Section 3, Eq. 1, Figs. 2-5): the `field --json` object.
+/// `en15610` (both steps), `remove_spikes`, `curvature_filter`, `en15610_spectrum`:
+/// the EN 15610 switches of `field`.
 #[pyfunction]
 #[pyo3(signature = (campaign = None, site = None, limit_um = 100.0,
-    band_pass_short_mm = 30.0, band_pass_long_mm = 300.0))]
+    band_pass_short_mm = 30.0, band_pass_long_mm = 300.0, en15610 = false,
+    remove_spikes = false, curvature_filter = false, en15610_spectrum = false))]
+#[allow(clippy::too_many_arguments)]
 pub fn analyse_campaign(
     py: Python<'_>,
     campaign: Option<PathBuf>,
@@ -34,32 +36,39 @@ pub fn analyse_campaign(
     limit_um: f64,
     band_pass_short_mm: f64,
     band_pass_long_mm: f64,
+    en15610: bool,
+    remove_spikes: bool,
+    curvature_filter: bool,
+    en15610_spectrum: bool,
 ) -> PyResult<String> {
     let case = corrugation::site::Site::case_study();
     let site = site.map(|s| &s.inner).unwrap_or(&case);
-    let (measurements, name) = match &campaign {
+    let user = corrugation::field::report::FieldUserOptions {
+        limit_um,
+        band_pass_short_mm,
+        band_pass_long_mm,
+        en15610,
+        remove_spikes,
+        curvature_filter,
+        en15610_spectrum,
+    };
+    let options = user.options(site.wheelset_passes_per_year);
+    let v = match &campaign {
         Some(p) => {
             let c = Campaign::from_file(p).py()?;
-            (
-                load_campaign(&c, site.wheelset_passes_per_year).py()?,
-                Some(c.name),
-            )
+            let measurements = load_campaign(&c, site.wheelset_passes_per_year).py()?;
+            let a = interruptible(py, |_| analyse(&measurements, options))?;
+            corrugation::field::report::campaign_json(&a, p, &c)
         }
-        None => (corrugation::field::examples::measurements().py()?, None),
+        None => {
+            let measurements = corrugation::field::examples::measurements().py()?;
+            let a = interruptible(py, |_| analyse(&measurements, options))?;
+            let mut v = corrugation::field::json::field_json(&a);
+            v["campaign"] = json!(null);
+            v["campaign_name"] = json!(null);
+            v
+        }
     };
-    let options = FieldOptions {
-        profile: ProfileOptions {
-            short_wavelength_m: band_pass_short_mm * 1e-3,
-            long_wavelength_m: band_pass_long_mm * 1e-3,
-            en15610: None,
-        },
-        limit_amplitude_m: limit_um * 1e-6,
-        passes_per_year: site.wheelset_passes_per_year,
-    };
-    let a = interruptible(py, |_| analyse(&measurements, options))?;
-    let mut v = corrugation::field::json::field_json(&a);
-    v["campaign"] = json!(campaign.map(|p| p.display().to_string()));
-    v["campaign_name"] = json!(name);
     json_text(&v)
 }
 

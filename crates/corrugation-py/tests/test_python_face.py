@@ -408,3 +408,24 @@ def test_initial_roughness_argument_errors_name_the_key():
         c.control(site, initial_roughness="loud")
     with pytest.raises(TypeError, match="initial_roughness"):
         c.control(site, initial_roughness=True)  # type: ignore[arg-type]
+
+
+@needs_cli
+@pytest.mark.parametrize("switch", ["en15610", "remove_spikes", "curvature_filter",
+                                    "en15610_spectrum"])
+def test_analyse_campaign_has_fields_en15610_switches_and_dates(switch, tmp_path):
+    """A campaign by date with one EN 15610 switch: the same keys and numbers as
+    ``field --campaign F --<switch> --json`` (the binary is the reference)."""
+    text = "grinding_date = 2025-01-06\n"
+    for m, date in zip(["00", "03", "06", "09"],
+                       ["2025-01-06", "2025-04-07", "2025-07-07", "2025-10-06"]):
+        text += (f"[[measurement]]\nfile = \"{EXAMPLES / f'profile_{m}_months.csv'}\"\n"
+                 f"date = {date}\n")
+    campaign = tmp_path / "dated.toml"
+    campaign.write_text(text)
+    py = c.analyse_campaign(campaign, **{switch: True})
+    ref = cli("field", "--campaign", str(campaign), "--" + switch.replace("_", "-"))
+    assert key_paths(py.to_dict()) == key_paths(ref), key_paths(py.to_dict()) ^ key_paths(ref)
+    assert py.grinding_date == "2025-01-06"
+    assert py.growth_rate_fft == pytest.approx(ref["growth_rate_fft"], rel=1e-12)
+    assert py.measurements[1]["en15610"] == ref["measurements"][1]["en15610"]

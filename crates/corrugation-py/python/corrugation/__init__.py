@@ -225,12 +225,21 @@ def analyse_campaign(
     limit_um: float = 100.0,
     band_pass_short_mm: float = 30.0,
     band_pass_long_mm: float = 300.0,
+    en15610: bool = False,
+    remove_spikes: bool = False,
+    curvature_filter: bool = False,
+    en15610_spectrum: bool = False,
 ) -> FieldAnalysis:
     """Field campaign analysis (Section 3, Eq. 1): ``campaign`` TOML file (None: the
-    embedded synthetic example campaign); the site gives the traffic."""
+    embedded synthetic example campaign; profiles or dates as ``field`` reads them);
+    the site gives the traffic. EN 15610 as ``field``'s switches: ``en15610`` (spike
+    removal and curvature processing, with the standard's spectrum), or
+    ``remove_spikes``, ``curvature_filter``, ``en15610_spectrum`` alone; each
+    measurement's ``en15610`` entry reports what changed."""
     return _build(FieldAnalysis, json.loads(_core.analyse_campaign(
         _path(campaign, "campaign"), _inner(site), limit_um,
-        band_pass_short_mm, band_pass_long_mm)))
+        band_pass_short_mm, band_pass_long_mm, en15610, remove_spikes,
+        curvature_filter, en15610_spectrum)))
 
 
 def tune(

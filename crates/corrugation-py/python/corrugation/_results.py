@@ -325,6 +325,8 @@ class FieldAnalysis(_Result):
     measurements: List[Dict[str, Any]]
     campaign: Optional[str]
     campaign_name: Optional[str]
+    #: A campaign by date: the date its passes are counted from (ISO 8601).
+    grinding_date: Optional[str] = dataclasses.field(default=None, metadata={"omit_none": True})
 
     @property
     def wheelset_passes(self) -> np.ndarray:
