@@ -53,7 +53,7 @@ impl Mode {
     /// 1/Dᵢ where Dᵢ = 1 − S² + 2jζS, S = Ω/ωᵢ.
     fn inv_d(&self, omega_exc: f64) -> Complex64 {
         let s = omega_exc / self.omega;
-        Complex64::new(1.0 - s * s, 2.0 * self.zeta * s).inv()
+        reciprocal(Complex64::new(1.0 - s * s, 2.0 * self.zeta * s))
     }
 
     /// Excitation frequency of the maximum per-pass growth of this mode alone at one
@@ -93,7 +93,7 @@ impl GrowthModel {
     /// ln|H(Ω)|, accurate to rounding of w (Eq. 23 integrand).
     pub fn ln_abs_transfer(&self, omega_exc: f64) -> f64 {
         let w = self.deviation(omega_exc);
-        0.5 * (2.0 * w.re + w.norm_sqr()).ln_1p()
+        0.5 * ln_1p(2.0 * w.re + w.norm_sqr())
     }
 
     /// Ω · d ln|H| / dΩ: the sensitivity of the integrand to the wavelength, since
@@ -277,6 +277,29 @@ impl GrowthModel {
     }
 }
 
+/// 1/z with one real division (`Complex64::inv` and `/` divide twice); the same
+/// bits wherever the model needs 1/D.
+#[inline]
+fn reciprocal(z: Complex64) -> Complex64 {
+    let r = 1.0 / z.norm_sqr();
+    Complex64::new(z.re * r, -z.im * r)
+}
+
+/// ln(1 + t). For |t| ≤ 2⁻⁹ (every site: |t| ≈ 2|w| ~ 1e-5) the series to t⁶,
+/// whose remainder t⁷/7 is below 1.1e-17·|t| (under the rounding of the sum), three
+/// times cheaper than the library's `ln_1p`; beyond, the library.
+#[inline]
+pub(crate) fn ln_1p(t: f64) -> f64 {
+    if t.abs() > 1.0 / 512.0 {
+        return t.ln_1p();
+    }
+    let p = 1.0 / 5.0 - t / 6.0;
+    let p = -1.0 / 4.0 + t * p;
+    let p = 1.0 / 3.0 + t * p;
+    let p = -0.5 + t * p;
+    t + t * t * p
+}
+
 /// Largest |w| for which the scan ranks nodes with the first-order integrand: the
 /// ranking error is then ≤ 5e-4 of the spectrum's variation, far inside the
 /// candidate margin below (the refinement itself is exact).
@@ -443,6 +466,22 @@ mod tests {
             assert!(m.growth_at(&d, l * f) < gr.growth_rate);
         }
         assert!(m.log_growth_slope(&d, l).abs() < 1e-12);
+    }
+
+    #[test]
+    fn series_ln_1p_equals_the_library() {
+        // The series' remainder is below 1.1e-17·|t| and Horner's rounding a few
+        // ulp: 4 ulp (8.9e-16 relative) bounds both; beyond 2⁻⁹ the library itself.
+        let mut t = 1e-300;
+        while t < 1.0 {
+            for x in [t, -t, 1.0 / 512.0, -1.0 / 512.0] {
+                let (a, b) = (ln_1p(x), x.ln_1p());
+                assert!((a - b).abs() <= 8.9e-16 * b.abs(), "{x}: {a} vs {b}");
+            }
+            t *= 1.37;
+        }
+        assert_eq!(ln_1p(0.0), 0.0);
+        assert_eq!(ln_1p(0.5), 0.5f64.ln_1p());
     }
 
     #[test]

@@ -3,7 +3,7 @@
 //! E[ln|H|] in u = ln λ computed in the same quadrature pass as the value; Brent's
 //! methods as the safeguard.
 
-use super::GrowthModel;
+use super::{reciprocal, GrowthModel};
 use crate::speed::quadrature::{self, Accuracy, Additive};
 use crate::speed::SpeedDistribution;
 use num_complex::Complex64;
@@ -67,22 +67,24 @@ impl GrowthModel {
     /// Q = d²H/dx² = Kb Σ Kc (S D′/D² + S² D″/D² − 2 S² D′²/D³), with D′ = −2S + 2jζ
     /// and D″ = −2 (derivatives in S); then d ln H/dx = P/H and
     /// d² ln H/dx² = Q/H − (P/H)², of which ln|H| takes the real parts.
+    #[inline]
     pub(super) fn ln_abs_transfer_derivatives(&self, omega_exc: f64) -> [f64; 3] {
         let zero = Complex64::new(0.0, 0.0);
         let (mut sum, mut p, mut q) = (zero, zero, zero);
         for m in &self.modes {
             let s = omega_exc / m.omega;
-            let inv = Complex64::new(1.0 - s * s, 2.0 * m.zeta * s).inv();
+            let inv = reciprocal(Complex64::new(1.0 - s * s, 2.0 * m.zeta * s));
             let d1 = Complex64::new(-2.0 * s, 2.0 * m.zeta);
-            let first = s * d1 * inv * inv;
+            let inv2 = inv * inv;
+            let first = s * d1 * inv2;
             sum += m.kc * inv;
             p += m.kc * first;
-            q += m.kc * (first + s * s * inv * inv * (-2.0 - 2.0 * d1 * d1 * inv));
+            q += m.kc * (first + s * s * inv2 * (-2.0 - 2.0 * d1 * d1 * inv));
         }
         let w = self.kb * (1.0 - sum);
-        let h = 1.0 + w;
-        let (p_h, q_h) = (self.kb * p / h, self.kb * q / h);
-        let value = 0.5 * (2.0 * w.re + w.norm_sqr()).ln_1p();
+        let inv_h = reciprocal(1.0 + w);
+        let (p_h, q_h) = (self.kb * p * inv_h, self.kb * q * inv_h);
+        let value = 0.5 * super::ln_1p(2.0 * w.re + w.norm_sqr());
         [value, p_h.re, (q_h - p_h * p_h).re]
     }
 

@@ -131,10 +131,10 @@ fn expect_leaf<T: Additive, F: Fn(f64) -> T + ?Sized>(
         }
         SpeedDistribution::Mixture(_) => unreachable!("leaves() flattens mixtures"),
     };
-    breaks.sort_by(f64::total_cmp);
+    breaks.sort_unstable_by(f64::total_cmp);
     let (lo, hi) = (breaks[0], breaks[breaks.len() - 1]);
     add_feature_breaks(features, lo, hi, scale, breaks);
-    breaks.sort_by(f64::total_cmp);
+    breaks.sort_unstable_by(f64::total_cmp);
     breaks.dedup_by(|a, b| (*a - *b).abs() <= 1e-13 * hi.abs());
     match leaf {
         SpeedDistribution::Normal { mean, sd } => {
