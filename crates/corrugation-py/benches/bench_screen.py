@@ -13,7 +13,8 @@
 4. Issue 21: 100,000 analytic sites x 4 strategies in process (rayon, every
    core) against Dask LocalCluster (2 workers, 1 thread each, default batches):
    identical results, throughput ratio (the whole call: planning on the client,
-   tasks, merge). The cluster is started before the clock.
+   tasks, merge). The cluster is started before the clock; the two are run
+   alternately ``DASK_REPS`` times (default 2) and the medians compared.
 
 Usage: python bench_screen.py [WORKDIR]  (CORRUGATION_BIN: the release binary).
 The machine's load average is printed beside every timing.
@@ -128,21 +129,27 @@ def main():
                 "--out", net_dir)
         net, strat = net_dir / "network.csv", net_dir / "strategies.toml"
         c.screen(net, strat)  # warm the page cache: both runs read the same files
-        print(f"   {load()}")
-        t = time.perf_counter()
-        local = c.screen(net, strat)
-        t_local = time.perf_counter() - t
-        print(f"   in process: {t_local:.2f} s, {sites * 4 / t_local:.0f} site-strategies/s"
-              f"   ({load()})")
+        reps = int(os.environ.get("DASK_REPS", "2"))
         with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                           dashboard_address=":0") as cl, Client(cl) as client:
-            t = time.perf_counter()
-            dist = c.screen(net, strat, client=client)
-            t_dask = time.perf_counter() - t
-        print(f"   Dask 2x1: {t_dask:.2f} s, {sites * 4 / t_dask:.0f} site-strategies/s, "
-              f"{dist.batches} batches   ({load()})")
-        print(f"   Dask / in-process throughput: {t_local / t_dask:.2f}; identical results: "
-              f"{dist.results_csv == local.results_csv and dist.errors_csv == local.errors_csv}")
+            # Alternated, so that a change in the machine's load hits both alike.
+            t_local, t_dask, same = [], [], True
+            for _ in range(reps):
+                t = time.perf_counter()
+                local = c.screen(net, strat)
+                t_local.append(time.perf_counter() - t)
+                print(f"   in process: {t_local[-1]:.2f} s, {sites * 4 / t_local[-1]:.0f} "
+                      f"site-strategies/s   ({load()})")
+                t = time.perf_counter()
+                dist = c.screen(net, strat, client=client)
+                t_dask.append(time.perf_counter() - t)
+                print(f"   Dask 2x1: {t_dask[-1]:.2f} s, {sites * 4 / t_dask[-1]:.0f} "
+                      f"site-strategies/s, {dist.batches} batches   ({load()})")
+                same = same and dist.results_csv == local.results_csv \
+                    and dist.errors_csv == local.errors_csv
+        ratio = sorted(t_local)[reps // 2] / sorted(t_dask)[reps // 2]
+        print(f"   Dask / in-process throughput (medians of {reps}): {ratio:.2f}; "
+              f"identical results: {same}")
 
 
 if __name__ == "__main__":

@@ -165,10 +165,15 @@ impl Site {
 
     /// [`Site::from_file`] with every file the site names confined to `root`.
     pub fn from_file_in(path: &Path, root: &DataRoot) -> Result<Self> {
-        let text = crate::io::read_text(path)?;
+        Self::from_text_in(&crate::io::read_text(path)?, path, root)
+    }
+
+    /// A site from the `text` of the file at `path` (already read): what
+    /// [`Site::from_file_in`] gives for that file, without reading it again.
+    pub fn from_text_in(text: &str, path: &Path, root: &DataRoot) -> Result<Self> {
         let base = path.parent().unwrap_or(Path::new("."));
         let source = path.display().to_string();
-        Self::from_raw_in(parse_raw(&text, &source)?, &source, base, root)
+        Self::from_raw_in(parse_raw(text, &source)?, &source, base, root)
     }
 
     /// Parses `text`; `source` names it in errors, `base` resolves relative paths.

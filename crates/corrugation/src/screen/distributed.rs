@@ -10,10 +10,16 @@ use crate::error::{Error, Result};
 use rayon::prelude::*;
 use std::collections::HashMap;
 
-/// Batches of a network for distributed runs: the sites of one physical
-/// configuration stay together (their speed nodes are computed once), analytic
-/// sites go in chunks of `analytic_chunk`. Indices into `network.sites`, in order.
-/// Linear in the sites (rows prepared in parallel, configurations found by hash).
+/// Batches of a network for distributed runs: the rows without a site file (sites
+/// screened physically from their curve and types) stay together by physical
+/// configuration (their speed nodes are computed once), the rows with a site file
+/// go in chunks of `analytic_chunk`. Indices into `network.sites`, in order.
+///
+/// Planning reads no site file (the task that screens a row reads it, once): a
+/// site file without a `[model]` makes its row a physical site that its chunk's
+/// task screens, with the chunk's other sites of its configuration (and, with a
+/// shared node cache, the nodes other tasks computed). The results never depend on
+/// the batches. Linear in the sites (configurations found by hash).
 pub fn batches(network: &Network, inputs: &ScreenInputs, analytic_chunk: usize) -> Vec<Vec<usize>> {
     let keys: Vec<Option<String>> = network
         .sites
@@ -43,10 +49,10 @@ pub fn batches(network: &Network, inputs: &ScreenInputs, analytic_chunk: usize) 
     out
 }
 
-/// The physical configuration key of a row, if it is screened physically (rows that
-/// fail to prepare count as analytic here: they fail fast in any batch).
+/// The physical configuration key of a row without a site file (rows that fail
+/// to build a model count as analytic here: they fail fast in any batch).
 fn physical_key(row: &NetworkSite, inputs: &ScreenInputs) -> Option<String> {
-    super::prepare::physical_key(row, inputs).ok().flatten()
+    super::prepare::row_physical_key(row, inputs).ok().flatten()
 }
 
 /// The sites of `network` at `indices` (a batch of [`batches`]), to send with a task.

@@ -86,17 +86,14 @@ pub(super) fn prepare(row: &NetworkSite, inputs: &ScreenInputs) -> Result<Prepar
     })
 }
 
-/// The physical configuration key of a row, or None for an analytic one: only
-/// what planning needs (the site file read, no speeds, campaign or content key).
-pub(super) fn physical_key(row: &NetworkSite, inputs: &ScreenInputs) -> Result<Option<String>> {
-    let site = match &row.site_file {
-        Some(path) => Some(read_site(path, inputs.root)?),
-        None => None,
-    };
-    if site.as_ref().is_some_and(|s| s.model.is_some()) {
+/// The physical configuration key of a row without a site file (its curve and
+/// types alone); None for a row naming a site file, which only its task reads
+/// (`distributed::batches`).
+pub(super) fn row_physical_key(row: &NetworkSite, inputs: &ScreenInputs) -> Result<Option<String>> {
+    if row.site_file.is_some() {
         return Ok(None);
     }
-    physical_model(row, site.as_ref(), inputs).map(|m| Some(m.key))
+    physical_model(row, None, inputs).map(|m| Some(m.key))
 }
 
 /// A site file of a network row: a regular file (not a device), not empty (an empty
@@ -113,7 +110,8 @@ fn read_site(path: &std::path::Path, root: &crate::io::DataRoot) -> Result<Site>
             message: "empty site file (no [speed], [model] or 3D section)".into(),
         });
     }
-    Site::from_file_in(path, root)
+    // Parsed from the text just read: one read of the file a site.
+    Site::from_text_in(&text, path, root)
 }
 
 /// The physical model of a row: its curve and types, the site file's own 3D
