@@ -2,11 +2,11 @@
 
 In-process, the whole network is screened by the native library with rayon on every
 core, without the GIL. With a ``dask.distributed`` ``Client`` the network is split
-into batches (the sites of one physical configuration together, so that its speed
-nodes are computed once; analytic sites in chunks of ``batch_size``), one task a
-batch. The client reads and validates the network once; each task carries its
-batch's rows, so a worker reads only the files those rows name (site files, speed
-logs, campaigns); the client gathers the batches' results and merges them in
+into batches (the rows without a site file together by physical configuration, so
+that its speed nodes are computed once; the rows with a site file in chunks of
+``batch_size``), one task a batch. The client reads and validates the network once
+and reads no site file; each task carries its batch's rows, so a worker reads only
+the files those rows name (site files, speed logs, campaigns), once; the client gathers the batches' results and merges them in
 network order. Results do
 not depend on the batching or on the workers: they equal the command line's
 ``results.csv`` site by site, bit for bit.
@@ -219,9 +219,9 @@ def screen(
     ``wait_for_lock=True``.
 
     ``client``: a ``dask.distributed.Client`` (LocalCluster, dask-jobqueue,
-    Kubernetes: the same call). One task per batch (``batch_size`` analytic sites,
-    default about four tasks per worker thread, or all sites of one physical
-    configuration), each carrying its rows and using ``threads_per_task``
+    Kubernetes: the same call). One task per batch (``batch_size`` rows with a
+    site file, default about four tasks per worker thread, or all rows without a
+    site file of one physical configuration), each carrying its rows and using ``threads_per_task``
     threads on its worker; a task that raises is retried ``retries`` times, and a
     task whose worker dies is rerun on another (up to the scheduler's
     ``distributed.scheduler.allowed-failures``, default 3). The workers must have
