@@ -131,3 +131,67 @@ fn merged_batches_equal_the_whole_network() {
     assert!(sites_by_id(&network, &["nope".to_string()]).is_err());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A physical site named by a site file (one without a `[model]`) is planned into
+/// a chunk, not by configuration (planning reads no site file): two such rows of
+/// one configuration in two batches give the whole network's results bit for bit,
+/// each batch computing the configuration's nodes (twice the whole run's nodes).
+#[test]
+fn physical_rows_with_site_files_in_chunks_equal_the_whole_network() {
+    let dir = std::env::temp_dir().join(format!("corr-screen-chunks-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let site = "[speed]\ndistribution = \"normal\"\nmean_kmh = 54\nsd_kmh = 4\n";
+    std::fs::write(dir.join("speed_only.toml"), site).unwrap();
+    let mut csv = String::from(
+        "site_id,radius_m,cant_mm,length_m,wheelset_passes_per_year,mean_kmh,sd_kmh,track_type,vehicle_type,site_file\n",
+    );
+    for id in ["A", "B"] {
+        csv.push_str(&format!(
+            "{id},300,60,100,1e5,50,4,appendix_b,appendix_b,speed_only.toml\n"
+        ));
+    }
+    let network = Network::from_csv_str(&csv, &dir.join("network.csv")).unwrap();
+    let strategies = [strategy::Strategy::baseline()];
+    let catalog = Catalog::shipped();
+    // Coarse nodes keep it to seconds; the identity holds for any node step.
+    let settings = ScreenSettings {
+        node_step_kmh: 20.0,
+        ..ScreenSettings::default()
+    };
+    let root = crate::io::DataRoot::unconfined();
+    let inputs = ScreenInputs {
+        strategies: &strategies,
+        catalog: &catalog,
+        settings: &settings,
+        root: &root,
+    };
+    let whole = screen_network(
+        &network,
+        &inputs,
+        &store::NoStore,
+        &NodeCache::in_memory(),
+        &|_| {},
+    );
+    assert_eq!(whole.results.len(), 2);
+    assert!(whole.results.iter().all(|r| r.model == ModelKind::Physical));
+    let plan = batches(&network, &inputs, 1);
+    assert_eq!(plan, vec![vec![0], vec![1]]);
+    let parts = plan
+        .iter()
+        .map(|b| {
+            let rows = distributed::batch_rows(&network, b);
+            screen_sites(
+                &rows,
+                &inputs,
+                &store::NoStore,
+                &NodeCache::in_memory(),
+                &|_| {},
+            )
+        })
+        .collect();
+    let merged = merge_reports(&network, parts);
+    assert_eq!(merged.results, whole.results);
+    assert_eq!(merged.failures, whole.failures);
+    assert_eq!(merged.nodes_computed, 2 * whole.nodes_computed);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
