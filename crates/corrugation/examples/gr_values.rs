@@ -15,9 +15,7 @@ use std::path::Path;
 use std::time::Instant;
 
 fn main() {
-    let out = std::env::args()
-        .nth(1)
-        .unwrap_or("gr_values.txt".into());
+    let out = std::env::args().nth(1).unwrap_or("gr_values.txt".into());
     let g = generate(GeneratorSettings {
         sites: 1000,
         seed: 1,
