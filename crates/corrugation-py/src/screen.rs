@@ -23,14 +23,17 @@ use std::path::{Path, PathBuf};
 /// The settings of `screen` as the command line takes and checks them (µm, km/h).
 fn settings(
     initial_amplitude_um: Option<f64>,
+    initial_roughness: Option<&str>,
     limit_amplitude_um: f64,
     grind_cost_per_m: Option<f64>,
     node_step_kmh: f64,
 ) -> PyResult<ScreenSettings> {
-    // The roughness of a site comes from its row or site file (no option here).
+    // The `--initial-roughness` of the call: after a row's, site file's or track
+    // type's own (the library's order).
+    let roughness = crate::convert::roughness(initial_roughness, initial_amplitude_um)?;
     report::settings(
         initial_amplitude_um,
-        None,
+        roughness,
         limit_amplitude_um,
         grind_cost_per_m,
         node_step_kmh,
@@ -171,7 +174,8 @@ pub fn lock_folder(py: Python<'_>, folder: PathBuf, wait: bool) -> PyResult<Fold
 #[pyo3(signature = (network_csv, strategies_toml = None, types = None,
     initial_amplitude_um = None, limit_amplitude_um = 100.0, grind_cost_per_m = None,
     node_step_kmh = corrugation::screen::physical::NODE_STEP_KMH, out_dir = None,
-    threads = None, data_root = None, wait_for_lock = false, progress = None))]
+    threads = None, data_root = None, wait_for_lock = false, progress = None,
+    initial_roughness = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn screen_network_local(
     py: Python<'_>,
@@ -187,9 +191,11 @@ pub fn screen_network_local(
     data_root: Option<PathBuf>,
     wait_for_lock: bool,
     progress: Option<Py<PyAny>>,
+    initial_roughness: Option<String>,
 ) -> PyResult<String> {
     let settings = settings(
         initial_amplitude_um,
+        initial_roughness.as_deref(),
         limit_amplitude_um,
         grind_cost_per_m,
         node_step_kmh,
@@ -260,7 +266,7 @@ pub fn screen_plan(
     target_tasks: usize,
     data_root: Option<PathBuf>,
 ) -> PyResult<Vec<String>> {
-    let settings = settings(None, 100.0, None, node_step_kmh)?;
+    let settings = settings(None, None, 100.0, None, node_step_kmh)?;
     let root = root(data_root.as_deref())?;
     let catalog = catalog_for(&network_csv, types.as_deref()).py()?;
     let baseline = [strategy::Strategy::baseline()];
@@ -297,7 +303,8 @@ pub fn screen_plan(
 #[pyo3(signature = (rows_json, strategies_toml, types = None,
     initial_amplitude_um = None, limit_amplitude_um = 100.0, grind_cost_per_m = None,
     node_step_kmh = corrugation::screen::physical::NODE_STEP_KMH, threads = Some(1),
-    cache_dir = None, store_dir = None, network_csv = None, data_root = None))]
+    cache_dir = None, store_dir = None, network_csv = None, data_root = None,
+    initial_roughness = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn screen_batch(
     py: Python<'_>,
@@ -313,9 +320,11 @@ pub fn screen_batch(
     store_dir: Option<PathBuf>,
     network_csv: Option<PathBuf>,
     data_root: Option<PathBuf>,
+    initial_roughness: Option<String>,
 ) -> PyResult<String> {
     let settings = settings(
         initial_amplitude_um,
+        initial_roughness.as_deref(),
         limit_amplitude_um,
         grind_cost_per_m,
         node_step_kmh,

@@ -429,3 +429,25 @@ def test_analyse_campaign_has_fields_en15610_switches_and_dates(switch, tmp_path
     assert py.grinding_date == "2025-01-06"
     assert py.growth_rate_fft == pytest.approx(ref["growth_rate_fft"], rel=1e-12)
     assert py.measurements[1]["en15610"] == ref["measurements"][1]["en15610"]
+
+
+@needs_cli
+def test_screen_takes_initial_roughness_as_the_cli(tmp_path):
+    """``screen(..., initial_roughness=L)`` is ``screen --initial-roughness L``: the
+    same start for every site without its own, the same results."""
+    net = tmp_path / "net"
+    subprocess.run([str(BIN), "generate-network", "--sites", "6", "--seed", "4",
+                    "--physical-fraction", "0", "--out", str(net)], check=True,
+                    capture_output=True)
+    py = c.screen(net / "network.csv", initial_roughness=3.0)
+    ref = cli("screen", str(net / "network.csv"), "--out", str(tmp_path / "o"),
+              "--initial-roughness", "3", "--quiet")
+    by_id = {s["site_id"]: s for s in ref["sites"]}
+    for row in py.rows:
+        s = by_id[row["site_id"]]
+        a0 = float(row["initial_amplitude_um"])  # rows hold results.csv's text
+        assert a0 == pytest.approx(2 ** 0.5 * 10 ** (3 / 20), rel=1e-12)
+        assert a0 == pytest.approx(s["initial_amplitude_um"], rel=1e-15)
+        assert row["initial_amplitude_source"] == "initial_roughness"
+    with pytest.raises(ValueError, match="conflict"):
+        c.screen(net / "network.csv", initial_amplitude_um=4.0, initial_roughness=3.0)

@@ -45,6 +45,7 @@ from ._results import (
     SpeedStats, StrategyPlan, Traction, Tuning, _array, _build, _readonly, _warn_range_edge,
 )
 from ._screen import ScreenNote, ScreenResult, screen
+from ._site import _roughness
 from ._site import (
     Constant, Empirical, Mixture, Mode, Normal, Site, Uniform, _inner, _path_arg, _site,
 )
@@ -84,17 +85,6 @@ def growth_spectrum(site: Site, wavelengths_m: Any) -> np.ndarray:
     if w.ndim != 1:
         raise ValueError(f"invalid `wavelengths_m`: must be one-dimensional, got shape {w.shape}")
     return _readonly(_core.growth_spectrum(_site(site), w))
-
-
-def _roughness(value: Union[None, str, float]) -> Optional[str]:
-    """``initial_roughness`` as the core takes it: a spectrum's name, or a level in
-    dB written out (the core parses both as ``--initial-roughness``)."""
-    if value is None or isinstance(value, str):
-        return value
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise TypeError("invalid `initial_roughness`: a spectrum's name (str) or a level "
-                        f"in dB re 1 um (float), got {type(value).__name__}")
-    return repr(float(value))
 
 
 def control(

@@ -26,6 +26,7 @@ from typing import Any, Callable, Dict, List, Optional, Union
 
 from . import _core
 from ._results import Note
+from ._site import _roughness
 
 PathLike = Union[str, Path]
 
@@ -185,6 +186,7 @@ def screen(
     *,
     types: Optional[PathLike] = None,
     initial_amplitude_um: Optional[float] = None,
+    initial_roughness: Union[None, str, float] = None,
     limit_amplitude_um: float = 100.0,
     grind_cost_per_m: Optional[float] = None,
     node_step_kmh: float = 2.5,
@@ -205,7 +207,9 @@ def screen(
     a strategies TOML (None: the baseline only); ``types``: a folder of track and
     vehicle types (default: ``types/`` beside the network, else the shipped types);
     amplitudes after grinding and at regrinding (um; the start by default each
-    site's ``initial_roughness``, row or site file, else 5); ``grind_cost_per_m``: price of
+    site's ``initial_roughness``, row, site file or track type, else
+    ``initial_roughness`` here, a spectrum's name or a level in dB, as the CLI's
+    ``--initial-roughness``, else 5); ``grind_cost_per_m``: price of
     grinding one metre once (adds ``annual_cost``); ``node_step_kmh``: speed-node
     spacing of the physical model (km/h).
 
@@ -250,10 +254,12 @@ def screen(
     types_path = _abs(types)
     out = _abs(out_dir)
     root = _abs(data_root)
+    roughness = _roughness(initial_roughness)
     if client is None:
         text = _core.screen_network_local(
             network, strategies_path, types_path, initial_amplitude_um, limit_amplitude_um,
-            grind_cost_per_m, node_step_kmh, out, None, root, wait_for_lock, progress)
+            grind_cost_per_m, node_step_kmh, out, None, root, wait_for_lock, progress,
+            roughness)
         return _result(text, 1, as_frame)
     if not (batch_size is None or (isinstance(batch_size, int) and batch_size >= 1)):
         raise ValueError(f"invalid `batch_size`: must be None or an integer >= 1, got {batch_size!r}")
@@ -270,6 +276,7 @@ def screen(
                                     4 * threads, root)
         options = dict(
             types=types_path, initial_amplitude_um=initial_amplitude_um,
+            initial_roughness=roughness,
             limit_amplitude_um=limit_amplitude_um, grind_cost_per_m=grind_cost_per_m,
             node_step_kmh=node_step_kmh, threads=threads_per_task,
             cache_dir=_abs(cache_dir),

@@ -318,3 +318,14 @@ def _site(site: Any, name: str = "site") -> Any:
 def _inner(site: Any, name: str = "site") -> Any:
     """As :func:`_site`, None allowed."""
     return None if site is None else _site(site, name)
+
+
+def _roughness(value: Union[None, str, float]) -> Optional[str]:
+    """``initial_roughness`` as the core takes it: a spectrum's name, or a level in
+    dB written out (the core parses both as ``--initial-roughness``)."""
+    if value is None or isinstance(value, str):
+        return value
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise TypeError("invalid `initial_roughness`: a spectrum's name (str) or a level "
+                        f"in dB re 1 um (float), got {type(value).__name__}")
+    return repr(float(value))
