@@ -382,8 +382,11 @@ def test_ctrl_c_interrupts_a_3d_run():
     t = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
     start = time.monotonic()
     t.start()
-    with pytest.raises(KeyboardInterrupt):
-        c.simulate_3d()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            c.simulate_3d()
+    finally:
+        t.cancel()  # a run that ends first fails here, not in pytest
     assert time.monotonic() - start < 15.0
 
 
@@ -421,8 +424,11 @@ def test_ctrl_c_interrupts_a_long_run():
     t = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
     start = time.monotonic()
     t.start()
-    with pytest.raises(KeyboardInterrupt):
-        run()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            run()
+    finally:
+        t.cancel()  # a run that ends first fails here, not in pytest
     # The waiting thread polls every 50 ms and the run stops after its current pass.
     assert time.monotonic() - start < 5.0
 
@@ -444,6 +450,7 @@ def test_long_runs_release_the_gil():
         with pytest.raises(KeyboardInterrupt):
             run()
     finally:
+        timer.cancel()
         done.set()
         th.join()
     # A thread that held the GIL for the whole second would leave the counter near 0.

@@ -260,7 +260,9 @@ def _interrupt_after(seconds):
         sent["t"] = time.monotonic()
         os.kill(os.getpid(), signal.SIGINT)
 
-    threading.Timer(seconds, fire).start()
+    timer = threading.Timer(seconds, fire)
+    sent["timer"] = timer
+    timer.start()
     return sent
 
 
@@ -268,15 +270,18 @@ def test_ctrl_c_ends_a_long_design_within_a_second():
     # 64 starts and 50 Pareto points: many seconds of search (the issue measured
     # 7.2 s to honour Ctrl-C with 20 starts before the search polled the flag).
     sent = _interrupt_after(0.5)
-    with pytest.raises(KeyboardInterrupt):
-        c.design(starts=64, pareto_points=50, budgets_s=[1.0, 2.0, 3.0])
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            c.design(starts=64, pareto_points=50, budgets_s=[1.0, 2.0, 3.0])
+    finally:
+        sent["timer"].cancel()  # a run that ends first fails here, not in pytest
     assert time.monotonic() - sent["t"] < 1.0
 
 
 @needs_cli
 def test_ctrl_c_ends_an_in_process_screen_within_a_second(tmp_path):
-    # 4,000 analytic sites: about a second of work; interrupted 0.2 s after it started.
-    subprocess.run([str(BIN), "generate-network", "--sites", "4000", "--seed", "5",
+    # 12,000 analytic sites: a few seconds of work; interrupted 0.2 s after it started.
+    subprocess.run([str(BIN), "generate-network", "--sites", "12000", "--seed", "5",
                     "--physical-fraction", "0", "--out", str(tmp_path / "net")],
                    check=True, capture_output=True)
     holder = {}
@@ -285,9 +290,13 @@ def test_ctrl_c_ends_an_in_process_screen_within_a_second(tmp_path):
         if "name" in e:  # the screen has started: interrupt it 0.2 s later
             holder.update(sent=_interrupt_after(0.2))
 
-    with pytest.raises(KeyboardInterrupt):
-        c.screen(tmp_path / "net" / "network.csv", tmp_path / "net" / "strategies.toml",
-                 progress=progress_start)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            c.screen(tmp_path / "net" / "network.csv", tmp_path / "net" / "strategies.toml",
+                     progress=progress_start)
+    finally:
+        if "sent" in holder:
+            holder["sent"]["timer"].cancel()
     assert time.monotonic() - holder["sent"]["t"] < 1.0
 
 

@@ -106,8 +106,11 @@ def test_in_process_screen_equals_cli(network, tmp_path):
 
 @needs_cli
 def test_ctrl_c_stops_an_in_process_screen(network, tmp_path):
-    """At the default node step the two physical sites take some 20 s of CPU; a
-    SIGINT after 1 s stops the run at its next site or speed node."""
+    """At a 0.5 km/h node step the two physical sites take several seconds of CPU
+    (about 2 s at the default step since the nodes start from one reference state,
+    which let the run finish before the signal on a quiet machine); a SIGINT after
+    1 s stops the run at its next site or speed node. The timer is cancelled
+    whatever happens, so a run that finishes first fails this test, not pytest."""
     import threading
     import time
 
@@ -115,8 +118,11 @@ def test_ctrl_c_stops_an_in_process_screen(network, tmp_path):
     timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
     start = time.monotonic()
     timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        c.screen(net, strategies, out_dir=tmp_path / "out")
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            c.screen(net, strategies, out_dir=tmp_path / "out", node_step_kmh=0.5)
+    finally:
+        timer.cancel()
     assert time.monotonic() - start < 8.0
     # The analytic sites, finished before the stop, are kept for a rerun to reuse
     # (the resume itself: screen::tests::a_stopped_run_is_cancelled_and_resumes).
