@@ -102,14 +102,3 @@ pub fn roughness(
     }
     text.map(str::parse).transpose().py()
 }
-
-/// The roughness of a call and where it was set: the argument before the site
-/// file's key (as `pick_roughness` for the CLI's option).
-pub fn pick_roughness(
-    argument: Option<corrugation::field::InitialRoughness>,
-    site: Option<corrugation::field::InitialRoughness>,
-) -> Option<(corrugation::field::InitialRoughness, &'static str)> {
-    argument
-        .map(|r| (r, "initial_roughness argument"))
-        .or_else(|| site.map(|r| (r, "site file")))
-}

@@ -262,7 +262,11 @@ pub fn plan(
     let start = corrugation::initial_amplitude::resolve(
         initial_amplitude_um.map(|a| a * 1e-6),
         fitted_a0,
-        crate::convert::pick_roughness(argument, s.initial_roughness),
+        corrugation::initial_amplitude::pick_roughness_named(
+            "initial_roughness argument",
+            argument,
+            s.initial_roughness,
+        ),
         || {
             let (model, measured) = (s.model()?, s.speed()?);
             Ok(model.growth_rate(measured, range)?.dominant_wavelength_m)

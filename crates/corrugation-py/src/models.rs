@@ -259,7 +259,11 @@ pub fn control(
     let start = corrugation::initial_amplitude::resolve(
         initial_amplitude_um.map(|a| a * 1e-6),
         None,
-        crate::convert::pick_roughness(argument, s.initial_roughness),
+        corrugation::initial_amplitude::pick_roughness_named(
+            "initial_roughness argument",
+            argument,
+            s.initial_roughness,
+        ),
         || Ok(model.growth_rate(baseline, r)?.dominant_wavelength_m),
     )
     .py()?;

@@ -43,8 +43,18 @@ pub fn pick_roughness(
     option: Option<InitialRoughness>,
     site: Option<InitialRoughness>,
 ) -> Option<(InitialRoughness, &'static str)> {
+    pick_roughness_named("--initial-roughness", option, site)
+}
+
+/// [`pick_roughness`] with the option's own name as its origin (the Python
+/// argument `initial_roughness`).
+pub fn pick_roughness_named(
+    option_name: &'static str,
+    option: Option<InitialRoughness>,
+    site: Option<InitialRoughness>,
+) -> Option<(InitialRoughness, &'static str)> {
     option
-        .map(|r| (r, "--initial-roughness"))
+        .map(|r| (r, option_name))
         .or_else(|| site.map(|r| (r, "site file")))
 }
 

@@ -17,7 +17,9 @@
 //! Errors name the file and the line.
 
 use super::campaign::line_of;
-use super::dated::{check_dates, civil_date, passes_from_dates, when_of, CivilDate, When};
+use super::dated::{
+    check_dates, civil_date, count_passes, when_of, CivilDate, DatedMeasurement, When,
+};
 use crate::error::{short, Error, Result};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -203,16 +205,21 @@ impl BandCampaign {
     /// a campaign by passes is returned as is.
     pub fn with_traffic(&self, per_year: Option<f64>) -> Result<BandCampaign> {
         let mut c = self.clone();
-        let Some(start) = self.start_date else {
-            return Ok(c);
-        };
-        let dates: Vec<CivilDate> = self.measurements.iter().filter_map(|m| m.date).collect();
-        let passes = passes_from_dates(&self.source, start, &dates, per_year)?;
-        for (m, n) in c.measurements.iter_mut().zip(passes) {
-            m.wheelset_passes = n;
+        if let Some(start) = self.start_date {
+            count_passes(&self.source, start, &mut c.measurements, per_year)?;
+            c.passes_counted = true;
         }
-        c.passes_counted = true;
         Ok(c)
+    }
+}
+
+impl DatedMeasurement for BandMeasurement {
+    fn date(&self) -> Option<CivilDate> {
+        self.date
+    }
+
+    fn set_wheelset_passes(&mut self, passes: u64) {
+        self.wheelset_passes = passes;
     }
 }
 

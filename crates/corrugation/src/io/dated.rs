@@ -179,6 +179,28 @@ pub fn passes_at(start: CivilDate, date: CivilDate, per_year: f64) -> u64 {
     (per_year * days / DAYS_PER_YEAR).round().max(0.0) as u64
 }
 
+/// A campaign's measurement that may give its date instead of its passes.
+pub trait DatedMeasurement {
+    fn date(&self) -> Option<CivilDate>;
+    fn set_wheelset_passes(&mut self, passes: u64);
+}
+
+/// Sets the passes of a campaign by date's `measurements` (every one dated: mixing
+/// is refused when the file is read), counted from `start` at `per_year`.
+pub fn count_passes<M: DatedMeasurement>(
+    source: &Path,
+    start: CivilDate,
+    measurements: &mut [M],
+    per_year: Option<f64>,
+) -> Result<()> {
+    let dates: Vec<CivilDate> = measurements.iter().filter_map(M::date).collect();
+    let passes = passes_from_dates(source, start, &dates, per_year)?;
+    for (m, n) in measurements.iter_mut().zip(passes) {
+        m.set_wheelset_passes(n);
+    }
+    Ok(())
+}
+
 /// The passes of dated measurements with the site's traffic; errors name `source`.
 pub fn passes_from_dates(
     source: &Path,

@@ -15,7 +15,9 @@ use crate::units::kmh_to_ms;
 pub(super) fn prepare(row: &NetworkSite, inputs: &ScreenInputs) -> Result<PreparedSite> {
     let root = inputs.root;
     let site = match &row.site_file {
-        Some(path) => Some(read_site(path, root)?),
+        // Refused: a device, an empty file (it would screen the row as a physical
+        // site from its types alone), a file it names outside `root`.
+        Some(path) => Some(Site::from_file_in(path, root)?),
         None => None,
     };
     let speed = match (site.as_ref().and_then(|s| s.speed.clone()), &row.speed) {
@@ -97,13 +99,6 @@ pub(super) fn row_physical_key(row: &NetworkSite, inputs: &ScreenInputs) -> Resu
         return Ok(None);
     }
     physical_model(row, None, inputs).map(|m| Some(m.key))
-}
-
-/// A site file of a network row: a regular file (not a device), not empty (an empty
-/// file would screen the row as a physical site from its types alone, silently;
-/// [`Site::from_file_in`] refuses it), every file it names inside `root`.
-fn read_site(path: &std::path::Path, root: &crate::io::DataRoot) -> Result<Site> {
-    Site::from_file_in(path, root)
 }
 
 /// The physical model of a row: its curve and types, the site file's own 3D
