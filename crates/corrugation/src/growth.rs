@@ -16,10 +16,13 @@ use crate::speed::{Feature, SpeedDistribution};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
+mod poles;
 mod refine;
 mod scan;
+mod spectrum;
 
 use refine::{vertex, Peak};
+use spectrum::Spectrum;
 
 /// One mode of the combined wheel/rail system (Table 1, Eq. 24).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -127,7 +130,7 @@ impl GrowthModel {
 
     /// E_V[ln|H(2πV/λ)|]: the expected log growth per pass at wavelength λ.
     pub fn expected_log_growth(&self, dist: &SpeedDistribution, wavelength: f64) -> f64 {
-        self.expected_log_growth_with(dist, wavelength, Accuracy::Full)
+        Spectrum::new(self, dist).value(wavelength)
     }
 
     fn expected_log_growth_with(
@@ -199,7 +202,13 @@ impl GrowthModel {
     }
 
     /// dE[ln|H|]/d ln λ, used to refine the maximum of G.
+    #[cfg(test)]
     fn log_growth_slope(&self, dist: &SpeedDistribution, wavelength: f64) -> f64 {
+        Spectrum::new(self, dist).slope(wavelength)
+    }
+
+    /// dE[ln|H|]/d ln λ by quadrature.
+    fn log_growth_slope_of(&self, dist: &SpeedDistribution, wavelength: f64) -> f64 {
         let k = 2.0 * PI / wavelength;
         -dist.expect(
             |v| self.ln_abs_transfer_log_slope(k * v),
@@ -209,9 +218,10 @@ impl GrowthModel {
 
     /// G(λ) on `wavelengths` (m).
     pub fn growth_spectrum(&self, dist: &SpeedDistribution, wavelengths: &[f64]) -> Vec<f64> {
+        let spectrum = Spectrum::new(self, dist);
         wavelengths
             .iter()
-            .map(|&l| self.growth_at(dist, l))
+            .map(|&l| spectrum.value(l).exp_m1())
             .collect()
     }
 
@@ -221,7 +231,7 @@ impl GrowthModel {
     /// E[ln|H|] is sampled (coarse rule) on the grid of [`scan::grid`], dense enough
     /// that every local maximum of G appears as a local maximum of the samples. Each
     /// sampled maximum that could be the global one is refined at full accuracy by
-    /// [`GrowthModel::climb`]; the best is Gr. If it lies on an end of the range,
+    /// [`Spectrum::climb`]; the best is Gr. If it lies on an end of the range,
     /// `peak_at_range_edge` says so: the true maximum is then outside the range.
     pub fn growth_rate(
         &self,
@@ -229,11 +239,8 @@ impl GrowthModel {
         range: WavelengthRange,
     ) -> Result<GrowthRate> {
         let nodes = scan::grid(self, dist, range.min_m.ln(), range.max_m.ln());
-        let first_order = self.max_deviation() <= FIRST_ORDER_DEVIATION;
-        let coarse: Vec<f64> = nodes
-            .iter()
-            .map(|&u| self.coarse_log_growth(dist, u.exp(), first_order))
-            .collect();
+        let spectrum = Spectrum::new(self, dist);
+        let coarse: Vec<f64> = nodes.iter().map(|&u| spectrum.ranking_value(u)).collect();
         let top = coarse.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let bottom = coarse.iter().copied().fold(f64::INFINITY, f64::min);
         if !(top.is_finite() && bottom.is_finite()) {
@@ -251,7 +258,7 @@ impl GrowthModel {
             if !(left && right && coarse[i] >= threshold) {
                 continue;
             }
-            let peak = self.climb(dist, &nodes, i, vertex(&nodes, &coarse, i));
+            let peak = spectrum.climb(&nodes, i, vertex(&nodes, &coarse, i));
             if best.is_none_or(|b| peak.log_growth > b.log_growth) {
                 best = Some(peak);
             }
@@ -266,7 +273,7 @@ impl GrowthModel {
             } else {
                 range.max_m
             };
-            peak.log_growth = self.expected_log_growth(dist, wavelength);
+            peak.log_growth = spectrum.value(wavelength);
         }
         Ok(GrowthRate {
             growth_rate: peak.log_growth.exp_m1(),

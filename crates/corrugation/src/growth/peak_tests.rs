@@ -209,8 +209,11 @@ fn peak_beyond_the_range_is_reported_on_the_edge() {
     assert!(gr.peak_at_range_edge, "{gr:?}");
     assert_eq!(gr.dominant_wavelength_m, range.max_m);
     // On the edge, Gr is G there: the largest value inside the range (dense reference).
+    // The reference's golden section ends within its last bracket, 3e-13 in ln λ,
+    // of the end (G rises to the end by ~1e-16 of itself across that bracket, the
+    // size of the closed form's rounding, so the section may stop short of it).
     let (l, g) = dense_maximum(&m, &d, range);
-    assert!((l / range.max_m - 1.0).abs() < 1e-15, "{l}");
+    assert!((l / range.max_m - 1.0).abs() < 3e-13, "{l}");
     assert!((gr.growth_rate / g - 1.0).abs() < 1e-12);
     // With the range widened the true peak is found, inside.
     let wide = WavelengthRange::new(0.01, 100.0).unwrap();
@@ -317,7 +320,7 @@ fn refinement_started_off_the_peak_climbs_to_it() {
     // Starts left of the peak (G rises to it from the range's start) and right of it
     // before the trough that follows it.
     for start in [peak.saturating_sub(3), peak.saturating_sub(2), peak + 1] {
-        let p = m.climb(&d, &nodes, start, None);
+        let p = super::Spectrum::new(&m, &d).climb(&nodes, start, None);
         assert!(!p.at_range_edge);
         assert!(
             (p.log_growth.exp_m1() / g - 1.0).abs() < 1e-9

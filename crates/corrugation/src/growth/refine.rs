@@ -3,6 +3,7 @@
 //! E[ln|H|] in u = ln λ computed in the same quadrature pass as the value; Brent's
 //! methods as the safeguard.
 
+use super::spectrum::Spectrum;
 use super::{reciprocal, GrowthModel};
 use crate::speed::quadrature::{self, Accuracy, Additive};
 use crate::speed::SpeedDistribution;
@@ -40,7 +41,11 @@ impl std::ops::Mul<f64> for LogGrowthDerivatives {
 }
 
 impl Additive for LogGrowthDerivatives {
-    const ZERO: Self = LogGrowthDerivatives {
+    const ZERO: Self = LogGrowthDerivatives::ZERO;
+}
+
+impl LogGrowthDerivatives {
+    pub const ZERO: Self = LogGrowthDerivatives {
         value: 0.0,
         slope: 0.0,
         curvature: 0.0,
@@ -89,11 +94,12 @@ impl GrowthModel {
     }
 
     /// E[ln|H|] with its slope and curvature in u = ln λ at wavelength e^u, from one
-    /// quadrature pass. Ω = 2πV/λ, so d/du = −d/d ln Ω.
-    pub(super) fn log_growth_derivatives(
+    /// quadrature pass at `accuracy`. Ω = 2πV/λ, so d/du = −d/d ln Ω.
+    pub(super) fn log_growth_derivatives_with(
         &self,
         dist: &SpeedDistribution,
         u: f64,
+        accuracy: Accuracy,
     ) -> LogGrowthDerivatives {
         let wavelength = u.exp();
         let k = 2.0 * PI / wavelength;
@@ -108,30 +114,38 @@ impl GrowthModel {
                 }
             },
             &self.features(wavelength),
-            Accuracy::Full,
+            accuracy,
         )
     }
+}
 
+#[cfg(test)]
+impl GrowthModel {
+    /// The search's fused evaluation (closed form where it applies).
+    pub(super) fn log_growth_derivatives(
+        &self,
+        dist: &SpeedDistribution,
+        u: f64,
+    ) -> LogGrowthDerivatives {
+        Spectrum::new(self, dist).derivatives(u)
+    }
+}
+
+impl Spectrum<'_> {
     /// The peak of E[ln|H|] by Newton's method on its slope from `guess`, if it
     /// converges inside (a, c) with negative curvature all the way; `None` hands over
-    /// to the bracketing methods of [`GrowthModel::climb`].
+    /// to the bracketing methods of [`Spectrum::climb`].
     ///
     /// The last step is taken without a new evaluation: the value there is the
     /// Taylor value E − E′²/(2E″), exact to O(step³). Its position is corrected by
     /// the step that would follow, c·step² with c = step/previous_step² (Newton's
     /// error contracts as e → c·e², the same c on successive steps near the root;
     /// the correction is used only while the steps contract by 10× or more).
-    pub(super) fn newton_peak(
-        &self,
-        dist: &SpeedDistribution,
-        guess: f64,
-        a: f64,
-        c: f64,
-    ) -> Option<Peak> {
+    pub(super) fn newton_peak(&self, guess: f64, a: f64, c: f64) -> Option<Peak> {
         let tolerance = NEWTON_STEP_TOLERANCE * (c - a);
         let (mut u, mut previous_step) = (guess, f64::NAN);
         for _ in 0..NEWTON_MAX_ITERATIONS {
-            let d = self.log_growth_derivatives(dist, u);
+            let d = self.derivatives(u);
             if !(d.curvature < 0.0 && d.slope.is_finite()) {
                 return None;
             }
@@ -163,25 +177,19 @@ impl GrowthModel {
     ///
     /// The grid puts at most one extremum between the neighbours of node `i`. Fast
     /// path: Newton's method on the slope from `guess` (the vertex of the parabola
-    /// through the samples), see [`GrowthModel::newton_peak`]. Next: the slope
+    /// through the samples), see [`Spectrum::newton_peak`]. Next: the slope
     /// dE/d ln λ is positive at the left and negative at the right neighbour, and its
     /// root (Brent, 1e-9 in ln λ) is the peak. Otherwise (the coarse samples
     /// misplaced the maximum, or it is on an end of the range) E itself is maximised
     /// on the bracket by Brent's method; if the maximum is at an end of the bracket
     /// where E still rises outwards, the bracket moves one node that way and the
     /// search repeats, until the peak is inside or the range ends.
-    pub(super) fn climb(
-        &self,
-        dist: &SpeedDistribution,
-        nodes: &[f64],
-        i: usize,
-        guess: Option<f64>,
-    ) -> Peak {
-        let e = |u: f64| self.expected_log_growth(dist, u.exp());
-        let slope = |u: f64| self.log_growth_slope(dist, u.exp());
+    pub(super) fn climb(&self, nodes: &[f64], i: usize, guess: Option<f64>) -> Peak {
+        let e = |u: f64| self.value(u.exp());
+        let slope = |u: f64| self.slope(u.exp());
         let last = nodes.len() - 1;
         let (mut lo, mut hi) = (i.saturating_sub(1), (i + 1).min(last));
-        if let Some(peak) = guess.and_then(|g| self.newton_peak(dist, g, nodes[lo], nodes[hi])) {
+        if let Some(peak) = guess.and_then(|g| self.newton_peak(g, nodes[lo], nodes[hi])) {
             return peak;
         }
         // −1 once the search moved left, +1 right: it never turns back.
