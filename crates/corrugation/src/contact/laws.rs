@@ -252,7 +252,9 @@ pub(crate) fn polach_unchecked(
 }
 
 /// Polach's tangential forces (Fx, Fy) alone, without the spin moment (for callers
-/// that do not use Mz, such as the 3D model's time-stepping loop).
+/// that do not use Mz, such as the 3D model's time-stepping loop; inlined there, so
+/// that the creepage magnitude its caller has computed is not computed again).
+#[inline]
 pub(crate) fn polach_tangential(
     input: &ContactInput,
     params: &PolachParams,

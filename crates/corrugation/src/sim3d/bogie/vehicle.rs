@@ -117,6 +117,7 @@ pub struct Vehicle {
     pub tread: Hertz,
     pub flange: Hertz,
     pub friction: Friction,
+    /// Speed (m/s), fixed at construction (the curve accelerations derive from it).
     pub speed: f64,
     /// Wheelset yaw inertia (kg m²); also its roll inertia of the rigid wheelset.
     pub ws_rot_inertia: f64,
@@ -135,6 +136,34 @@ pub struct Vehicle {
     /// Time-stepping scheme (`integrate`); the exponential one falls back to
     /// classical RK4 where the rail sets are not time-invariant (`TermByTerm`).
     pub scheme: crate::sim3d::integrate::Scheme,
+    /// Constants of the equations of motion that depend on `p` and `speed` only,
+    /// computed once in [`Vehicle::new`] with the same arithmetic the evaluation
+    /// used (the trigonometry was 4 % of a pass).
+    fixed: FixedTerms,
+}
+
+/// The curve accelerations (`Vehicle::curve_accelerations`) and the flange angle's
+/// sine and cosine.
+#[derive(Debug, Clone, Copy)]
+struct FixedTerms {
+    curve_acc: (f64, f64),
+    flange_sin: f64,
+    flange_cos: f64,
+}
+
+impl FixedTerms {
+    fn new(p: &Sim3dParams, speed: f64) -> Self {
+        let th = p.curve.cant_angle();
+        let c = speed * speed / p.curve.radius;
+        FixedTerms {
+            curve_acc: (
+                c * th.cos() - GRAVITY * th.sin(),
+                GRAVITY * th.cos() + c * th.sin(),
+            ),
+            flange_sin: p.wheelset.flange_angle.sin(),
+            flange_cos: p.wheelset.flange_angle.cos(),
+        }
+    }
 }
 
 impl Vehicle {
@@ -206,6 +235,7 @@ impl Vehicle {
             axlebox_half: w.axle_length / 2.0 + w.wheel_to_bearing,
             damping_boost: 1.0,
             scheme: crate::sim3d::integrate::Scheme::default(),
+            fixed: FixedTerms::new(p, speed),
         })
     }
 
@@ -215,14 +245,10 @@ impl Vehicle {
     }
 
     /// Unbalanced lateral acceleration toward the high rail and the normal
-    /// acceleration into the track plane (m/s²).
+    /// acceleration into the track plane (m/s²), at the curve and speed the vehicle
+    /// was built with.
     pub fn curve_accelerations(&self) -> (f64, f64) {
-        let th = self.p.curve.cant_angle();
-        let c = self.speed * self.speed / self.p.curve.radius;
-        (
-            c * th.cos() - GRAVITY * th.sin(),
-            GRAVITY * th.cos() + c * th.sin(),
-        )
+        self.fixed.curve_acc
     }
 
     /// Longitudinal position of wheelset w relative to the bogie centre (m).
@@ -280,20 +306,27 @@ impl Vehicle {
         rail_linear_terms: bool,
     ) {
         let n = self.layout.dofs();
+        let r0 = self.layout.rail(0);
         let (q, v) = y.split_at(n);
         let (dq, acc) = dy.split_at_mut(n);
-        dq.copy_from_slice(v);
-        acc.iter_mut().for_each(|a| *a = 0.0);
-        // Generalised forces accumulated in `acc`, divided by the masses at the end.
-        self.contact_forces(q, v, ex, acc, out);
+        if rail_linear_terms {
+            dq.copy_from_slice(v);
+        } else {
+            dq[..r0].copy_from_slice(&v[..r0]);
+            dq[r0..].fill(0.0);
+        }
+        // Generalised forces accumulated in `acc`, divided by the masses at the end;
+        // the rail coordinates' entries are written whole by `divide_by_masses` from
+        // the contacts' rail forces.
+        acc[..r0].fill(0.0);
+        let rail_force = self.contact_forces(q, v, ex, acc, out);
         self.suspension_forces(q, v, acc);
         self.body_loads(v, acc);
-        self.divide_by_masses(q, v, ex, acc, rail_linear_terms);
-        if !rail_linear_terms {
-            dq[self.layout.rail(0)..].fill(0.0);
-        }
+        self.divide_by_masses(q, v, ex, acc, &rail_force, rail_linear_terms);
     }
 
+    /// Accumulates the wheelsets' generalised contact forces into `f`; returns the
+    /// reaction on each contact's rail, (vertical, lateral) per contact c.
     fn contact_forces(
         &self,
         q: &[f64],
@@ -301,7 +334,8 @@ impl Vehicle {
         ex: &Excitation,
         f: &mut [f64],
         out: &mut [ContactOut; 4],
-    ) {
+    ) -> [(f64, f64); 4] {
+        let mut rail_force = [(0.0, 0.0); 4];
         let l = self.layout;
         let w_ = &self.p.wheelset;
         let b = self.p.curve.contact_half_spacing;
@@ -350,8 +384,8 @@ impl Vehicle {
                 if s == HIGH {
                     let gap = -y_rel - w_.flange_clearance;
                     if gap > 0.0 {
-                        let gf = w_.flange_angle;
-                        let flange = self.flange.contact(gap * gf.sin());
+                        let (gf_sin, gf_cos) = (self.fixed.flange_sin, self.fixed.flange_cos);
+                        let flange = self.flange.contact(gap * gf_sin);
                         nf = flange.0;
                         let vxf = vel - sg * b * (vel * inv_r + psid) + xd
                             - (vel / r0 + beta_d) * w_.flange_radius;
@@ -367,12 +401,12 @@ impl Vehicle {
                             &self.friction,
                             flange,
                             nu_xf,
-                            vy * gf.cos() / vel,
+                            vy * gf_cos / vel,
                             vel,
                         );
                         fx += cf.fx;
-                        fy += nf * gf.sin() + cf.fy * gf.cos();
-                        fz -= nf * gf.cos();
+                        fy += nf * gf_sin + cf.fy * gf_cos;
+                        fz -= nf * gf_cos;
                         torque -= w_.flange_radius * cf.fx;
                         pf = cf.power_long + cf.power_lat;
                     }
@@ -388,15 +422,8 @@ impl Vehicle {
                     f[o + Layout::WS_RIGID + k] +=
                         m.participation[2 * s] * fy + m.participation[2 * s + 1] * fz;
                 }
-                // Rail: reaction of the wheel forces, on every mode of the set.
-                let rail_v = -fz;
-                let rail_l = -fy;
-                for i in 0..l.n_vert {
-                    f[r + i] += rail_v;
-                }
-                for i in 0..l.n_lat {
-                    f[r + l.n_vert + i] += rail_l;
-                }
+                // Rail: reaction of the wheel forces (on every mode of the set).
+                rail_force[c] = (-fz, -fy);
                 out[c] = ContactOut {
                     normal,
                     tread,
@@ -409,6 +436,7 @@ impl Vehicle {
                 };
             }
         }
+        rail_force
     }
 
     fn suspension_forces(&self, q: &[f64], v: &[f64], f: &mut [f64]) {
@@ -504,6 +532,7 @@ impl Vehicle {
         v: &[f64],
         ex: &Excitation,
         f: &mut [f64],
+        rail_force: &[(f64, f64); 4],
         rail_linear_terms: bool,
     ) {
         let l = self.layout;
@@ -530,16 +559,13 @@ impl Vehicle {
         f[ob + 2] /= s.bogie_inertia[0];
         f[ob + 3] /= s.bogie_inertia[1];
         f[ob + 4] /= s.bogie_inertia[2];
-        for c in 0..4 {
-            // Each set's accelerations overwrite its force entries in place (the
-            // force, the same on every coordinate of the set, is read first).
+        for (c, &(force_v, force_l)) in rail_force.iter().enumerate() {
+            // Each set's accelerations are written over all its entries.
             let r = l.rail(c);
             let wv = ex.bay_weight[c];
             let nv = l.n_vert;
-            let force_v = f[r];
             let rl = r + nv;
             let nl = l.n_lat;
-            let force_l = f[rl];
             if !rail_linear_terms {
                 track::forcing_accelerations(&self.vertical, wv, force_v, &mut f[r..r + nv]);
                 track::forcing_accelerations(&self.lateral, wv, force_l, &mut f[rl..rl + nl]);

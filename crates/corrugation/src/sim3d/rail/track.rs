@@ -49,6 +49,10 @@ pub struct ModalTrack {
     /// `Some(w)`: a fixed interpolation weight everywhere (no sleeper passing).
     pub fixed_weight: Option<f64>,
     pub interpolation: BayInterpolation,
+    /// 1/m of the mid-span then the on-sleeper terms, from the constructor (the
+    /// sets are not changed after it): the time-stepping loop multiplies by them
+    /// instead of dividing (`forcing_accelerations`).
+    inverse_mass: Vec<f64>,
 }
 
 impl ModalTrack {
@@ -67,12 +71,18 @@ impl ModalTrack {
         sleeper_spacing: f64,
         interpolation: BayInterpolation,
     ) -> Self {
+        let inverse_mass = midspan
+            .iter()
+            .chain(&sleeper)
+            .map(|t| 1.0 / t.mass)
+            .collect();
         ModalTrack {
             midspan,
             sleeper,
             sleeper_spacing,
             fixed_weight: None,
             interpolation,
+            inverse_mass,
         }
     }
 
@@ -310,7 +320,9 @@ pub fn accelerations(track: &ModalTrack, w: f64, u: &[f64], v: &[f64], f: f64, a
 }
 
 /// The forcing part of [`accelerations`]: g_i f / m_i on every coordinate (the
-/// exponential integrator propagates −(c_i u̇_i + k_i u_i)/m_i itself). For
+/// exponential integrator propagates −(c_i u̇_i + k_i u_i)/m_i itself), as
+/// (g_i f)·(1/m_i) with the reciprocal from the constructor (within an ulp of the
+/// quotient; the 80 divisions of the default track were 6 % of a pass). For
 /// `TermByTerm` at a fixed weight, its one set with gain 1.
 #[inline]
 pub fn forcing_accelerations(track: &ModalTrack, w: f64, f: f64, acc: &mut [f64]) {
@@ -325,11 +337,13 @@ pub fn forcing_accelerations(track: &ModalTrack, w: f64, f: f64, acc: &mut [f64]
         _ => {
             let g = track.gains(w);
             let (acc_mid, acc_sleeper) = acc[..track.len()].split_at_mut(n);
-            for (a, t) in acc_mid.iter_mut().zip(&track.midspan) {
-                *a = g.mid_in * f / t.mass;
+            let (inv_mid, inv_sleeper) = track.inverse_mass.split_at(n);
+            let (f_mid, f_sleeper) = (g.mid_in * f, g.sleeper_in * f);
+            for (a, inv_m) in acc_mid.iter_mut().zip(inv_mid) {
+                *a = f_mid * inv_m;
             }
-            for (a, t) in acc_sleeper.iter_mut().zip(&track.sleeper) {
-                *a = g.sleeper_in * f / t.mass;
+            for (a, inv_m) in acc_sleeper.iter_mut().zip(inv_sleeper) {
+                *a = f_sleeper * inv_m;
             }
         }
     }

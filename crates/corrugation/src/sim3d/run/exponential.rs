@@ -79,6 +79,10 @@ pub struct ExpRk4 {
     modes: Vec<ModeStep>,
     k: [Vec<f64>; 4],
     stage: Vec<f64>,
+    /// Per modal coordinate within a step: e^{hL/2} (q, v) of the step's start and
+    /// the first stage's half step a (both used by two later stages).
+    free_half: Vec<Vector2<f64>>,
+    first_half: Vec<Vector2<f64>>,
 }
 
 impl ExpRk4 {
@@ -110,6 +114,8 @@ impl ExpRk4 {
             modes,
             k: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
             stage: vec![0.0; n],
+            free_half: vec![Vector2::zeros(); dofs - first_modal],
+            first_half: vec![Vector2::zeros(); dofs - first_modal],
         }
     }
 
@@ -122,56 +128,69 @@ impl ExpRk4 {
     /// velocity entries (the forcing accelerations) are read.
     pub fn step<F: FnMut(usize, &[f64], &mut [f64])>(&mut self, y: &mut [f64], mut nonlinear: F) {
         let (n, r, h) = (self.dofs, self.first_modal, self.h);
-        let plain = (0..r).chain(n..n + r);
         let [k0, k1, k2, k3] = &mut self.k;
         let tmp = &mut self.stage;
-        let modes = &self.modes;
-        // Modal half step from y with forcing f: e^{hL/2} (q, v) + p_half f.
-        let half = |y: &[f64], j: usize, f: f64| -> Vector2<f64> {
-            let c = &modes[j - r];
-            c.e_half * Vector2::new(y[j], y[n + j]) + c.p_half * f
+        let modes = &self.modes[..n - r];
+        let (free, first) = (&mut self.free_half[..n - r], &mut self.first_half[..n - r]);
+        // Classical RK4's stage state on the plain coordinates: y + c·k.
+        let plain = |tmp: &mut [f64], k: &[f64], c: f64| {
+            for i in (0..r).chain(n..n + r) {
+                tmp[i] = y[i] + c * k[i];
+            }
         };
         nonlinear(0, y, k0);
-        for i in plain.clone() {
-            tmp[i] = y[i] + 0.5 * h * k0[i];
-        }
-        for j in r..n {
-            let a = half(y, j, k0[n + j]);
+        plain(tmp, k0, 0.5 * h);
+        // Modal half step from y with forcing f: e^{hL/2} (q, v) + p_half f, the
+        // first term shared by the three stages.
+        for (i, (c, (e, a))) in modes
+            .iter()
+            .zip(free.iter_mut().zip(first.iter_mut()))
+            .enumerate()
+        {
+            let j = r + i;
+            *e = mat_vec(&c.e_half, y[j], y[n + j]);
+            *a = *e + c.p_half * k0[n + j];
             (tmp[j], tmp[n + j]) = (a.x, a.y);
         }
         nonlinear(1, tmp, k1);
-        for i in plain.clone() {
-            tmp[i] = y[i] + 0.5 * h * k1[i];
-        }
-        for j in r..n {
-            let b = half(y, j, k1[n + j]);
+        plain(tmp, k1, 0.5 * h);
+        for (i, (c, e)) in modes.iter().zip(free.iter()).enumerate() {
+            let j = r + i;
+            let b = *e + c.p_half * k1[n + j];
             (tmp[j], tmp[n + j]) = (b.x, b.y);
         }
         nonlinear(2, tmp, k2);
-        for i in plain.clone() {
-            tmp[i] = y[i] + h * k2[i];
-        }
-        for j in r..n {
-            // c = e^{hL/2} a + p_half (2 N_b − N_y), a the first stage again.
-            let a = half(y, j, k0[n + j]);
-            let c = &modes[j - r];
-            let s = c.e_half * a + c.p_half * (2.0 * k2[n + j] - k0[n + j]);
+        plain(tmp, k2, h);
+        for (i, (c, a)) in modes.iter().zip(first.iter()).enumerate() {
+            // c = e^{hL/2} a + p_half (2 N_b − N_y), a the first stage's half step.
+            let j = r + i;
+            let s = mat_vec(&c.e_half, a.x, a.y) + c.p_half * (2.0 * k2[n + j] - k0[n + j]);
             (tmp[j], tmp[n + j]) = (s.x, s.y);
         }
         nonlinear(3, tmp, k3);
-        for i in plain {
+        for i in (0..r).chain(n..n + r) {
             y[i] += h / 6.0 * (k0[i] + 2.0 * (k1[i] + k2[i]) + k3[i]);
         }
-        for j in r..n {
-            let c = &modes[j - r];
+        for (i, c) in modes.iter().enumerate() {
+            let j = r + i;
             let [w1, w2, w3] = &c.weights;
-            let u = c.e_full * Vector2::new(y[j], y[n + j])
+            let u = mat_vec(&c.e_full, y[j], y[n + j])
                 + w1 * k0[n + j]
                 + w2 * (k1[n + j] + k2[n + j])
                 + w3 * k3[n + j];
             (y[j], y[n + j]) = (u.x, u.y);
         }
     }
+}
+
+/// m (x0, x1) written out (the same sum per row as nalgebra's product, without
+/// its call).
+#[inline(always)]
+fn mat_vec(m: &Matrix2<f64>, x0: f64, x1: f64) -> Vector2<f64> {
+    Vector2::new(
+        m[(0, 0)] * x0 + m[(0, 1)] * x1,
+        m[(1, 0)] * x0 + m[(1, 1)] * x1,
+    )
 }
 
 #[cfg(test)]
