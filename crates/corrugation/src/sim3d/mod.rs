@@ -25,9 +25,11 @@ pub mod wheel_rail;
 pub use analysis::{
     calibration, compare, diagnose, estimate, linear, report, speed_average, study,
 };
-pub use bogie::{curving, lateral_coupling, vehicle};
+pub use bogie::{curving, lateral_coupling, rail_contact, vehicle};
 pub use rail::track;
-pub use run::{checkpoint, driver, exponential, integrate, montecarlo, request, test_profile};
+pub use run::{
+    checkpoint, driver, exponential, integrate, modal_sums, montecarlo, request, test_profile,
+};
 pub use wheel_rail::{contact_law, geometry, wear};
 
 /// The 3D parameters, typed from the site file by the site module.

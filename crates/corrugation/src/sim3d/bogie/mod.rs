@@ -2,4 +2,5 @@
 
 pub mod curving;
 pub mod lateral_coupling;
+pub mod rail_contact;
 pub mod vehicle;

@@ -34,7 +34,8 @@
 
 use crate::sim3d::contact_law::{creep_forces_at, ContactGeometry, CreepForces, Friction, Hertz};
 use crate::sim3d::params::{axle_torsional_stiffness, Sim3dParams, WHEELSET_MODE_DAMPING};
-use crate::sim3d::track::{self, ModalTrack};
+pub use crate::sim3d::rail_contact::RailAtContact;
+use crate::sim3d::track::ModalTrack;
 
 pub const GRAVITY: f64 = 9.81;
 /// Bogie centre of mass above the axle centres (m), assumed.
@@ -308,21 +309,42 @@ impl Vehicle {
         let n = self.layout.dofs();
         let r0 = self.layout.rail(0);
         let (q, v) = y.split_at(n);
+        let rail = self.rail_at_contacts(q, v, ex);
+        let rail_force = self.plain_derivatives(y, ex, &rail, dy, out);
         let (dq, acc) = dy.split_at_mut(n);
         if rail_linear_terms {
-            dq.copy_from_slice(v);
+            dq[r0..].copy_from_slice(&v[r0..]);
         } else {
-            dq[..r0].copy_from_slice(&v[..r0]);
             dq[r0..].fill(0.0);
         }
-        // Generalised forces accumulated in `acc`, divided by the masses at the end;
-        // the rail coordinates' entries are written whole by `divide_by_masses` from
-        // the contacts' rail forces.
+        self.rail_accelerations(q, v, ex, &rail_force, acc, rail_linear_terms);
+    }
+
+    /// The derivatives of the vehicle's own coordinates (every entry before
+    /// `layout.rail(0)`, positions and velocities; the rail entries of `dy` are left
+    /// as they are) with the rail heads at `rail`, and the contact results into
+    /// `out`; returns the reaction on each contact's rail, (vertical, lateral) per
+    /// contact c. The rail entries of `y` are not read.
+    pub fn plain_derivatives(
+        &self,
+        y: &[f64],
+        ex: &Excitation,
+        rail: &[RailAtContact; 4],
+        dy: &mut [f64],
+        out: &mut [ContactOut; 4],
+    ) -> [(f64, f64); 4] {
+        let n = self.layout.dofs();
+        let r0 = self.layout.rail(0);
+        let (q, v) = y.split_at(n);
+        let (dq, acc) = dy.split_at_mut(n);
+        dq[..r0].copy_from_slice(&v[..r0]);
+        // Generalised forces accumulated in `acc`, divided by the masses at the end.
         acc[..r0].fill(0.0);
-        let rail_force = self.contact_forces(q, v, ex, acc, out);
+        let rail_force = self.contact_forces(q, v, ex, rail, acc, out);
         self.suspension_forces(q, v, acc);
         self.body_loads(v, acc);
-        self.divide_by_masses(q, v, ex, acc, &rail_force, rail_linear_terms);
+        self.divide_by_masses(q, v, acc);
+        rail_force
     }
 
     /// Accumulates the wheelsets' generalised contact forces into `f`; returns the
@@ -332,6 +354,7 @@ impl Vehicle {
         q: &[f64],
         v: &[f64],
         ex: &Excitation,
+        rail: &[RailAtContact; 4],
         f: &mut [f64],
         out: &mut [ContactOut; 4],
     ) -> [(f64, f64); 4] {
@@ -350,12 +373,11 @@ impl Vehicle {
             for s in 0..2 {
                 let c = 2 * w + s;
                 let sg = side_sign(s);
-                let r = l.rail(c);
-                let bw = ex.bay_weight[c];
-                let lat = r + l.n_vert..r + l.n_vert + l.n_lat;
-                let uv = self.vertical.displacement(bw, &q[r..r + l.n_vert]);
-                let ul = self.lateral.displacement(bw, &q[lat.clone()]);
-                let uld = self.lateral.displacement(bw, &v[lat]);
+                let RailAtContact {
+                    vertical: uv,
+                    lateral: ul,
+                    lateral_velocity: uld,
+                } = rail[c];
                 // Flexible-mode contributions at this contact.
                 let (mut fl, mut fld, mut fv) = (0.0, 0.0, 0.0);
                 for (k, m) in w_.modes.iter().enumerate() {
@@ -526,15 +548,8 @@ impl Vehicle {
         f[ob + 2] += -h * s.wagon_mass * a_u;
     }
 
-    fn divide_by_masses(
-        &self,
-        q: &[f64],
-        v: &[f64],
-        ex: &Excitation,
-        f: &mut [f64],
-        rail_force: &[(f64, f64); 4],
-        rail_linear_terms: bool,
-    ) {
+    /// The vehicle's generalised forces into accelerations (wheelsets and bogie).
+    fn divide_by_masses(&self, q: &[f64], v: &[f64], f: &mut [f64]) {
         let l = self.layout;
         let m_w = self.p.wheelset.mass;
         for w in 0..2 {
@@ -559,34 +574,5 @@ impl Vehicle {
         f[ob + 2] /= s.bogie_inertia[0];
         f[ob + 3] /= s.bogie_inertia[1];
         f[ob + 4] /= s.bogie_inertia[2];
-        for (c, &(force_v, force_l)) in rail_force.iter().enumerate() {
-            // Each set's accelerations are written over all its entries.
-            let r = l.rail(c);
-            let wv = ex.bay_weight[c];
-            let nv = l.n_vert;
-            let rl = r + nv;
-            let nl = l.n_lat;
-            if !rail_linear_terms {
-                track::forcing_accelerations(&self.vertical, wv, force_v, &mut f[r..r + nv]);
-                track::forcing_accelerations(&self.lateral, wv, force_l, &mut f[rl..rl + nl]);
-                continue;
-            }
-            track::accelerations(
-                &self.vertical,
-                wv,
-                &q[r..r + nv],
-                &v[r..r + nv],
-                force_v,
-                &mut f[r..r + nv],
-            );
-            track::accelerations(
-                &self.lateral,
-                wv,
-                &q[rl..rl + nl],
-                &v[rl..rl + nl],
-                force_l,
-                &mut f[rl..rl + nl],
-            );
-        }
     }
 }

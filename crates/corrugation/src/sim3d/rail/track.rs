@@ -99,6 +99,13 @@ impl ModalTrack {
         self.midspan.is_empty()
     }
 
+    /// Number of the coordinates that belong to the mid-span set: the first ones,
+    /// the rest the on-sleeper set's (none for term-by-term interpolation, whose one
+    /// set they all are).
+    pub fn mid_count(&self) -> usize {
+        self.midspan.len()
+    }
+
     /// Whether every modal coordinate has fixed m, k, c (only the gains move along
     /// the bay): true for `Receptance` and `ModeShape`, false for `TermByTerm`.
     pub fn is_time_invariant(&self) -> bool {

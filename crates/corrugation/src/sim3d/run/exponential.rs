@@ -40,13 +40,13 @@ pub fn phi_functions(a: &Matrix2<f64>) -> [Matrix2<f64>; 4] {
 /// velocity equation only, so only the φ's second columns are kept).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModeStep {
-    e_half: Matrix2<f64>,
-    e_full: Matrix2<f64>,
+    pub(crate) e_half: Matrix2<f64>,
+    pub(crate) e_full: Matrix2<f64>,
     /// (h/2) φ1(hL/2) e₂: half-step response to a unit forcing acceleration.
-    p_half: Vector2<f64>,
+    pub(crate) p_half: Vector2<f64>,
     /// h (φ1 − 3φ2 + 4φ3) e₂, h (2φ2 − 4φ3) e₂, h (4φ3 − φ2) e₂ at hL: the weights
     /// of the stage forcings in the final update.
-    weights: [Vector2<f64>; 3],
+    pub(crate) weights: [Vector2<f64>; 3],
 }
 
 impl ModeStep {
@@ -67,6 +67,23 @@ impl ModeStep {
             ],
         }
     }
+}
+
+/// The step coefficients of each term; equal terms (every contact carries the same
+/// sets) share one computation.
+pub fn mode_steps(terms: &[ModalTerm], h: f64) -> Vec<ModeStep> {
+    let mut cache: Vec<(ModalTerm, ModeStep)> = Vec::new();
+    terms
+        .iter()
+        .map(|t| match cache.iter().find(|(u, _)| u == t) {
+            Some((_, s)) => *s,
+            None => {
+                let s = ModeStep::new(t, h);
+                cache.push((*t, s));
+                s
+            }
+        })
+        .collect()
 }
 
 /// The scheme's workspace for a state of `dofs` positions followed by `dofs`
@@ -93,19 +110,7 @@ impl ExpRk4 {
             dofs,
             "one term per modal coordinate"
         );
-        // Equal terms (every contact carries the same sets) share one computation.
-        let mut cache: Vec<(ModalTerm, ModeStep)> = Vec::new();
-        let modes = terms
-            .iter()
-            .map(|t| match cache.iter().find(|(u, _)| u == t) {
-                Some((_, s)) => *s,
-                None => {
-                    let s = ModeStep::new(t, h);
-                    cache.push((*t, s));
-                    s
-                }
-            })
-            .collect();
+        let modes = mode_steps(terms, h);
         let n = 2 * dofs;
         ExpRk4 {
             dofs,
@@ -186,7 +191,7 @@ impl ExpRk4 {
 /// m (x0, x1) written out (the same sum per row as nalgebra's product, without
 /// its call).
 #[inline(always)]
-fn mat_vec(m: &Matrix2<f64>, x0: f64, x1: f64) -> Vector2<f64> {
+pub(crate) fn mat_vec(m: &Matrix2<f64>, x0: f64, x1: f64) -> Vector2<f64> {
     Vector2::new(
         m[(0, 0)] * x0 + m[(0, 1)] * x1,
         m[(1, 0)] * x0 + m[(1, 1)] * x1,

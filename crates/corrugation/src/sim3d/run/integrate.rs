@@ -30,6 +30,7 @@
 
 use crate::error::{Error, Result};
 use crate::sim3d::exponential::ExpRk4;
+use crate::sim3d::modal_sums::ModalSums;
 use crate::sim3d::vehicle::{ContactOut, Excitation, Vehicle};
 
 /// The rails' profiles for a pass: heights (m, up = +) at uniform spacing, periodic
@@ -91,9 +92,14 @@ pub enum Scheme {
     /// item; kept as the independent reference and for time-varying rail sets).
     ClassicalRk4,
     /// ETDRK4 with the rail modes propagated exactly (`exponential`); classical RK4
-    /// on the rest of the state.
+    /// on the rest of the state; the rail modes stepped through their group sums
+    /// (`modal_sums`).
     #[default]
     ExponentialRk4,
+    /// The same ETDRK4 with every rail coordinate taken through every stage
+    /// (`exponential::ExpRk4`, the scheme before issue 20's speed item): equal to
+    /// `ExponentialRk4` to round-off, kept as its reference.
+    ExponentialRk4PerCoordinate,
 }
 
 /// Workspace of the RK4 scheme.
@@ -197,9 +203,17 @@ pub fn integrate_until<F: FnMut(usize, f64, &[ContactOut; 4])>(
     stop: &dyn Fn() -> bool,
     mut each: F,
 ) -> Result<()> {
-    let exponential = veh.scheme == Scheme::ExponentialRk4 && veh.rail_is_time_invariant();
+    let scheme = match veh.scheme {
+        Scheme::ExponentialRk4 | Scheme::ExponentialRk4PerCoordinate
+            if !veh.rail_is_time_invariant() =>
+        {
+            Scheme::ClassicalRk4
+        }
+        s => s,
+    };
     let mut rk = Rk4::new(y.len());
-    let mut etd = exponential.then(|| {
+    let mut sums = (scheme == Scheme::ExponentialRk4).then(|| ModalSums::new(veh, dt));
+    let mut etd = (scheme == Scheme::ExponentialRk4PerCoordinate).then(|| {
         let l = veh.layout;
         ExpRk4::new(l.dofs(), l.rail(0), &veh.rail_terms(), dt)
     });
@@ -215,16 +229,17 @@ pub fn integrate_until<F: FnMut(usize, f64, &[ContactOut; 4])>(
         let x = x_start + v * dt * k as f64;
         let exh = excitation(veh, rails, x + 0.5 * v * dt, length);
         let ex1 = excitation(veh, rails, x + v * dt, length);
-        match etd.as_mut() {
-            Some(etd) => {
-                let ex = [&ex0, &exh, &exh, &ex1];
-                // The contact results are those of the first stage (time t).
-                etd.step(y, |stage, ys, dy| {
-                    let o = if stage == 0 { &mut out } else { &mut scratch };
-                    veh.forcing(ys, ex[stage], dy, o);
-                });
-            }
-            None => rk.step(veh, y, dt, [&ex0, &exh, &ex1], &mut out),
+        if let Some(sums) = sums.as_mut() {
+            sums.step(veh, y, [&ex0, &exh, &exh, &ex1], &mut out);
+        } else if let Some(etd) = etd.as_mut() {
+            let ex = [&ex0, &exh, &exh, &ex1];
+            // The contact results are those of the first stage (time t).
+            etd.step(y, |stage, ys, dy| {
+                let o = if stage == 0 { &mut out } else { &mut scratch };
+                veh.forcing(ys, ex[stage], dy, o);
+            });
+        } else {
+            rk.step(veh, y, dt, [&ex0, &exh, &ex1], &mut out);
         }
         each(k, x, &out);
         ex0 = ex1;
@@ -567,6 +582,56 @@ mod tests {
             .map(|(x, y)| (x - y).abs())
             .fold(0.0, f64::max);
         assert!(worst < 1e-6 * 6e4, "normal force {worst} N");
+    }
+
+    #[test]
+    fn modal_sums_equal_the_per_coordinate_scheme() {
+        // `modal_sums` regroups the per-coordinate ETDRK4's arithmetic (sums over a
+        // set's coordinates taken before instead of after the stage products), so the
+        // two agree to round-off: ~1e-16 per operation over 1,870 steps, measured
+        // ≤ 1.3e-13 of the mean energy per sample; 1e-11 leaves room for other
+        // compilers' operation order and is far below any discretisation error
+        // (1e-4, `default_step_agrees_with_a_fine_classical_reference`). For each
+        // bay interpolation: two gain pairs moving along the bay (receptance, mode
+        // shape) and one set at a fixed weight (term by term, the settling model).
+        use crate::sim3d::params::BayInterpolation;
+        for interpolation in [
+            BayInterpolation::Receptance,
+            BayInterpolation::ModeShape,
+            BayInterpolation::TermByTerm,
+        ] {
+            let mut p = Sim3dParams::case_study();
+            p.model.bay_interpolation = interpolation;
+            let mut veh = Vehicle::new(&p, 54.7 / 3.6).unwrap();
+            if interpolation == BayInterpolation::TermByTerm {
+                veh.vertical.fixed_weight = Some(0.3);
+                veh.lateral.fixed_weight = Some(0.3);
+            }
+            let y0 = steady_curving(&veh, p.model.time_step).unwrap().state;
+            let n = 1370;
+            let low = crate::sim3d::test_profile::seeded_profile(n, 1e-3, 2e-6, 5).heights_m;
+            let rails = RailProfiles {
+                spacing: 1e-3,
+                heights: [low.clone(), low],
+            };
+            let mut pass = |scheme| {
+                veh.scheme = scheme;
+                run_pass(&veh, &y0, &rails, p.model.time_step, 0.5).unwrap()
+            };
+            let (a, b) = (
+                pass(Scheme::ExponentialRk4),
+                pass(Scheme::ExponentialRk4PerCoordinate),
+            );
+            for s in 0..2 {
+                let mean = b.energy[s].iter().sum::<f64>() / n as f64;
+                let worst = a.energy[s]
+                    .iter()
+                    .zip(&b.energy[s])
+                    .map(|(x, y)| (x - y).abs() / mean)
+                    .fold(0.0, f64::max);
+                assert!(worst < 1e-11, "{interpolation:?}, rail {s}: {worst:e}");
+            }
+        }
     }
 
     #[test]

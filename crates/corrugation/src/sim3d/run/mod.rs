@@ -4,6 +4,7 @@ pub mod checkpoint;
 pub mod driver;
 pub mod exponential;
 pub mod integrate;
+pub mod modal_sums;
 pub mod montecarlo;
 pub mod request;
 pub mod test_profile;
