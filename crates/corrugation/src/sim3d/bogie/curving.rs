@@ -9,7 +9,7 @@
 //! Newton's method alone. The same model then runs the dynamic pass about it.
 
 use crate::error::{Error, Result};
-use crate::sim3d::integrate::{excitation, integrate_until};
+use crate::sim3d::integrate::{excitation, integrate_with, Stepper};
 use crate::sim3d::vehicle::{ContactOut, Excitation, Vehicle, HIGH, LOW};
 
 /// Damper boost while settling.
@@ -154,8 +154,18 @@ fn settle_in_time(
             })
             .fold(0.0, f64::max)
     };
+    let mut stepper = Stepper::new(v, dt);
     for _ in 0..150 {
-        integrate_until(v, &mut y, dt, chunk, 0.0, None, stop, |_, _, _| {})?;
+        integrate_with(
+            v,
+            &mut stepper,
+            &mut y,
+            chunk,
+            0.0,
+            None,
+            stop,
+            |_, _, _| {},
+        )?;
         if residual_velocity(v, &y) < 1e-6 && torsion_rate(&y) < 1e-5 {
             break;
         }

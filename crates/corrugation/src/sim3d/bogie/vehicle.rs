@@ -137,25 +137,33 @@ pub struct Vehicle {
     /// Time-stepping scheme (`integrate`); the exponential one falls back to
     /// classical RK4 where the rail sets are not time-invariant (`TermByTerm`).
     pub scheme: crate::sim3d::integrate::Scheme,
-    /// Constants of the equations of motion that depend on `p` and `speed` only,
-    /// computed once in [`Vehicle::new`] with the same arithmetic the evaluation
-    /// used (the trigonometry was 4 % of a pass).
+    /// Constants of the equations of motion that depend on `p`, `speed` and the
+    /// inertias above only, computed once in [`Vehicle::new`] (the trigonometry was
+    /// 4 % of a pass, the divisions by the speed and the inertias a few more).
     fixed: FixedTerms,
 }
 
-/// The curve accelerations (`Vehicle::curve_accelerations`) and the flange angle's
-/// sine and cosine.
-#[derive(Debug, Clone, Copy)]
+/// The curve accelerations (`Vehicle::curve_accelerations`), the flange angle's
+/// sine and cosine, 1/V, and the reciprocal inertias of the wheelsets' rigid
+/// coordinates ([wheelset][coordinate], `Layout::WS_RIGID` order), their flexible
+/// modes (1/modal mass) and the bogie's.
+#[derive(Debug, Clone)]
 struct FixedTerms {
     curve_acc: (f64, f64),
     flange_sin: f64,
     flange_cos: f64,
+    inv_speed: f64,
+    inv_wheelset: [[f64; Layout::WS_RIGID]; 2],
+    inv_flex: Vec<f64>,
+    inv_bogie: [f64; 5],
 }
 
 impl FixedTerms {
-    fn new(p: &Sim3dParams, speed: f64) -> Self {
+    fn new(p: &Sim3dParams, speed: f64, rigid: [[f64; Layout::WS_RIGID]; 2]) -> Self {
         let th = p.curve.cant_angle();
         let c = speed * speed / p.curve.radius;
+        let s = &p.suspension;
+        let (m, i) = (s.bogie_mass, s.bogie_inertia);
         FixedTerms {
             curve_acc: (
                 c * th.cos() - GRAVITY * th.sin(),
@@ -163,6 +171,15 @@ impl FixedTerms {
             ),
             flange_sin: p.wheelset.flange_angle.sin(),
             flange_cos: p.wheelset.flange_angle.cos(),
+            inv_speed: 1.0 / speed,
+            inv_wheelset: rigid.map(|w| w.map(|x| 1.0 / x)),
+            inv_flex: p
+                .wheelset
+                .modes
+                .iter()
+                .map(|m| 1.0 / m.modal_mass)
+                .collect(),
+            inv_bogie: [m, m, i[0], i[1], i[2]].map(|x| 1.0 / x),
         }
     }
 }
@@ -236,7 +253,15 @@ impl Vehicle {
             axlebox_half: w.axle_length / 2.0 + w.wheel_to_bearing,
             damping_boost: 1.0,
             scheme: crate::sim3d::integrate::Scheme::default(),
-            fixed: FixedTerms::new(p, speed),
+            fixed: FixedTerms::new(
+                p,
+                speed,
+                std::array::from_fn(|ws| {
+                    let [low, high] = spin_inertia[ws];
+                    let m = w.mass;
+                    [m, heave_mass, roll_inertia, ws_rot_inertia, m, low, high]
+                }),
+            ),
         })
     }
 
@@ -365,6 +390,7 @@ impl Vehicle {
         let r0 = w_.rolling_radius;
         let lam = w_.conicity;
         let vel = self.speed;
+        let spin_rate = vel / r0;
         let inv_r = 1.0 / self.p.curve.radius;
         for w in 0..2 {
             let o = l.wheelset(w);
@@ -393,10 +419,11 @@ impl Vehicle {
                 let normal = contact.0;
                 let beta_d = v[o + 5 + s];
                 // Slip velocities (Section "Contact" of the module docs).
-                let vx = vel - sg * b * (vel * inv_r + psid) + xd - (vel / r0 + beta_d) * (r0 + dr);
+                let vx =
+                    vel - sg * b * (vel * inv_r + psid) + xd - (spin_rate + beta_d) * (r0 + dr);
                 let vy = yd + fld - r0 * phid - uld - vel * psi;
-                let nu_x = vx / vel;
-                let nu_y = vy / vel;
+                let nu_x = vx * self.fixed.inv_speed;
+                let nu_y = vy * self.fixed.inv_speed;
                 let tread = creep_forces_at(&self.tread, &self.friction, contact, nu_x, nu_y, vel);
                 let mut fx = tread.fx;
                 let mut fy = tread.fy - sg * lam * normal;
@@ -410,11 +437,11 @@ impl Vehicle {
                         let flange = self.flange.contact(gap * gf_sin);
                         nf = flange.0;
                         let vxf = vel - sg * b * (vel * inv_r + psid) + xd
-                            - (vel / r0 + beta_d) * w_.flange_radius;
+                            - (spin_rate + beta_d) * w_.flange_radius;
                         // Without longitudinal flange friction the flange slides
                         // laterally only (`model_3d.flange_longitudinal_friction`).
                         let nu_xf = if self.p.model.flange_longitudinal_friction {
-                            vxf / vel
+                            vxf * self.fixed.inv_speed
                         } else {
                             0.0
                         };
@@ -423,7 +450,7 @@ impl Vehicle {
                             &self.friction,
                             flange,
                             nu_xf,
-                            vy * gf_cos / vel,
+                            vy * gf_cos * self.fixed.inv_speed,
                             vel,
                         );
                         fx += cf.fx;
@@ -551,28 +578,23 @@ impl Vehicle {
     /// The vehicle's generalised forces into accelerations (wheelsets and bogie).
     fn divide_by_masses(&self, q: &[f64], v: &[f64], f: &mut [f64]) {
         let l = self.layout;
-        let m_w = self.p.wheelset.mass;
-        for w in 0..2 {
+        let fixed = &self.fixed;
+        for (w, inv) in fixed.inv_wheelset.iter().enumerate() {
             let o = l.wheelset(w);
-            f[o] /= m_w;
-            f[o + 1] /= self.heave_mass;
-            f[o + 2] /= self.roll_inertia;
-            f[o + 3] /= self.ws_rot_inertia;
-            f[o + 4] /= m_w;
-            f[o + 5] /= self.spin_inertia[w][LOW];
-            f[o + 6] /= self.spin_inertia[w][HIGH];
+            for (a, inv_m) in f[o..o + Layout::WS_RIGID].iter_mut().zip(inv) {
+                *a *= inv_m;
+            }
             for (k, m) in self.p.wheelset.modes.iter().enumerate() {
                 let i = o + Layout::WS_RIGID + k;
                 let zeta = m.zeta * self.damping_boost;
-                f[i] = f[i] / m.modal_mass - 2.0 * zeta * m.omega * v[i] - m.omega * m.omega * q[i];
+                f[i] = f[i] * fixed.inv_flex[k]
+                    - 2.0 * zeta * m.omega * v[i]
+                    - m.omega * m.omega * q[i];
             }
         }
         let ob = l.bogie();
-        let s = &self.p.suspension;
-        f[ob] /= s.bogie_mass;
-        f[ob + 1] /= s.bogie_mass;
-        f[ob + 2] /= s.bogie_inertia[0];
-        f[ob + 3] /= s.bogie_inertia[1];
-        f[ob + 4] /= s.bogie_inertia[2];
+        for (a, inv_m) in f[ob..ob + 5].iter_mut().zip(&fixed.inv_bogie) {
+            *a *= inv_m;
+        }
     }
 }

@@ -201,22 +201,60 @@ pub fn integrate_until<F: FnMut(usize, f64, &[ContactOut; 4])>(
     x_start: f64,
     rails: Option<&RailProfiles>,
     stop: &dyn Fn() -> bool,
+    each: F,
+) -> Result<()> {
+    let mut stepper = Stepper::new(veh, dt);
+    integrate_with(veh, &mut stepper, y, steps, x_start, rails, stop, each)
+}
+
+/// The workspace of the vehicle's scheme at one step, made once for any number of
+/// [`integrate_with`] calls: its coefficients (the rail modes' matrix exponentials)
+/// were 10 % of settling from rest when made again for every 0.02 s chunk.
+pub struct Stepper {
+    dt: f64,
+    rk: Rk4,
+    sums: Option<ModalSums>,
+    etd: Option<ExpRk4>,
+}
+
+impl Stepper {
+    /// The scheme of `veh` (`Vehicle::scheme`; classical RK4 where the rail sets
+    /// are not time-invariant) at step dt (s).
+    pub fn new(veh: &Vehicle, dt: f64) -> Self {
+        let scheme = match veh.scheme {
+            Scheme::ExponentialRk4 | Scheme::ExponentialRk4PerCoordinate
+                if !veh.rail_is_time_invariant() =>
+            {
+                Scheme::ClassicalRk4
+            }
+            s => s,
+        };
+        Stepper {
+            dt,
+            rk: Rk4::new(veh.state_len()),
+            sums: (scheme == Scheme::ExponentialRk4).then(|| ModalSums::new(veh, dt)),
+            etd: (scheme == Scheme::ExponentialRk4PerCoordinate).then(|| {
+                let l = veh.layout;
+                ExpRk4::new(l.dofs(), l.rail(0), &veh.rail_terms(), dt)
+            }),
+        }
+    }
+}
+
+/// [`integrate_until`] with a stepper made for `veh` ([`Stepper::new`]).
+#[allow(clippy::too_many_arguments)]
+pub fn integrate_with<F: FnMut(usize, f64, &[ContactOut; 4])>(
+    veh: &Vehicle,
+    stepper: &mut Stepper,
+    y: &mut [f64],
+    steps: usize,
+    x_start: f64,
+    rails: Option<&RailProfiles>,
+    stop: &dyn Fn() -> bool,
     mut each: F,
 ) -> Result<()> {
-    let scheme = match veh.scheme {
-        Scheme::ExponentialRk4 | Scheme::ExponentialRk4PerCoordinate
-            if !veh.rail_is_time_invariant() =>
-        {
-            Scheme::ClassicalRk4
-        }
-        s => s,
-    };
-    let mut rk = Rk4::new(y.len());
-    let mut sums = (scheme == Scheme::ExponentialRk4).then(|| ModalSums::new(veh, dt));
-    let mut etd = (scheme == Scheme::ExponentialRk4PerCoordinate).then(|| {
-        let l = veh.layout;
-        ExpRk4::new(l.dofs(), l.rail(0), &veh.rail_terms(), dt)
-    });
+    let Stepper { dt, rk, sums, etd } = stepper;
+    let dt = *dt;
     let length = rails.map(|r| r.length()).unwrap_or(0.0);
     let mut out = [ContactOut::default(); 4];
     let mut scratch = [ContactOut::default(); 4];

@@ -129,14 +129,13 @@ impl ModalSums {
         let (mut s0, mut a0, mut b0) = (zero, zero, zero);
         for (g, grp) in groups.iter().enumerate() {
             let (mut s, mut a, mut b) = (Vector2::zeros(), Vector2::zeros(), Vector2::zeros());
-            for j in grp.start..grp.end {
-                let c = &coords[j - r];
-                let (q, v) = (y[j], y[n + j]);
-                let e = mat_vec(&c.e_full, q, v);
+            let (lo, hi) = (grp.start, grp.end);
+            let terms = coords[lo - r..hi - r].iter().zip(&mut free[lo - r..hi - r]);
+            for ((c, e), (&q, &v)) in terms.zip(y[lo..hi].iter().zip(&y[n + lo..n + hi])) {
+                *e = mat_vec(&c.e_full, q, v);
                 s += Vector2::new(q, v);
                 a += mat_vec(&c.e_half, q, v);
-                b += e;
-                free[j - r] = e;
+                b += *e;
             }
             (s0[g], a0[g], b0[g]) = (s, a, b);
         }
@@ -168,12 +167,16 @@ impl ModalSums {
         for i in n..n + r {
             y[i] += update(i);
         }
+        let (positions, velocities) = y.split_at_mut(n);
         for (g, grp) in groups.iter().enumerate() {
             let (f0, f12, f3) = (f0[g], f1[g] + f2[g], f3[g]);
-            for j in grp.start..grp.end {
-                let [w1, w2, w3] = &coords[j - r].weights;
-                let u = free[j - r] + w1 * f0 + w2 * f12 + w3 * f3;
-                (y[j], y[n + j]) = (u.x, u.y);
+            let (lo, hi) = (grp.start, grp.end);
+            let terms = coords[lo - r..hi - r].iter().zip(&free[lo - r..hi - r]);
+            let state = positions[lo..hi].iter_mut().zip(&mut velocities[lo..hi]);
+            for ((c, e), (q, v)) in terms.zip(state) {
+                let [w1, w2, w3] = &c.weights;
+                let u = e + w1 * f0 + w2 * f12 + w3 * f3;
+                (*q, *v) = (u.x, u.y);
             }
         }
     }
