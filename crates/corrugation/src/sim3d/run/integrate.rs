@@ -8,7 +8,9 @@
 //! Classical RK4 on the whole state was limited by the heavily damped on-sleeper
 //! vertical mode 1 (c/m = 1e5 1/s, real-axis limit |λ dt| < 2.78: dt = 2.5e-5 s,
 //! `--dt-s 4e-5` diverged); it is kept as the reference and for `term_by_term`
-//! interpolation, whose m, k, c vary along the bay.
+//! interpolation, whose m, k, c vary along the bay. Since issue 20's speed item the
+//! default steps the rail modes through their sets' sums (`modal_sums`, the same
+//! ETDRK4 regrouped; the per-coordinate form is `Scheme::ExponentialRk4PerCoordinate`).
 //!
 //! Step choice. What is left explicit is the coupling through the contact: the Hertz
 //! spring (k_H ≈ 1.2e9 N/m) on all vertical rail coordinates together,

@@ -161,10 +161,7 @@ impl ModalSums {
         });
         let f3 = stage(veh, ex[3], &sums, tmp, k3, &mut scratch);
         let update = |i: usize| h / 6.0 * (k0[i] + 2.0 * (k1[i] + k2[i]) + k3[i]);
-        for i in 0..r {
-            y[i] += update(i);
-        }
-        for i in n..n + r {
+        for i in (0..r).chain(n..n + r) {
             y[i] += update(i);
         }
         let (positions, velocities) = y.split_at_mut(n);
