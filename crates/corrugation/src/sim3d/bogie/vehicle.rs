@@ -34,7 +34,8 @@
 
 use crate::sim3d::contact_law::{creep_forces_at, ContactGeometry, CreepForces, Friction, Hertz};
 use crate::sim3d::params::{axle_torsional_stiffness, Sim3dParams, WHEELSET_MODE_DAMPING};
-use crate::sim3d::track::{self, ModalTrack};
+pub use crate::sim3d::rail_contact::RailAtContact;
+use crate::sim3d::track::ModalTrack;
 
 pub const GRAVITY: f64 = 9.81;
 /// Bogie centre of mass above the axle centres (m), assumed.
@@ -117,6 +118,7 @@ pub struct Vehicle {
     pub tread: Hertz,
     pub flange: Hertz,
     pub friction: Friction,
+    /// Speed (m/s), fixed at construction (the curve accelerations derive from it).
     pub speed: f64,
     /// Wheelset yaw inertia (kg m²); also its roll inertia of the rigid wheelset.
     pub ws_rot_inertia: f64,
@@ -135,6 +137,51 @@ pub struct Vehicle {
     /// Time-stepping scheme (`integrate`); the exponential one falls back to
     /// classical RK4 where the rail sets are not time-invariant (`TermByTerm`).
     pub scheme: crate::sim3d::integrate::Scheme,
+    /// Constants of the equations of motion that depend on `p`, `speed` and the
+    /// inertias above only, computed once in [`Vehicle::new`] (the trigonometry was
+    /// 4 % of a pass, the divisions by the speed and the inertias a few more).
+    fixed: FixedTerms,
+}
+
+/// The curve accelerations (`Vehicle::curve_accelerations`), the flange angle's
+/// sine and cosine, 1/V, and the reciprocal inertias of the wheelsets' rigid
+/// coordinates ([wheelset][coordinate], `Layout::WS_RIGID` order), their flexible
+/// modes (1/modal mass) and the bogie's.
+#[derive(Debug, Clone)]
+struct FixedTerms {
+    curve_acc: (f64, f64),
+    flange_sin: f64,
+    flange_cos: f64,
+    inv_speed: f64,
+    inv_wheelset: [[f64; Layout::WS_RIGID]; 2],
+    inv_flex: Vec<f64>,
+    inv_bogie: [f64; 5],
+}
+
+impl FixedTerms {
+    fn new(p: &Sim3dParams, speed: f64, rigid: [[f64; Layout::WS_RIGID]; 2]) -> Self {
+        let th = p.curve.cant_angle();
+        let c = speed * speed / p.curve.radius;
+        let s = &p.suspension;
+        let (m, i) = (s.bogie_mass, s.bogie_inertia);
+        FixedTerms {
+            curve_acc: (
+                c * th.cos() - GRAVITY * th.sin(),
+                GRAVITY * th.cos() + c * th.sin(),
+            ),
+            flange_sin: p.wheelset.flange_angle.sin(),
+            flange_cos: p.wheelset.flange_angle.cos(),
+            inv_speed: 1.0 / speed,
+            inv_wheelset: rigid.map(|w| w.map(|x| 1.0 / x)),
+            inv_flex: p
+                .wheelset
+                .modes
+                .iter()
+                .map(|m| 1.0 / m.modal_mass)
+                .collect(),
+            inv_bogie: [m, m, i[0], i[1], i[2]].map(|x| 1.0 / x),
+        }
+    }
 }
 
 impl Vehicle {
@@ -206,6 +253,15 @@ impl Vehicle {
             axlebox_half: w.axle_length / 2.0 + w.wheel_to_bearing,
             damping_boost: 1.0,
             scheme: crate::sim3d::integrate::Scheme::default(),
+            fixed: FixedTerms::new(
+                p,
+                speed,
+                std::array::from_fn(|ws| {
+                    let [low, high] = spin_inertia[ws];
+                    let m = w.mass;
+                    [m, heave_mass, roll_inertia, ws_rot_inertia, m, low, high]
+                }),
+            ),
         })
     }
 
@@ -215,14 +271,10 @@ impl Vehicle {
     }
 
     /// Unbalanced lateral acceleration toward the high rail and the normal
-    /// acceleration into the track plane (m/s²).
+    /// acceleration into the track plane (m/s²), at the curve and speed the vehicle
+    /// was built with.
     pub fn curve_accelerations(&self) -> (f64, f64) {
-        let th = self.p.curve.cant_angle();
-        let c = self.speed * self.speed / self.p.curve.radius;
-        (
-            c * th.cos() - GRAVITY * th.sin(),
-            GRAVITY * th.cos() + c * th.sin(),
-        )
+        self.fixed.curve_acc
     }
 
     /// Longitudinal position of wheelset w relative to the bogie centre (m).
@@ -280,34 +332,65 @@ impl Vehicle {
         rail_linear_terms: bool,
     ) {
         let n = self.layout.dofs();
+        let r0 = self.layout.rail(0);
         let (q, v) = y.split_at(n);
+        let rail = self.rail_at_contacts(q, v, ex);
+        let rail_force = self.plain_derivatives(y, ex, &rail, dy, out);
         let (dq, acc) = dy.split_at_mut(n);
-        dq.copy_from_slice(v);
-        acc.iter_mut().for_each(|a| *a = 0.0);
-        // Generalised forces accumulated in `acc`, divided by the masses at the end.
-        self.contact_forces(q, v, ex, acc, out);
-        self.suspension_forces(q, v, acc);
-        self.body_loads(v, acc);
-        self.divide_by_masses(q, v, ex, acc, rail_linear_terms);
-        if !rail_linear_terms {
-            dq[self.layout.rail(0)..].fill(0.0);
+        if rail_linear_terms {
+            dq[r0..].copy_from_slice(&v[r0..]);
+        } else {
+            dq[r0..].fill(0.0);
         }
+        self.rail_accelerations(q, v, ex, &rail_force, acc, rail_linear_terms);
     }
 
+    /// The derivatives of the vehicle's own coordinates (every entry before
+    /// `layout.rail(0)`, positions and velocities; the rail entries of `dy` are left
+    /// as they are) with the rail heads at `rail`, and the contact results into
+    /// `out`; returns the reaction on each contact's rail, (vertical, lateral) per
+    /// contact c. The rail entries of `y` are not read.
+    pub fn plain_derivatives(
+        &self,
+        y: &[f64],
+        ex: &Excitation,
+        rail: &[RailAtContact; 4],
+        dy: &mut [f64],
+        out: &mut [ContactOut; 4],
+    ) -> [(f64, f64); 4] {
+        let n = self.layout.dofs();
+        let r0 = self.layout.rail(0);
+        let (q, v) = y.split_at(n);
+        let (dq, acc) = dy.split_at_mut(n);
+        dq[..r0].copy_from_slice(&v[..r0]);
+        // Generalised forces accumulated in `acc`, divided by the masses at the end.
+        acc[..r0].fill(0.0);
+        let rail_force = self.contact_forces(q, v, ex, rail, acc, out);
+        self.suspension_forces(q, v, acc);
+        self.body_loads(v, acc);
+        self.divide_by_masses(q, v, acc);
+        rail_force
+    }
+
+    /// Accumulates the wheelsets' generalised contact forces into `f`; returns the
+    /// reaction on each contact's rail, (vertical, lateral) per contact c.
     fn contact_forces(
         &self,
         q: &[f64],
         v: &[f64],
         ex: &Excitation,
+        rail: &[RailAtContact; 4],
         f: &mut [f64],
         out: &mut [ContactOut; 4],
-    ) {
+    ) -> [(f64, f64); 4] {
+        let mut rail_force = [(0.0, 0.0); 4];
         let l = self.layout;
         let w_ = &self.p.wheelset;
         let b = self.p.curve.contact_half_spacing;
         let r0 = w_.rolling_radius;
         let lam = w_.conicity;
         let vel = self.speed;
+        let spin_rate = vel / r0;
         let inv_r = 1.0 / self.p.curve.radius;
         for w in 0..2 {
             let o = l.wheelset(w);
@@ -316,12 +399,11 @@ impl Vehicle {
             for s in 0..2 {
                 let c = 2 * w + s;
                 let sg = side_sign(s);
-                let r = l.rail(c);
-                let bw = ex.bay_weight[c];
-                let lat = r + l.n_vert..r + l.n_vert + l.n_lat;
-                let uv = self.vertical.displacement(bw, &q[r..r + l.n_vert]);
-                let ul = self.lateral.displacement(bw, &q[lat.clone()]);
-                let uld = self.lateral.displacement(bw, &v[lat]);
+                let RailAtContact {
+                    vertical: uv,
+                    lateral: ul,
+                    lateral_velocity: uld,
+                } = rail[c];
                 // Flexible-mode contributions at this contact.
                 let (mut fl, mut fld, mut fv) = (0.0, 0.0, 0.0);
                 for (k, m) in w_.modes.iter().enumerate() {
@@ -337,10 +419,11 @@ impl Vehicle {
                 let normal = contact.0;
                 let beta_d = v[o + 5 + s];
                 // Slip velocities (Section "Contact" of the module docs).
-                let vx = vel - sg * b * (vel * inv_r + psid) + xd - (vel / r0 + beta_d) * (r0 + dr);
+                let vx =
+                    vel - sg * b * (vel * inv_r + psid) + xd - (spin_rate + beta_d) * (r0 + dr);
                 let vy = yd + fld - r0 * phid - uld - vel * psi;
-                let nu_x = vx / vel;
-                let nu_y = vy / vel;
+                let nu_x = vx * self.fixed.inv_speed;
+                let nu_y = vy * self.fixed.inv_speed;
                 let tread = creep_forces_at(&self.tread, &self.friction, contact, nu_x, nu_y, vel);
                 let mut fx = tread.fx;
                 let mut fy = tread.fy - sg * lam * normal;
@@ -350,15 +433,15 @@ impl Vehicle {
                 if s == HIGH {
                     let gap = -y_rel - w_.flange_clearance;
                     if gap > 0.0 {
-                        let gf = w_.flange_angle;
-                        let flange = self.flange.contact(gap * gf.sin());
+                        let (gf_sin, gf_cos) = (self.fixed.flange_sin, self.fixed.flange_cos);
+                        let flange = self.flange.contact(gap * gf_sin);
                         nf = flange.0;
                         let vxf = vel - sg * b * (vel * inv_r + psid) + xd
-                            - (vel / r0 + beta_d) * w_.flange_radius;
+                            - (spin_rate + beta_d) * w_.flange_radius;
                         // Without longitudinal flange friction the flange slides
                         // laterally only (`model_3d.flange_longitudinal_friction`).
                         let nu_xf = if self.p.model.flange_longitudinal_friction {
-                            vxf / vel
+                            vxf * self.fixed.inv_speed
                         } else {
                             0.0
                         };
@@ -367,12 +450,12 @@ impl Vehicle {
                             &self.friction,
                             flange,
                             nu_xf,
-                            vy * gf.cos() / vel,
+                            vy * gf_cos * self.fixed.inv_speed,
                             vel,
                         );
                         fx += cf.fx;
-                        fy += nf * gf.sin() + cf.fy * gf.cos();
-                        fz -= nf * gf.cos();
+                        fy += nf * gf_sin + cf.fy * gf_cos;
+                        fz -= nf * gf_cos;
                         torque -= w_.flange_radius * cf.fx;
                         pf = cf.power_long + cf.power_lat;
                     }
@@ -388,15 +471,8 @@ impl Vehicle {
                     f[o + Layout::WS_RIGID + k] +=
                         m.participation[2 * s] * fy + m.participation[2 * s + 1] * fz;
                 }
-                // Rail: reaction of the wheel forces, on every mode of the set.
-                let rail_v = -fz;
-                let rail_l = -fy;
-                for i in 0..l.n_vert {
-                    f[r + i] += rail_v;
-                }
-                for i in 0..l.n_lat {
-                    f[r + l.n_vert + i] += rail_l;
-                }
+                // Rail: reaction of the wheel forces (on every mode of the set).
+                rail_force[c] = (-fz, -fy);
                 out[c] = ContactOut {
                     normal,
                     tread,
@@ -409,6 +485,7 @@ impl Vehicle {
                 };
             }
         }
+        rail_force
     }
 
     fn suspension_forces(&self, q: &[f64], v: &[f64], f: &mut [f64]) {
@@ -498,69 +575,26 @@ impl Vehicle {
         f[ob + 2] += -h * s.wagon_mass * a_u;
     }
 
-    fn divide_by_masses(
-        &self,
-        q: &[f64],
-        v: &[f64],
-        ex: &Excitation,
-        f: &mut [f64],
-        rail_linear_terms: bool,
-    ) {
+    /// The vehicle's generalised forces into accelerations (wheelsets and bogie).
+    fn divide_by_masses(&self, q: &[f64], v: &[f64], f: &mut [f64]) {
         let l = self.layout;
-        let m_w = self.p.wheelset.mass;
-        for w in 0..2 {
+        let fixed = &self.fixed;
+        for (w, inv) in fixed.inv_wheelset.iter().enumerate() {
             let o = l.wheelset(w);
-            f[o] /= m_w;
-            f[o + 1] /= self.heave_mass;
-            f[o + 2] /= self.roll_inertia;
-            f[o + 3] /= self.ws_rot_inertia;
-            f[o + 4] /= m_w;
-            f[o + 5] /= self.spin_inertia[w][LOW];
-            f[o + 6] /= self.spin_inertia[w][HIGH];
+            for (a, inv_m) in f[o..o + Layout::WS_RIGID].iter_mut().zip(inv) {
+                *a *= inv_m;
+            }
             for (k, m) in self.p.wheelset.modes.iter().enumerate() {
                 let i = o + Layout::WS_RIGID + k;
                 let zeta = m.zeta * self.damping_boost;
-                f[i] = f[i] / m.modal_mass - 2.0 * zeta * m.omega * v[i] - m.omega * m.omega * q[i];
+                f[i] = f[i] * fixed.inv_flex[k]
+                    - 2.0 * zeta * m.omega * v[i]
+                    - m.omega * m.omega * q[i];
             }
         }
         let ob = l.bogie();
-        let s = &self.p.suspension;
-        f[ob] /= s.bogie_mass;
-        f[ob + 1] /= s.bogie_mass;
-        f[ob + 2] /= s.bogie_inertia[0];
-        f[ob + 3] /= s.bogie_inertia[1];
-        f[ob + 4] /= s.bogie_inertia[2];
-        for c in 0..4 {
-            // Each set's accelerations overwrite its force entries in place (the
-            // force, the same on every coordinate of the set, is read first).
-            let r = l.rail(c);
-            let wv = ex.bay_weight[c];
-            let nv = l.n_vert;
-            let force_v = f[r];
-            let rl = r + nv;
-            let nl = l.n_lat;
-            let force_l = f[rl];
-            if !rail_linear_terms {
-                track::forcing_accelerations(&self.vertical, wv, force_v, &mut f[r..r + nv]);
-                track::forcing_accelerations(&self.lateral, wv, force_l, &mut f[rl..rl + nl]);
-                continue;
-            }
-            track::accelerations(
-                &self.vertical,
-                wv,
-                &q[r..r + nv],
-                &v[r..r + nv],
-                force_v,
-                &mut f[r..r + nv],
-            );
-            track::accelerations(
-                &self.lateral,
-                wv,
-                &q[rl..rl + nl],
-                &v[rl..rl + nl],
-                force_l,
-                &mut f[rl..rl + nl],
-            );
+        for (a, inv_m) in f[ob..ob + 5].iter_mut().zip(&fixed.inv_bogie) {
+            *a *= inv_m;
         }
     }
 }
