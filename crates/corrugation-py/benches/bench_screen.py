@@ -3,10 +3,11 @@
 1. A 1,000-site synthetic network (``generate-network --sites 1000 --seed 7``,
    default 2 % physical sites) screened by the CLI and through Dask (LocalCluster,
    2 worker processes): are the results identical (results.csv text, and the rows)?
-2. Physically based sites, Dask LocalCluster with 2 worker processes against 1
-   (one thread each, so one core per worker): wall time and speed-up. The sites are
-   on distinct curves (each its own configuration, hence its own batch), baseline
-   only.
+2. Physically based sites (``generate-network --physical-fraction 1``,
+   ``PHYSICAL_SITES``, default 20: each its own configuration, hence its own batch),
+   baseline only, Dask LocalCluster with 2 worker processes against 1 (one thread
+   each, so one core per worker), alternated ``PHYSICAL_REPS`` times (default 2):
+   wall time, each worker's CPU time, speed-up of the medians.
 3. Analytic throughput of the CLI's ``screen`` on a large analytic network
    (site-strategies per second, wall time of the whole command incl. reading the
    site files and writing the outputs).
@@ -14,13 +15,16 @@
    core) against Dask LocalCluster (2 workers, 1 thread each, default batches):
    identical results, throughput ratio (the whole call: planning on the client,
    tasks, merge). The cluster is started before the clock; the two are run
-   alternately ``DASK_REPS`` times (default 2) and the medians compared.
+   alternately ``DASK_REPS`` times (default 3) and the medians compared; CPU
+   time of the client and of each worker beside the wall time.
 
 Usage: python bench_screen.py [WORKDIR]  (CORRUGATION_BIN: the release binary).
 The machine's load average is printed beside every timing.
 """
 
 import os
+import resource
+import statistics
 import subprocess
 import sys
 import time
@@ -36,19 +40,32 @@ def load():
     return "load average %.2f %.2f %.2f" % os.getloadavg()
 
 
+def median(xs):
+    return statistics.median(xs)
+
+
+def cpu_self():
+    """CPU time (user + system, s) of this process so far."""
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
+
+
+def timed_dask(client, net, strat):
+    """A Dask screen: wall time, CPU seconds of each worker process and (last) of
+    this client process, and the result."""
+    before = client.run(cpu_self)
+    cpu0, t = cpu_self(), time.perf_counter()
+    r = c.screen(net, strat, client=client)
+    wall = time.perf_counter() - t
+    client_cpu = cpu_self() - cpu0
+    after = client.run(cpu_self)
+    return wall, [after[w] - before[w] for w in sorted(after)] + [client_cpu], r
+
+
 def run(*args):
     t = time.perf_counter()
     subprocess.run([BIN, *map(str, args)], check=True, capture_output=True)
     return time.perf_counter() - t
-
-
-def physical_network(path, n):
-    """n physical sites on distinct curves (radius 240 + 20 k m, cant 50 mm)."""
-    lines = ["site_id,radius_m,cant_mm,length_m,wheelset_passes_per_year,mean_kmh,sd_kmh,"
-             "track_type,vehicle_type,site_file"]
-    for k in range(n):
-        lines.append(f"P{k:02d},{240 + 20 * k},50,200,300000,55,4,appendix_b,appendix_b,")
-    path.write_text("\n".join(lines) + "\n")
 
 
 def main():
@@ -81,25 +98,31 @@ def main():
               f"{r.errors_csv == (cli_out / 'errors.csv').read_text()}")
 
     if "2" in what:
-        n = int(os.environ.get("PHYSICAL_SITES", "6"))
-        print(f"== 2. {n} physical sites (distinct curves), Dask 1 worker against 2")
-        net = work / "physical.csv"
-        physical_network(net, n)
-        times = {}
-        results = {}
-        for workers in (1, 2):
-            with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                              dashboard_address=":0") as cl, Client(cl) as client:
-                print(f"   {workers} worker(s): start   ({load()})")
-                t = time.perf_counter()
-                r = c.screen(net, client=client)
-                times[workers] = time.perf_counter() - t
-                results[workers] = r.results_csv
-                print(f"   {workers} worker(s): {times[workers]:.1f} s, "
-                      f"{r.physical_nodes_computed} nodes, "
-                      f"{times[workers] / n:.2f} s per site   ({load()})")
-        print(f"   speed-up 2 vs 1: {times[1] / times[2]:.2f}; identical results: "
-              f"{results[1] == results[2]}")
+        n = int(os.environ.get("PHYSICAL_SITES", "20"))
+        reps = int(os.environ.get("PHYSICAL_REPS", "2"))
+        print(f"== 2. {n} physical sites (generate-network --physical-fraction 1), "
+              "Dask 1 worker against 2, alternated")
+        net_dir = work / f"physical{n}"
+        if not (net_dir / "network.csv").is_file():
+            run("generate-network", "--sites", n, "--seed", 5, "--physical-fraction", 1,
+                "--out", net_dir)
+        net = net_dir / "network.csv"
+        with LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                          dashboard_address=":0") as c1, Client(c1) as one, \
+                LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                             dashboard_address=":0") as c2, Client(c2) as two:
+            times, results = {1: [], 2: []}, set()
+            for _ in range(reps):
+                for workers, client in ((1, one), (2, two)):
+                    wall, cpu, r = timed_dask(client, net, None)
+                    times[workers].append(wall)
+                    results.add(r.results_csv)
+                    print(f"   {workers} worker(s): {wall:.1f} s, {r.batches} batches, "
+                          f"{r.physical_nodes_computed} nodes, worker CPU "
+                          f"{' + '.join(f'{x:.1f}' for x in cpu)} s   ({load()})")
+        m1, m2 = median(times[1]), median(times[2])
+        print(f"   speed-up 2 vs 1 (medians of {reps}): {m1 / m2:.2f}; identical results: "
+              f"{len(results) == 1}")
 
     if "3" in what:
         sites = int(os.environ.get("ANALYTIC_SITES", "20000"))
@@ -129,27 +152,28 @@ def main():
                 "--out", net_dir)
         net, strat = net_dir / "network.csv", net_dir / "strategies.toml"
         c.screen(net, strat)  # warm the page cache: both runs read the same files
-        reps = int(os.environ.get("DASK_REPS", "2"))
+        reps = int(os.environ.get("DASK_REPS", "3"))
         with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                           dashboard_address=":0") as cl, Client(cl) as client:
             # Alternated, so that a change in the machine's load hits both alike.
             t_local, t_dask, same = [], [], True
             for _ in range(reps):
-                t = time.perf_counter()
+                cpu0, t = cpu_self(), time.perf_counter()
                 local = c.screen(net, strat)
                 t_local.append(time.perf_counter() - t)
-                print(f"   in process: {t_local[-1]:.2f} s, {sites * 4 / t_local[-1]:.0f} "
-                      f"site-strategies/s   ({load()})")
-                t = time.perf_counter()
-                dist = c.screen(net, strat, client=client)
-                t_dask.append(time.perf_counter() - t)
-                print(f"   Dask 2x1: {t_dask[-1]:.2f} s, {sites * 4 / t_dask[-1]:.0f} "
-                      f"site-strategies/s, {dist.batches} batches   ({load()})")
+                print(f"   in process: {t_local[-1]:.2f} s, CPU {cpu_self() - cpu0:.1f} s, "
+                      f"{sites * 4 / t_local[-1]:.0f} site-strategies/s   ({load()})")
+                wall, cpu, dist = timed_dask(client, net, strat)
+                t_dask.append(wall)
+                print(f"   Dask 2x1: {wall:.2f} s, CPU client {cpu[-1]:.1f} s + workers "
+                      f"{' + '.join(f'{x:.1f}' for x in cpu[:-1])} s, "
+                      f"{sites * 4 / wall:.0f} site-strategies/s, {dist.batches} batches   "
+                      f"({load()})")
                 same = same and dist.results_csv == local.results_csv \
-                    and dist.errors_csv == local.errors_csv
-        ratio = sorted(t_local)[reps // 2] / sorted(t_dask)[reps // 2]
+                    and dist.errors_csv == local.errors_csv and dist.summary == local.summary
+        ratio = median(t_local) / median(t_dask)
         print(f"   Dask / in-process throughput (medians of {reps}): {ratio:.2f}; "
-              f"identical results: {same}")
+              f"identical results (results.csv, errors.csv, results.json): {same}")
 
 
 if __name__ == "__main__":

@@ -52,6 +52,23 @@ where
     T: Send,
     F: FnOnce(&AtomicBool) -> corrugation::Result<T> + Send,
 {
+    interruptible_when(py, None, work)
+}
+
+/// [`interruptible`], also stopped when `stop_when()` (called every 50 ms with the
+/// GIL) is true: `work` returns at its next check and the call raises
+/// `KeyboardInterrupt` ("cancelled"). An exception `stop_when` raises stops it too
+/// and is raised. For a thread that receives no signals (a Dask task, whose
+/// cancellation `stop_when` reports).
+pub fn interruptible_when<T, F>(
+    py: Python<'_>,
+    stop_when: Option<&Bound<'_, PyAny>>,
+    work: F,
+) -> PyResult<T>
+where
+    T: Send,
+    F: FnOnce(&AtomicBool) -> corrugation::Result<T> + Send,
+{
     let stop = AtomicBool::new(false);
     std::thread::scope(|scope| {
         let (tx, rx) = mpsc::channel();
@@ -76,7 +93,7 @@ where
                     return Err(PyRuntimeError::new_err("the computation panicked"));
                 }
                 Err(mpsc::RecvTimeoutError::Timeout) => {
-                    if let Err(e) = py.check_signals() {
+                    if let Some(e) = stop_reason(py, stop_when) {
                         stop.store(true, Ordering::SeqCst);
                         // The worker returns at its next check; its result is dropped.
                         let _ = py.detach(move || rx.recv());
@@ -87,6 +104,20 @@ where
             }
         }
     })
+}
+
+/// Why a waiting run must stop, if it must: a signal's exception (Ctrl-C), then
+/// `stop_when()` true ("cancelled") or raising.
+fn stop_reason(py: Python<'_>, stop_when: Option<&Bound<'_, PyAny>>) -> Option<PyErr> {
+    if let Err(e) = py.check_signals() {
+        return Some(e);
+    }
+    let f = stop_when?;
+    match f.call0().and_then(|v| v.is_truthy()) {
+        Ok(true) => Some(py_err(Error::Cancelled)),
+        Ok(false) => None,
+        Err(e) => Some(e),
+    }
 }
 
 /// `initial_roughness` as the Python layer passes it (a spectrum's name, or a level

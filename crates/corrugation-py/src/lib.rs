@@ -12,6 +12,7 @@
 
 mod convert;
 mod design;
+mod distributed;
 mod models;
 mod progress;
 mod screen;
@@ -43,9 +44,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(design::design, m)?)?;
     m.add_function(wrap_pyfunction!(design::plan, m)?)?;
     m.add_function(wrap_pyfunction!(screen::screen_network_local, m)?)?;
-    m.add_function(wrap_pyfunction!(screen::screen_plan, m)?)?;
-    m.add_function(wrap_pyfunction!(screen::screen_batch, m)?)?;
-    m.add_function(wrap_pyfunction!(screen::screen_assemble, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::screen_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(distributed::screen_batch, m)?)?;
+    m.add_class::<distributed::ScreenPlan>()?;
     m.add_function(wrap_pyfunction!(screen::lock_folder, m)?)?;
     m.add_class::<screen::FolderLockHandle>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

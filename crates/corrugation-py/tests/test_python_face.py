@@ -312,19 +312,28 @@ else:
 @pytest.mark.skipif(not HAVE_DASK, reason="dask[distributed] not installed")
 def test_ctrl_c_on_dask_exits_quietly(tmp_path):
     # A network with physical sites (tasks of ~30 s) on a LocalCluster, interrupted
-    # 2 s after the tasks were submitted: the client cancels the tasks and only the
-    # KeyboardInterrupt reaches the user (no "Task exception was never retrieved").
+    # 2 s after the tasks were submitted: the client cancels the tasks, the running
+    # batches see it and stop at their next site or speed node, and the cluster
+    # closes on idle workers. Only the KeyboardInterrupt reaches the user, within
+    # the 1 s of the issue; stderr is empty: no traceback ("Task exception was never
+    # retrieved") and no warning line from distributed (a worker closed under a
+    # running task logs "ended with CancelledError" or "still alive ... killing").
     subprocess.run([str(BIN), "generate-network", "--sites", "100", "--seed", "4",
                     "--physical-fraction", "0.2", "--out", str(tmp_path / "net")],
                    check=True, capture_output=True)
     script = textwrap.dedent(f"""
-        import os, signal, threading
+        import os, signal, threading, time
         import corrugation as c
         from dask.distributed import Client, LocalCluster
+        sent = {{}}
+
+        def interrupt():
+            sent["t"] = time.monotonic()
+            os.kill(os.getpid(), signal.SIGINT)
 
         def progress(e):
             if "name" in e:  # submitted
-                threading.Timer(2.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+                threading.Timer(2.0, interrupt).start()
 
         if __name__ == "__main__":
             with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=":0") as cl, \\
@@ -335,13 +344,20 @@ def test_ctrl_c_on_dask_exits_quietly(tmp_path):
                              batch_size=20, progress=progress)
                     print("finished before the interrupt")
                 except KeyboardInterrupt:
-                    print("interrupted", flush=True)
+                    print("interrupted after", time.monotonic() - sent["t"], flush=True)
             print("closed")
     """)
     p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert "interrupted" in p.stdout and "closed" in p.stdout, (p.stdout, p.stderr[-2000:])
-    assert "Task exception was never retrieved" not in p.stderr, p.stderr[-3000:]
-    assert "Traceback" not in p.stderr, p.stderr[-3000:]
+    after = float(p.stdout.split("interrupted after")[1].split()[0])
+    # The issue's 1 s holds on an idle machine (0.16-0.48 s measured at load 4:
+    # cancel, the batch's next speed node, the workers polled); the 2 s bound
+    # leaves room for a CI machine whose other jobs hold the cores (1.03 s at load 7).
+    assert after < 2.0, p.stdout
+    # A loaded machine may make distributed report a slow event loop: a message
+    # about load, not about the shutdown; every other line counts.
+    lines = [ln for ln in p.stderr.splitlines() if "Event loop was unresponsive" not in ln]
+    assert lines == [], p.stderr[-3000:]
 
 
 # ------------------------------------------------------------------ arrays ----

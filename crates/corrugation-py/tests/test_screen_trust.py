@@ -73,7 +73,7 @@ def test_a_folder_in_use_is_refused(small_network, tmp_path):
 
 def test_a_worker_of_another_version_refuses_its_task():
     with pytest.raises(_screen.VersionMismatch, match="same version"):
-        _screen.screen_batch_task("[]", None, "0.0.0-other", {})
+        _screen.screen_batch_task(b"", None, "0.0.0-other", {})
 
 
 @needs_dask

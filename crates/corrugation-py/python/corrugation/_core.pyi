@@ -16,7 +16,7 @@ __all__ = [
     "Site", "speed_summary", "speed_pdf", "growth_rate", "growth_spectrum", "control", "compliance",
     "traction", "creep", "speed_stats", "read_speed_log", "fit_receptance", "analyse_campaign", "tune",
     "simulate_2d", "simulate_3d", "simulate_3d_small_amplitude", "case_study", "design", "plan",
-    "screen_network_local", "screen_plan", "screen_batch", "screen_assemble", "lock_folder",
+    "screen_network_local", "screen_plan", "screen_batch", "ScreenPlan", "lock_folder",
     "FolderLockHandle", "__version__",
 ]
 
@@ -118,15 +118,22 @@ def screen_network_local(network_csv: str, strategies_toml: Optional[str] = None
                          initial_roughness: Optional[str] = None) -> str: ...
 def screen_plan(network_csv: str, types: Optional[str] = None, node_step_kmh: float = ...,
                 analytic_chunk: int = 0, target_tasks: int = 8,
-                data_root: Optional[str] = None) -> list[str]: ...
-def screen_batch(rows_json: str, strategies_toml: Optional[str], types: Optional[str] = None,
+                data_root: Optional[str] = None) -> ScreenPlan: ...
+def screen_batch(rows: bytes, strategies_toml: Optional[str], types: Optional[str] = None,
                  initial_amplitude_um: Optional[float] = None, limit_amplitude_um: float = 100.0,
                  grind_cost_per_m: Optional[float] = None, node_step_kmh: float = ...,
                  threads: Optional[int] = ..., cache_dir: Optional[str] = None,
                  store_dir: Optional[str] = None, network_csv: Optional[str] = None,
-                 data_root: Optional[str] = None, initial_roughness: Optional[str] = None) -> str: ...
-def screen_assemble(network_csv: str, parts: list[str], out_dir: Optional[str] = None,
-                    data_root: Optional[str] = None) -> str: ...
+                 data_root: Optional[str] = None, initial_roughness: Optional[str] = None,
+                 stop_when: Optional[Callable[[], bool]] = None) -> bytes: ...
+
+@final
+class ScreenPlan:
+    """The client's side of a distributed screen: the network and its batches."""
+
+    def __len__(self) -> int: ...
+    def rows(self, index: int) -> bytes: ...
+    def assemble(self, parts: list[bytes], out_dir: Optional[str] = None) -> str: ...
 
 @final
 class FolderLockHandle:

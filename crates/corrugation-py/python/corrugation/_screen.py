@@ -5,11 +5,13 @@ core, without the GIL. With a ``dask.distributed`` ``Client`` the network is spl
 into batches (the rows without a site file together by physical configuration, so
 that its speed nodes are computed once; the rows with a site file in chunks of
 ``batch_size``), one task a batch. The client reads and validates the network once
-and reads no site file; each task carries its batch's rows, so a worker reads only
-the files those rows name (site files, speed logs, campaigns), once; the client gathers the batches' results and merges them in
-network order. Results do
-not depend on the batching or on the workers: they equal the command line's
-``results.csv`` site by site, bit for bit.
+(and reads no site file) into a plan it keeps; each task carries its batch's rows
+in a compact binary form, so a worker reads only the files those rows name (site
+files, speed logs, campaigns), once, and returns its batch's results in the same
+form (numbers as their 8 bytes); the plan merges them in network order, without
+reading the network again or parsing any text. Results do not depend on the
+batching or on the workers: they equal the command line's ``results.csv`` site by
+site, bit for bit.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ import csv
 import io
 import json
 import os
+import time
 import uuid
 import warnings
 from dataclasses import dataclass, field
@@ -153,19 +156,53 @@ class VersionMismatch(RuntimeError):
     """A Dask worker runs another version of corrugation than the client."""
 
 
-def screen_batch_task(rows_json: str, strategies: Optional[str], client_version: str,
-                      options: Dict[str, Any]) -> str:
-    """One Dask task: screens the rows it carries (``rows_json``, from the client's
-    plan) on the worker that runs it (the native library, ``options["threads"]``
-    rayon threads, without the GIL) and returns the batch's results as JSON text.
-    A worker whose corrugation is not the client's version refuses the task (mixed
-    versions would give results of two models in one table). Module-level, so that
-    a worker imports it from the installed package."""
+def screen_batch_task(rows: bytes, strategies: Optional[str], client_version: str,
+                      options: Dict[str, Any]) -> bytes:
+    """One Dask task: screens the rows it carries (``rows``, the plan's binary form
+    of its batch) on the worker that runs it (the native library,
+    ``options["threads"]`` rayon threads, without the GIL) and returns the batch's
+    report in the same compact form (numbers as their 8 bytes, no text). A worker
+    whose corrugation is not the client's version refuses the task (mixed versions
+    would give results of two models in one table). Module-level, so that a worker
+    imports it from the installed package."""
     if client_version != _core.__version__:
         raise VersionMismatch(
             f"worker runs corrugation {_core.__version__}, the client {client_version}: "
             "install the same version on the client and every worker")
-    return _core.screen_batch(rows_json, strategies, **options)
+    stop_when = _task_stopped()
+    try:
+        return _core.screen_batch(rows, strategies, **options, stop_when=stop_when)
+    except KeyboardInterrupt:
+        if stop_when is None or not stop_when():
+            raise
+        # Cancelled by the client or its worker closing: Dask drops the outcome.
+        raise BatchCancelled("the batch's task was cancelled") from None
+
+
+class BatchCancelled(RuntimeError):
+    """A batch stopped because its Dask task was cancelled or its worker closes."""
+
+
+def _task_stopped() -> Optional[Callable[[], bool]]:
+    """In a Dask task: a check that the task has been cancelled (the client
+    released it: Ctrl-C) or that its worker is closing, so that the native batch
+    stops within 50 ms instead of running on while the cluster shuts down. None
+    outside a task."""
+    try:
+        from distributed import get_worker
+        from distributed.core import Status
+        from distributed.worker import thread_state
+
+        worker, key = get_worker(), thread_state.key
+    except (ImportError, ValueError, AttributeError):
+        return None
+    live = (Status.running, Status.paused, Status.closing_gracefully)
+
+    def stopped() -> bool:
+        ts = worker.state.tasks.get(key)
+        return ts is None or ts.state != "executing" or worker.status not in live
+
+    return stopped
 
 
 def _follow(futures: List[Any], progress: Optional[Callable[[Dict[str, Any]], Any]]) -> None:
@@ -177,6 +214,53 @@ def _follow(futures: List[Any], progress: Optional[Callable[[Dict[str, Any]], An
     progress({"stage": 1, "stages": 1, "name": "screen"})
     for done, _ in enumerate(as_completed(futures), start=1):
         progress({"stage": 1, "done": done, "total": len(futures)})
+
+
+def _run_tasks(client: Any, plan: Any, strategies: Optional[str], options: Dict[str, Any],
+               retries: int, progress: Optional[Callable[[Dict[str, Any]], Any]]) -> List[bytes]:
+    """Submits one task a batch of ``plan`` and gathers their reports (bytes). The
+    physical configurations come last in the plan and are the long tasks: submitted
+    first, so that the analytic chunks fill the gaps. One submission a batch, so
+    that no message carries every batch's rows at once. Ctrl-C or a raising
+    ``progress``: the tasks are cancelled (their futures released, so that Dask has
+    no "exception never retrieved" to print) and the exception goes on."""
+    token = uuid.uuid4().hex[:12]
+    futures: List[Any] = []
+    try:
+        for i in reversed(range(len(plan))):
+            futures.append(client.submit(
+                screen_batch_task, plan.rows(i), strategies=strategies,
+                client_version=_core.__version__, options=options,
+                key=f"corrugation-screen-{token}-{i}", retries=retries, pure=False))
+        _follow(futures, progress)
+        return list(client.gather(futures))
+    except BaseException:
+        client.cancel(futures)
+        _wait_stopped(client, f"corrugation-screen-{token}-")
+        raise
+
+
+def _running(prefix: str, dask_worker: Any) -> int:
+    """On a worker: its tasks of one run (keys starting with ``prefix``) that still
+    hold a thread (executing, or cancelled but not yet returned)."""
+    held = ("executing", "long-running", "cancelled", "resumed")
+    return sum(1 for k, ts in dask_worker.state.tasks.items()
+               if str(k).startswith(prefix) and ts.state in held)
+
+
+def _wait_stopped(client: Any, prefix: str, seconds: float = 2.0) -> None:
+    """After cancelling a run's tasks: waits (at most ``seconds``) until no worker
+    runs one (a batch stops within 50 ms of its cancellation, at its next site or
+    speed node), so that a cluster closed next finds its workers idle and closes
+    without warnings."""
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        try:
+            if not any(client.run(_running, prefix).values()):
+                return
+        except Exception:  # the cluster is already going: nothing to wait for
+            return
+        time.sleep(0.02)
 
 
 def screen(
@@ -270,10 +354,11 @@ def screen(
     locks = [_core.lock_folder(d, wait_for_lock) for d in (out, _abs(cache_dir)) if d]
     try:
         threads = sum(client.nthreads().values()) or 1
-        # Default batches: about four tasks a worker thread (the scheduler keeps
-        # every thread busy while the tasks stay large against its ~1 ms a task).
-        batches = _core.screen_plan(network, types_path, node_step_kmh, batch_size or 0,
-                                    4 * threads, root)
+        # Default batches: about eight tasks a worker thread (the scheduler keeps
+        # every thread busy, and a slow worker delays the end by a small batch,
+        # while the tasks stay long against the scheduler's ~1 ms a task).
+        plan = _core.screen_plan(network, types_path, node_step_kmh, batch_size or 0,
+                                 8 * threads, root)
         options = dict(
             types=types_path, initial_amplitude_um=initial_amplitude_um,
             initial_roughness=roughness,
@@ -283,27 +368,9 @@ def screen(
             store_dir=None if out is None else os.path.join(out, "sites"),
             network_csv=network, data_root=root,
         )
-        # The physical configurations come last in the plan and are the long tasks:
-        # submitted first, so that the analytic chunks fill the gaps.
-        order = list(reversed(range(len(batches))))
-        token = uuid.uuid4().hex[:12]
-        futures = client.map(
-            screen_batch_task, [batches[i] for i in order],
-            strategies=strategies_path, client_version=_core.__version__, options=options,
-            key=[f"corrugation-screen-{token}-{i}" for i in order],
-            retries=retries, pure=False,
-        )
-        try:
-            _follow(futures, progress)
-            parts = client.gather(futures)
-        except BaseException:
-            # Ctrl-C or a raising `progress`: the tasks are cancelled (their
-            # futures released, so Dask has no "exception never retrieved" to
-            # print) and the exception goes on.
-            client.cancel(futures)
-            raise
-        text = _core.screen_assemble(network, list(parts), out, root)
+        parts = _run_tasks(client, plan, strategies_path, options, retries, progress)
+        text = plan.assemble(parts, out)
     finally:
         for lock in locks:
             lock.release()
-    return _result(text, len(batches), as_frame)
+    return _result(text, len(plan), as_frame)

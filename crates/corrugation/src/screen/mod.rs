@@ -44,6 +44,7 @@ mod prepare;
 pub mod report;
 pub mod store;
 pub mod strategy;
+pub mod wire;
 
 use crate::control::{passes_to_limit, GrindAmplitudes};
 use crate::error::{Error, Result};

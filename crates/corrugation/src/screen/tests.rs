@@ -107,19 +107,20 @@ fn merged_batches_equal_the_whole_network() {
         .iter()
         .rev()
         .map(|b| {
-            // The rows travel with the task, through their JSON.
+            // The rows travel with the task, and its report back, in their
+            // binary form (`screen::wire`), as in a Dask run.
             let rows = distributed::batch_rows(&network, b);
-            let json = serde_json::to_string(&rows).unwrap();
-            let sites: Vec<NetworkSite> = serde_json::from_str(&json).unwrap();
+            let sites = wire::decode_rows(&wire::encode_rows(&rows).unwrap()).unwrap();
             assert_eq!(sites, rows);
             // A fresh cache per batch, as on a separate worker.
-            screen_sites(
+            let part = screen_sites(
                 &sites,
                 &inputs,
                 &store::NoStore,
                 &NodeCache::in_memory(),
                 &|_| {},
-            )
+            );
+            wire::decode_report(&wire::encode_report(&part)).unwrap()
         })
         .collect();
     let merged = merge_reports(&network, parts);
