@@ -3,9 +3,10 @@
 1. A 1,000-site synthetic network (``generate-network --sites 1000 --seed 7``,
    default 2 % physical sites) screened by the CLI and through Dask (LocalCluster,
    2 worker processes): are the results identical (results.csv text, and the rows)?
-2. Physically based sites (``generate-network --physical-fraction 1``,
-   ``PHYSICAL_SITES``, default 20: each its own configuration, hence its own batch),
-   baseline only, Dask LocalCluster with 2 worker processes against 1 (one thread
+2. Physically based sites (``PHYSICAL_SITES``, default 20) on distinct curves
+   (each its own configuration, hence its own batch; with ``PHYSICAL_GENERATED=1``
+   ``generate-network --physical-fraction 1`` instead, whose sites share three
+   curves, so three tasks), baseline only, Dask LocalCluster with 2 worker processes against 1 (one thread
    each, so one core per worker), alternated ``PHYSICAL_REPS`` times (default 2):
    wall time, each worker's CPU time, speed-up of the medians.
 3. Analytic throughput of the CLI's ``screen`` on a large analytic network
@@ -68,6 +69,16 @@ def run(*args):
     return time.perf_counter() - t
 
 
+def physical_network(path, n):
+    """n physical sites on distinct curves (radius 240 + 20 k m, cant 50 mm): each
+    its own configuration, hence its own task."""
+    lines = ["site_id,radius_m,cant_mm,length_m,wheelset_passes_per_year,mean_kmh,sd_kmh,"
+             "track_type,vehicle_type,site_file"]
+    for k in range(n):
+        lines.append(f"P{k:02d},{240 + 20 * k},50,200,300000,55,4,appendix_b,appendix_b,")
+    path.write_text("\n".join(lines) + "\n")
+
+
 def main():
     from dask.distributed import Client, LocalCluster
 
@@ -100,13 +111,16 @@ def main():
     if "2" in what:
         n = int(os.environ.get("PHYSICAL_SITES", "20"))
         reps = int(os.environ.get("PHYSICAL_REPS", "2"))
-        print(f"== 2. {n} physical sites (generate-network --physical-fraction 1), "
-              "Dask 1 worker against 2, alternated")
-        net_dir = work / f"physical{n}"
-        if not (net_dir / "network.csv").is_file():
-            run("generate-network", "--sites", n, "--seed", 5, "--physical-fraction", 1,
-                "--out", net_dir)
-        net = net_dir / "network.csv"
+        print(f"== 2. {n} physical sites, Dask 1 worker against 2, alternated")
+        if os.environ.get("PHYSICAL_GENERATED"):
+            net_dir = work / f"physical{n}"
+            if not (net_dir / "network.csv").is_file():
+                run("generate-network", "--sites", n, "--seed", 5, "--physical-fraction", 1,
+                    "--out", net_dir)
+            net = net_dir / "network.csv"
+        else:
+            net = work / f"physical-distinct{n}.csv"
+            physical_network(net, n)
         with LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
                           dashboard_address=":0") as c1, Client(c1) as one, \
                 LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
@@ -119,7 +133,8 @@ def main():
                     results.add(r.results_csv)
                     print(f"   {workers} worker(s): {wall:.1f} s, {r.batches} batches, "
                           f"{r.physical_nodes_computed} nodes, worker CPU "
-                          f"{' + '.join(f'{x:.1f}' for x in cpu)} s   ({load()})")
+                          f"{' + '.join(f'{x:.1f}' for x in cpu[:-1])} s, client "
+                          f"{cpu[-1]:.1f} s   ({load()})")
         m1, m2 = median(times[1]), median(times[2])
         print(f"   speed-up 2 vs 1 (medians of {reps}): {m1 / m2:.2f}; identical results: "
               f"{len(results) == 1}")

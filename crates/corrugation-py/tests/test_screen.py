@@ -184,6 +184,10 @@ def test_dask_screen_equals_cli(network, dask_client):
                  batch_size=25)
     assert r.batches >= 6
     assert_same_as_cli(r, cli_dir)
+    # Every field of every site (results.json: fingerprints, calibration bands,
+    # starts, notes, counts) as in process: the batches' binary messages lose nothing.
+    local = c.screen(net, strategies, node_step_kmh=float(NODE_STEP))
+    assert r.to_dict() == local.to_dict()
 
 
 class KillFirstScreenTask(WorkerPlugin):

@@ -308,7 +308,7 @@ def screen(
 
     ``client``: a ``dask.distributed.Client`` (LocalCluster, dask-jobqueue,
     Kubernetes: the same call). One task per batch (``batch_size`` rows with a
-    site file, default about four tasks per worker thread, or all rows without a
+    site file, default about eight tasks per worker thread, or all rows without a
     site file of one physical configuration), each carrying its rows and using ``threads_per_task``
     threads on its worker; a task that raises is retried ``retries`` times, and a
     task whose worker dies is rerun on another (up to the scheduler's
@@ -325,8 +325,10 @@ def screen(
     "screen"}``, then ``{"stage": 1, "done", "total"}`` (in process: sites and
     physical speed nodes; on Dask: batches); an exception it raises ends the run
     (on Dask the tasks are cancelled) and is raised here. Ctrl-C ends the run
-    (``KeyboardInterrupt``): in process at the next site or node, on Dask at once,
-    the tasks cancelled.
+    (``KeyboardInterrupt``): in process at the next site or node; on Dask the
+    tasks are cancelled, the running batches stop at their next site or node and
+    the call returns once they have (at most 2 s), so that the cluster can close
+    without warnings.
 
     Returns a :class:`ScreenResult`: ``rows`` as list of dicts (or a pandas
     DataFrame with ``as_frame=True``), ``errors``, counts. Raises OSError if the
