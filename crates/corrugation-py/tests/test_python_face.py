@@ -350,7 +350,7 @@ def test_ctrl_c_on_dask_exits_quietly(tmp_path):
     p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert "interrupted" in p.stdout and "closed" in p.stdout, (p.stdout, p.stderr[-2000:])
     after = float(p.stdout.split("interrupted after")[1].split()[0])
-    # The 1 s holds on an idle machine (0.16-0.48 s measured at load 4:
+    # The 1 s holds on an idle machine (0.06-0.12 s at load 1.1, 0.16-0.48 s at load 4:
     # cancel, the batch's next speed node, the workers polled); the 2 s bound
     # leaves room for a CI machine whose other jobs hold the cores (1.03 s at load 7).
     assert after < 2.0, p.stdout
