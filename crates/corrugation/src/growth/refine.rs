@@ -50,6 +50,14 @@ impl LogGrowthDerivatives {
         slope: 0.0,
         curvature: 0.0,
     };
+
+    /// A value without derivatives (for sums that need the value alone).
+    pub(super) fn value_only(value: f64) -> Self {
+        LogGrowthDerivatives {
+            value,
+            ..Self::ZERO
+        }
+    }
 }
 
 /// Newton's method stops when its step is below this fraction of the bracket (two

@@ -87,12 +87,10 @@ impl<'a> Spectrum<'a> {
     /// E[ln|H|] at wavelength λ, full accuracy.
     pub(super) fn value(&self, wavelength: f64) -> f64 {
         self.sum(wavelength.ln(), Accuracy::Full, |leaf| {
-            LogGrowthDerivatives {
-                value: self
-                    .model
-                    .expected_log_growth_with(leaf, wavelength, Accuracy::Full),
-                ..LogGrowthDerivatives::ZERO
-            }
+            let value = self
+                .model
+                .expected_log_growth_with(leaf, wavelength, Accuracy::Full);
+            LogGrowthDerivatives::value_only(value)
         })
         .value
     }
@@ -111,11 +109,11 @@ impl<'a> Spectrum<'a> {
     /// E[ln|H|] for ranking the scan's nodes: exact on normal leaves, the coarse
     /// rule on the others.
     pub(super) fn ranking_value(&self, u: f64) -> f64 {
-        self.sum(u, Accuracy::Coarse, |leaf| LogGrowthDerivatives {
-            value: self
+        self.sum(u, Accuracy::Coarse, |leaf| {
+            let value = self
                 .model
-                .coarse_log_growth(leaf, u.exp(), self.first_order),
-            ..LogGrowthDerivatives::ZERO
+                .coarse_log_growth(leaf, u.exp(), self.first_order);
+            LogGrowthDerivatives::value_only(value)
         })
         .value
     }
@@ -149,36 +147,33 @@ impl<'a> Spectrum<'a> {
         u: f64,
         accuracy: Accuracy,
     ) -> LogGrowthDerivatives {
-        let line = match accuracy {
-            Accuracy::Full => poles.normal(mean, sd, u),
-            Accuracy::Coarse => LogGrowthDerivatives {
-                value: poles.normal_value(mean, sd, u),
-                ..LogGrowthDerivatives::ZERO
-            },
-        };
-        let tail = leaf.tail;
-        let (negligible, coarse) = match accuracy {
-            Accuracy::Full => (NEGLIGIBLE_TAIL, COARSE_TAIL),
-            Accuracy::Coarse => (RANKING_TAIL, f64::INFINITY),
-        };
-        if tail <= negligible {
-            return line;
-        }
-        let mirrored = SpeedDistribution::Normal { mean: -mean, sd };
-        let below = if accuracy == Accuracy::Coarse {
-            // Ranking: the value by the coarse rule (first-order where it may be).
-            LogGrowthDerivatives {
-                value: self
-                    .model
-                    .coarse_log_growth(&mirrored, u.exp(), self.first_order),
-                ..LogGrowthDerivatives::ZERO
+        let (tail, mirrored) = (leaf.tail, SpeedDistribution::Normal { mean: -mean, sd });
+        let (line, below) = match accuracy {
+            Accuracy::Full => {
+                let line = poles.normal(mean, sd, u);
+                if tail <= NEGLIGIBLE_TAIL {
+                    return line;
+                }
+                let rule = if tail <= COARSE_TAIL {
+                    Accuracy::Coarse
+                } else {
+                    Accuracy::Full
+                };
+                let below = self.model.log_growth_derivatives_with(&mirrored, u, rule);
+                (line, below)
             }
-        } else if tail <= coarse {
-            self.model
-                .log_growth_derivatives_with(&mirrored, u, Accuracy::Coarse)
-        } else {
-            self.model
-                .log_growth_derivatives_with(&mirrored, u, Accuracy::Full)
+            Accuracy::Coarse => {
+                let value_only = LogGrowthDerivatives::value_only;
+                let line = value_only(poles.normal_value(mean, sd, u));
+                if tail <= RANKING_TAIL {
+                    return line;
+                }
+                // Ranking: the value by the coarse rule (first-order where it may be).
+                let below = self
+                    .model
+                    .coarse_log_growth(&mirrored, u.exp(), self.first_order);
+                (line, value_only(below))
+            }
         };
         (line + below * -tail) * leaf.inv_mass
     }
